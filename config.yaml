@@ -1,0 +1,37 @@
+# Default configuration of the sheared workflow (validated against
+# workflow/schemas/config.schema.yaml; unknown keys and out-of-range values stop the run).
+# Units: lengths in a_1 (small-sphere radius), times in 1/gdot_ref (gdot_ref = gamma0*omega in
+# oscillation, gdot in steady shear), stresses in mu*gdot_ref.
+
+results_dir: results            # every product goes below this folder (never committed)
+
+run_defaults:                   # model and numerics shared by every run of the sweeps
+  N: 500                        # spheres per run
+  size_ratio: 1.4               # a_2 / a_1
+  volume_ratio: 1.0             # phi_2 / phi_1 (1 = equal volumes: 366 small + 134 large at N = 500)
+  mu_c: 0.5                     # Coulomb friction coefficient (0 = frictionless)
+  stiffness: 106103.29          # k_n / (6 pi mu a_1 gdot_ref); authors: k_n = 1e4 at gdot_ref = 0.005
+  kt_over_kn: 0.2857142857142857  # k_t / k_n = 2/7
+  h_inner: 0.001                # inner lubrication cutoff (gap / a_1)
+  h_outer: 0.2                  # outer lubrication and van der Waals cutoff (gap / a_1)
+  eps2: 1.0e-5                  # van der Waals regularisation eps^2 / a_1^2
+
+sweeps:
+  oscillatory:                  # gamma(t) = gamma0 sin(omega t); one run per combination
+    phi: [0.4, 0.5]             # volume fractions
+    gamma0: [0.05]              # strain amplitudes
+    Sr: [1.0, 10.0, 100.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A (varied through A)
+    periods: 20                 # oscillation periods per run
+    seeds: [1]                  # packing seeds
+  steady:                       # constant shear rate
+    phi: [0.4]                  # volume fractions
+    Sr: [1.0, 100.0]            # Sr = 12 pi mu eps^2 a gdot / A
+    strain: 5.0                 # total strain per run
+    seeds: [1]                  # packing seeds
+
+experiments:
+  manifest: data/experiments/manifest.yaml   # instrument exports and their sample metadata
+
+figures:
+  formats: [pdf, png]           # written for every figure
+  dpi: 200                      # PNG resolution

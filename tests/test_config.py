@@ -1,0 +1,121 @@
+"""Config schemas: their completeness, default filling, and the wording of errors."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+import jsonschema
+import pytest
+
+from sheared.config import ConfigError, load_yaml, validate
+
+
+@pytest.fixture(scope="module")
+def workflow_schema(repo_root):
+    return load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+
+
+def leaf_properties(schema: dict[str, Any], path: str = "") -> Iterator[tuple[str, dict]]:
+    """Every property of the schema, objects included, with its dotted path."""
+    for key, sub in schema.get("properties", {}).items():
+        here = f"{path}.{key}" if path else key
+        yield here, sub
+        if sub.get("type") == "object":
+            yield from leaf_properties(sub, here)
+
+
+def is_constrained(sub: dict[str, Any]) -> bool:
+    kind = sub.get("type")
+    if "enum" in sub or "const" in sub or kind in ("boolean", "object"):
+        return True
+    if kind in ("number", "integer"):
+        has_lo = "minimum" in sub or "exclusiveMinimum" in sub
+        has_hi = "maximum" in sub or "exclusiveMaximum" in sub
+        return has_lo and has_hi
+    if kind == "string":
+        return "pattern" in sub
+    if kind == "array":
+        return isinstance(sub.get("items"), dict) and is_constrained(sub["items"])
+    return False
+
+
+def test_workflow_schema_is_valid_2020_12(workflow_schema):
+    assert workflow_schema["$schema"].endswith("2020-12/schema")
+    jsonschema.Draft202012Validator.check_schema(workflow_schema)
+
+
+def test_every_key_typed_described_defaulted_and_constrained(workflow_schema):
+    problems = []
+    for path, sub in leaf_properties(workflow_schema):
+        for needed in ("type", "description", "default"):
+            if needed not in sub:
+                problems.append(f"{path}: no {needed}")
+        if not is_constrained(sub):
+            problems.append(f"{path}: no range, enum or pattern")
+        if sub.get("type") == "object" and sub.get("additionalProperties") is not False:
+            problems.append(f"{path}: unknown keys would be accepted")
+    assert not problems, problems
+
+
+def test_schema_defaults_are_themselves_valid(workflow_schema):
+    resolved = validate({}, workflow_schema)
+    assert resolved["run_defaults"]["N"] == 500
+    assert resolved["sweeps"]["oscillatory"]["gamma0"] == [0.05]
+
+
+def test_default_config_file_is_valid_and_complete(repo_root, workflow_schema):
+    raw = load_yaml(repo_root / "config.yaml")
+    resolved = validate(raw, workflow_schema, source="config.yaml")
+    assert resolved == validate(resolved, workflow_schema)
+    # every schema key appears in the shipped default config, so each is commented there
+    for path, _ in leaf_properties(workflow_schema):
+        node: Any = raw
+        for part in path.split("."):
+            assert part in node, f"config.yaml lacks {path}"
+            node = node[part]
+
+
+def test_shipped_default_config_keys_all_carry_a_comment(repo_root):
+    for number, line in enumerate((repo_root / "config.yaml").read_text().splitlines(), 1):
+        stripped = line.strip()
+        if stripped and not stripped.startswith("#"):
+            assert "#" in line or stripped.endswith(":"), f"config.yaml:{number} has no comment"
+
+
+@pytest.mark.parametrize(
+    ("bad", "expected"),
+    [
+        ({"sweeps": {"oscillatory": {"phii": [0.4]}}}, "unknown key 'sweeps.oscillatory.phii'"),
+        ({"sweeps": {"oscillatory": {"phii": [0.4]}}}, "did you mean 'phi'"),
+        ({"run_defaults": {"mu_c": "high"}}, "key 'run_defaults.mu_c' = 'high'"),
+        ({"run_defaults": {"N": 1}}, "integer in [2, 100000]"),
+        ({"sweeps": {"steady": {"phi": [0.4, 0.7]}}}, "key 'sweeps.steady.phi[1]' = 0.7"),
+        ({"figures": {"formats": ["gif"]}}, "one of 'pdf', 'png', 'svg'"),
+        ({"colour": "blue"}, "unknown key 'colour'"),
+    ],
+)
+def test_errors_name_the_key_and_what_is_allowed(workflow_schema, bad, expected):
+    with pytest.raises(ConfigError) as info:
+        validate(bad, workflow_schema, source="bad.yaml")
+    message = str(info.value)
+    assert message.startswith("bad.yaml:")
+    assert expected in message
+
+
+def test_all_errors_reported_at_once(workflow_schema):
+    bad = {"run_defaults": {"N": 0, "mu_c": -1}, "typo": 1}
+    with pytest.raises(ConfigError, match="3 invalid setting"):
+        validate(bad, workflow_schema)
+
+
+def test_yaml_syntax_error_names_file_and_line(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("a: 1\nb: [1, 2\nc: 3\n")
+    with pytest.raises(ConfigError, match=r"broken\.yaml: line \d+, column \d+"):
+        load_yaml(path)
+
+
+def test_missing_file_is_a_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="cannot read"):
+        load_yaml(tmp_path / "absent.yaml")

@@ -1,0 +1,185 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: sheared workflow configuration
+description: >
+  Configuration of the sheared reproduction workflow. Every key has a type, a range or enum,
+  a description and a default; unknown keys are errors. Lengths are in units of the small-sphere
+  radius a_1, times in units of 1/gdot_ref (gdot_ref = gamma0*omega in oscillation, gdot in
+  steady shear), stresses in units of mu*gdot_ref.
+type: object
+additionalProperties: false
+properties:
+  results_dir:
+    type: string
+    pattern: "^[A-Za-z0-9_./-]+$"
+    description: Folder (relative to the working directory) that receives every product.
+    default: results
+
+  run_defaults:
+    type: object
+    additionalProperties: false
+    description: Model and numerical parameters shared by every simulation of the sweeps.
+    default: {}
+    properties:
+      N:
+        type: integer
+        minimum: 2
+        maximum: 100000
+        description: Number of spheres per run.
+        default: 500
+      size_ratio:
+        type: number
+        minimum: 1.0
+        maximum: 10.0
+        description: Radius ratio a_2/a_1 of the bidisperse packing.
+        default: 1.4
+      volume_ratio:
+        type: number
+        minimum: 0.0
+        maximum: 100.0
+        description: Volume-fraction ratio phi_2/phi_1 of large to small spheres (1 = equal volumes).
+        default: 1.0
+      mu_c:
+        type: number
+        minimum: 0.0
+        maximum: 10.0
+        description: Coulomb friction coefficient (0 = frictionless).
+        default: 0.5
+      stiffness:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0e+12
+        description: >
+          Normal contact stiffness relative to the viscous force scale,
+          k_n / (6 pi mu a_1 gdot_ref). The authors' k_n = 1e4 at gdot_ref = 0.005 gives 1.061e5.
+        default: 106103.29
+      kt_over_kn:
+        type: number
+        minimum: 0.0
+        maximum: 10.0
+        description: Tangential to normal contact stiffness ratio k_t/k_n.
+        default: 0.2857142857142857
+      h_inner:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.1
+        description: Inner lubrication cutoff (gap, units of a_1) below which the resistance saturates.
+        default: 0.001
+      h_outer:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: Outer cutoff (gap, units of a_1) of lubrication and van der Waals attraction.
+        default: 0.2
+      eps2:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.01
+        description: Square of the van der Waals regularisation length eps, in units of a_1^2.
+        default: 1.0e-5
+
+  sweeps:
+    type: object
+    additionalProperties: false
+    description: Parameter sweeps; every combination of the listed values is one simulation.
+    default: {}
+    properties:
+      oscillatory:
+        type: object
+        additionalProperties: false
+        description: Oscillatory-shear runs, gamma(t) = gamma0 sin(omega t).
+        default: {}
+        properties:
+          phi:
+            type: array
+            description: Volume fractions.
+            minItems: 0
+            items: {type: number, exclusiveMinimum: 0.0, maximum: 0.55}
+            default: [0.4, 0.5]
+          gamma0:
+            type: array
+            description: Strain amplitudes.
+            minItems: 0
+            items: {type: number, exclusiveMinimum: 0.0, maximum: 10.0}
+            default: [0.05]
+          Sr:
+            type: array
+            description: >
+              Characteristic rates Sr = 6 mu eps^2 a_1 gamma0 omega / A (varied through A at fixed
+              gamma0*omega, so stiffness and St stay fixed).
+            minItems: 0
+            items: {type: number, exclusiveMinimum: 0.0, maximum: 1.0e+9}
+            default: [1.0, 10.0, 100.0, 1000.0]
+          periods:
+            type: integer
+            minimum: 1
+            maximum: 100000
+            description: Number of oscillation periods per run.
+            default: 20
+          seeds:
+            type: array
+            description: Random seeds of the initial packings (one run per seed).
+            minItems: 1
+            items: {type: integer, minimum: 0, maximum: 4294967295}
+            default: [1]
+      steady:
+        type: object
+        additionalProperties: false
+        description: Steady-shear runs at constant rate gdot.
+        default: {}
+        properties:
+          phi:
+            type: array
+            description: Volume fractions.
+            minItems: 0
+            items: {type: number, exclusiveMinimum: 0.0, maximum: 0.55}
+            default: [0.4]
+          Sr:
+            type: array
+            description: Characteristic rates Sr = 12 pi mu eps^2 a_1 gdot / A in steady shear.
+            minItems: 0
+            items: {type: number, exclusiveMinimum: 0.0, maximum: 1.0e+9}
+            default: [1.0, 100.0]
+          strain:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0e+5
+            description: Total applied strain per run.
+            default: 5.0
+          seeds:
+            type: array
+            description: Random seeds of the initial packings (one run per seed).
+            minItems: 1
+            items: {type: integer, minimum: 0, maximum: 4294967295}
+            default: [1]
+
+  experiments:
+    type: object
+    additionalProperties: false
+    description: Rheometer data.
+    default: {}
+    properties:
+      manifest:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]+\\.ya?ml$"
+        description: Manifest (YAML) listing each instrument export with its sample metadata.
+        default: data/experiments/manifest.yaml
+
+  figures:
+    type: object
+    additionalProperties: false
+    description: Figure output.
+    default: {}
+    properties:
+      formats:
+        type: array
+        description: File formats written for every figure.
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, enum: [pdf, png, svg]}
+        default: [pdf, png]
+      dpi:
+        type: integer
+        minimum: 50
+        maximum: 1200
+        description: Resolution of raster (PNG) output.
+        default: 200
