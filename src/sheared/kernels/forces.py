@@ -1,0 +1,398 @@
+"""Forces, torques and the stresslet sums of the HLGD model (model.md §2-§6).
+
+Sign conventions: ``force[i]`` is the total force on sphere i; a pair force ``F`` is the force on
+i by j, and the pair stresslet is ``F r`` with ``r = x_j - x_i`` (compressive, i.e. negative,
+for a repulsive pair). Lubrication stresslets are symmetrised, ``(F r + r F) / 2``; contact and
+van der Waals ones are ``S_mn = F_m r_n`` as in the model, stored as the six components
+xx, yy, zz, xy, xz, yz (``xy = F_x r_y``: flow component of the force times gradient component
+of the separation).
+
+Every switched-off interaction (flag bit clear) is skipped: its function is never called.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from sheared.kernels.lees_edwards import pair_vector
+from sheared.kernels.resistance import pair_resistances
+
+# Indices of the float parameter vector.
+P_BOX = 0
+P_KN = 1
+P_KT = 2
+P_MU_C = 3
+P_H_INNER = 4
+P_H_OUTER = 5
+P_HAMAKER = 6
+P_EPS2 = 7
+P_LARGE_OVERLAP = 8
+P_OVERLAP_LIMIT = 9
+N_PARAMS = 10
+
+# Interaction flag bits.
+USE_LUBRICATION = 1
+USE_CONTACT = 2
+USE_FRICTION = 4
+USE_ATTRACTION = 8
+
+# Stress contributions (first axis of the stress accumulator).
+C_STK = 0
+C_LUB = 1
+C_CTT = 2
+C_VDW = 3
+CONTRIBUTIONS = ("stk", "lub", "ctt", "vdw")
+COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
+
+# Diagnostics vector.
+D_MAX_OVERLAP = 0
+D_MIN_GAP = 1
+D_MAX_STRETCH = 2
+D_N_LARGE_OVERLAP = 3
+D_N_CONTACTS = 4
+D_BAD_I = 5
+D_BAD_J = 6
+D_BAD_VALUE = 7
+N_DIAG = 8
+
+STATUS_OK = 0
+STATUS_OVERLAP = 1
+STATUS_NONFINITE = 2
+STATUS_NEIGHBOUR_OVERFLOW = 3
+
+
+def new_diagnostics() -> np.ndarray:
+    """A fresh diagnostics vector (extrema start at their neutral values)."""
+    diag = np.zeros(N_DIAG)
+    diag[D_MIN_GAP] = np.inf
+    diag[D_BAD_I] = -1
+    diag[D_BAD_J] = -1
+    return diag
+
+
+@nb.njit(cache=True, inline="always")
+def _add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
+    stress[c, 0] += fx * rx
+    stress[c, 1] += fy * ry
+    stress[c, 2] += fz * rz
+    if symmetric:
+        stress[c, 3] += 0.5 * (fx * ry + fy * rx)
+        stress[c, 4] += 0.5 * (fx * rz + fz * rx)
+        stress[c, 5] += 0.5 * (fy * rz + fz * ry)
+    else:
+        stress[c, 3] += fx * ry
+        stress[c, 4] += fx * rz
+        stress[c, 5] += fy * rz
+
+
+@nb.njit(cache=True, inline="always")
+def _lubrication(i, j, a_i, a_j, gap, nx, ny, nz, du, spin, h_inner, out):
+    """Lubrication force on i (out[0:3]) and torques on i (out[3:6]) and j (out[6:9])."""
+    x_a, y_a, y_b_ii, y_b_ji, y_c_ii, y_c_ij, y_c_jj = pair_resistances(a_i, a_j, gap, h_inner)
+    un = du[0] * nx + du[1] * ny + du[2] * nz
+    utx = du[0] - un * nx
+    uty = du[1] - un * ny
+    utz = du[2] - un * nz
+    wix = spin[i, 0]
+    wiy = spin[i, 1]
+    wiz = spin[i, 2]
+    wjx = spin[j, 0]
+    wjy = spin[j, 1]
+    wjz = spin[j, 2]
+    # w x n for both spins
+    cix = wiy * nz - wiz * ny
+    ciy = wiz * nx - wix * nz
+    ciz = wix * ny - wiy * nx
+    cjx = wjy * nz - wjz * ny
+    cjy = wjz * nx - wjx * nz
+    cjz = wjx * ny - wjy * nx
+    out[0] = -(x_a * un * nx + y_a * utx) + y_b_ii * cix + y_b_ji * cjx
+    out[1] = -(x_a * un * ny + y_a * uty) + y_b_ii * ciy + y_b_ji * cjy
+    out[2] = -(x_a * un * nz + y_a * utz) + y_b_ii * ciz + y_b_ji * cjz
+    # (u_i - u_j) x n
+    dnx = du[1] * nz - du[2] * ny
+    dny = du[2] * nx - du[0] * nz
+    dnz = du[0] * ny - du[1] * nx
+    # tangential projections of the spin combinations
+    sx = y_c_ii * wix + y_c_ij * wjx
+    sy = y_c_ii * wiy + y_c_ij * wjy
+    sz = y_c_ii * wiz + y_c_ij * wjz
+    sn = sx * nx + sy * ny + sz * nz
+    out[3] = -y_b_ii * dnx - (sx - sn * nx)
+    out[4] = -y_b_ii * dny - (sy - sn * ny)
+    out[5] = -y_b_ii * dnz - (sz - sn * nz)
+    sx = y_c_ij * wix + y_c_jj * wjx
+    sy = y_c_ij * wiy + y_c_jj * wjy
+    sz = y_c_ij * wiz + y_c_jj * wjz
+    sn = sx * nx + sy * ny + sz * nz
+    out[6] = -y_b_ji * dnx - (sx - sn * nx)
+    out[7] = -y_b_ji * dny - (sy - sn * ny)
+    out[8] = -y_b_ji * dnz - (sz - sn * nz)
+
+
+@nb.njit(cache=True, inline="always")
+def _contact(
+    k, a_i, a_j, overlap, nx, ny, nz, du, i, j, spin, stretch, was_touching, params, flags, dt, out
+):
+    """Normal spring plus Coulomb stick/slide tangential spring (force on i in out[0:3]).
+
+    Updates the stretch ``stretch[k]`` of pair k in place; returns |xi| after the update.
+    """
+    k_n = params[P_KN]
+    fn = k_n * overlap
+    out[0] = -fn * nx
+    out[1] = -fn * ny
+    out[2] = -fn * nz
+    out[3] = 0.0
+    out[4] = 0.0
+    out[5] = 0.0
+    if not (flags & USE_FRICTION):
+        return 0.0
+    if not was_touching:
+        # A new contact starts unstretched.
+        stretch[k, 0] = 0.0
+        stretch[k, 1] = 0.0
+        stretch[k, 2] = 0.0
+        return 0.0
+    # contact-point slip velocity: (u_i - u_j) + a_i w_i x n + a_j w_j x n, then projected
+    vx = (
+        du[0]
+        + (a_i * spin[i, 1] + a_j * spin[j, 1]) * nz
+        - (a_i * spin[i, 2] + a_j * spin[j, 2]) * ny
+    )
+    vy = (
+        du[1]
+        + (a_i * spin[i, 2] + a_j * spin[j, 2]) * nx
+        - (a_i * spin[i, 0] + a_j * spin[j, 0]) * nz
+    )
+    vz = (
+        du[2]
+        + (a_i * spin[i, 0] + a_j * spin[j, 0]) * ny
+        - (a_i * spin[i, 1] + a_j * spin[j, 1]) * nx
+    )
+    xx = stretch[k, 0] + vx * dt
+    xy = stretch[k, 1] + vy * dt
+    xz = stretch[k, 2] + vz * dt
+    # Projecting onto the current tangent plane keeps the spring frame-invariant as n rotates.
+    xn = xx * nx + xy * ny + xz * nz
+    xx -= xn * nx
+    xy -= xn * ny
+    xz -= xn * nz
+    k_t = params[P_KT]
+    ftx = -k_t * xx
+    fty = -k_t * xy
+    ftz = -k_t * xz
+    ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
+    limit = params[P_MU_C] * fn
+    if ft > limit:
+        scale = limit / ft
+        ftx *= scale
+        fty *= scale
+        ftz *= scale
+        xx = -ftx / k_t
+        xy = -fty / k_t
+        xz = -ftz / k_t
+    stretch[k, 0] = xx
+    stretch[k, 1] = xy
+    stretch[k, 2] = xz
+    out[0] += ftx
+    out[1] += fty
+    out[2] += ftz
+    out[3] = ftx
+    out[4] = fty
+    out[5] = ftz
+    return math.sqrt(xx * xx + xy * xy + xz * xz)
+
+
+@nb.njit(cache=True)
+def compute_forces(
+    pos,
+    vel,
+    spin,
+    radius,
+    pair_i,
+    pair_j,
+    n_pairs,
+    stretch,
+    touching,
+    shift,
+    u_shift,
+    gdot,
+    params,
+    flags,
+    dt,
+    want_stress,
+    force,
+    torque,
+    stress,
+    diag,
+    active,
+):
+    """Total force and torque on every sphere at velocities ``vel`` and spins ``spin``.
+
+    Includes the one-body Stokes drag against U_inf = (gdot (y - L/2), 0, 0) and
+    Omega_inf = (0, 0, -gdot/2), and the pair terms of every enabled interaction. Updates the
+    tangential stretches (one step of length ``dt``), ``touching`` flags, per-particle
+    ``active`` contact flags and the diagnostics; adds pair stresslets to ``stress`` (not yet
+    divided by the volume) when ``want_stress``. Returns a status code.
+    """
+    n = pos.shape[0]
+    box = params[P_BOX]
+    half = 0.5 * box
+    h_inner = params[P_H_INNER]
+    h_outer = params[P_H_OUTER]
+    hamaker = params[P_HAMAKER]
+    eps2 = params[P_EPS2]
+    large = params[P_LARGE_OVERLAP]
+    overlap_limit = params[P_OVERLAP_LIMIT]
+    use_lub = (flags & USE_LUBRICATION) != 0
+    use_contact = (flags & USE_CONTACT) != 0
+    use_vdw = (flags & USE_ATTRACTION) != 0
+    status = STATUS_OK
+
+    for i in range(n):
+        a = radius[i]
+        drag = 6.0 * math.pi * a
+        force[i, 0] = -drag * (vel[i, 0] - gdot * (pos[i, 1] - half))
+        force[i, 1] = -drag * vel[i, 1]
+        force[i, 2] = -drag * vel[i, 2]
+        rot = 8.0 * math.pi * a * a * a
+        torque[i, 0] = -rot * spin[i, 0]
+        torque[i, 1] = -rot * spin[i, 1]
+        torque[i, 2] = -rot * (spin[i, 2] + 0.5 * gdot)
+
+    du = np.empty(3)
+    lub = np.empty(9)
+    ctt = np.empty(6)
+    n_contacts = 0
+    for k in range(n_pairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        a_i = radius[i]
+        a_j = radius[j]
+        gap = dist - a_i - a_j
+        if gap >= h_outer:
+            touching[k] = 0
+            continue
+        if gap < diag[D_MIN_GAP]:
+            diag[D_MIN_GAP] = gap
+        nx = dx / dist
+        ny = dy / dist
+        nz = dz / dist
+        du[0] = vel[i, 0] - (vel[j, 0] + image * u_shift)
+        du[1] = vel[i, 1] - vel[j, 1]
+        du[2] = vel[i, 2] - vel[j, 2]
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        if use_lub:
+            _lubrication(i, j, a_i, a_j, gap, nx, ny, nz, du, spin, h_inner, lub)
+            fx += lub[0]
+            fy += lub[1]
+            fz += lub[2]
+            torque[i, 0] += lub[3]
+            torque[i, 1] += lub[4]
+            torque[i, 2] += lub[5]
+            torque[j, 0] += lub[6]
+            torque[j, 1] += lub[7]
+            torque[j, 2] += lub[8]
+            if want_stress:
+                _add_stress(stress, C_LUB, lub[0], lub[1], lub[2], dx, dy, dz, True)
+        if gap < 0.0:
+            overlap = -gap
+            n_contacts += 1
+            active[i] = 1
+            active[j] = 1
+            if overlap > diag[D_MAX_OVERLAP]:
+                diag[D_MAX_OVERLAP] = overlap
+            if overlap > large:
+                diag[D_N_LARGE_OVERLAP] += 1
+            if overlap > overlap_limit and status == STATUS_OK:
+                status = STATUS_OVERLAP
+                diag[D_BAD_I] = i
+                diag[D_BAD_J] = j
+                diag[D_BAD_VALUE] = overlap
+            if use_contact:
+                xi = _contact(
+                    k,
+                    a_i,
+                    a_j,
+                    overlap,
+                    nx,
+                    ny,
+                    nz,
+                    du,
+                    i,
+                    j,
+                    spin,
+                    stretch,
+                    touching[k] != 0,
+                    params,
+                    flags,
+                    dt,
+                    ctt,
+                )
+                if xi > diag[D_MAX_STRETCH]:
+                    diag[D_MAX_STRETCH] = xi
+                fx += ctt[0]
+                fy += ctt[1]
+                fz += ctt[2]
+                # n x F_t, same sign on both spheres
+                tx = ny * ctt[5] - nz * ctt[4]
+                ty = nz * ctt[3] - nx * ctt[5]
+                tz = nx * ctt[4] - ny * ctt[3]
+                torque[i, 0] += a_i * tx
+                torque[i, 1] += a_i * ty
+                torque[i, 2] += a_i * tz
+                torque[j, 0] += a_j * tx
+                torque[j, 1] += a_j * ty
+                torque[j, 2] += a_j * tz
+                if want_stress:
+                    _add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
+            touching[k] = 1
+        else:
+            touching[k] = 0
+        if use_vdw:
+            abar = 2.0 * a_i * a_j / (a_i + a_j)
+            fa = hamaker * abar / (12.0 * (gap * gap + eps2))
+            fx += fa * nx
+            fy += fa * ny
+            fz += fa * nz
+            if want_stress:
+                _add_stress(stress, C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)
+        force[i, 0] += fx
+        force[i, 1] += fy
+        force[i, 2] += fz
+        force[j, 0] -= fx
+        force[j, 1] -= fy
+        force[j, 2] -= fz
+
+    diag[D_N_CONTACTS] = n_contacts
+    total = 0.0
+    for i in range(n):
+        total += abs(force[i, 0]) + abs(force[i, 1]) + abs(force[i, 2])
+        total += abs(torque[i, 0]) + abs(torque[i, 1]) + abs(torque[i, 2])
+    if not math.isfinite(total):
+        return STATUS_NONFINITE
+    return status
+
+
+@nb.njit(cache=True)
+def list_contacts(pos, radius, pair_i, pair_j, n_pairs, box, shift):
+    """Pairs (i, j), i < j, of the list with surface gap h < 0, as an (M, 2) array."""
+    out = np.empty((n_pairs, 2), dtype=np.int64)
+    m = 0
+    for k in range(n_pairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        dx, dy, dz, _ = pair_vector(pos, i, j, box, shift)
+        if math.sqrt(dx * dx + dy * dy + dz * dz) < radius[i] + radius[j]:
+            out[m, 0] = i
+            out[m, 1] = j
+            m += 1
+    return out[:m].copy()

@@ -1,0 +1,242 @@
+"""The reference integrator: small-inertia modified velocity-Verlet (model.md §1.1).
+
+    x(n+1)     = x(n) + dt v(n) + dt^2/2 a(n)
+    v(n+1/2)   = v(n) + dt/2 a(n)                 (predicted; all forces use it)
+    a(n+1)     = F(x(n+1), v(n+1/2)) / m
+    v(n+1)     = v(n) + dt/2 (a(n) + a(n+1))
+
+and likewise for spins with torque / moment of inertia. The clock advances first, so the imposed
+flow and the Lees-Edwards shift are taken at t(n+1). The whole step loop runs compiled; the
+Python driver calls :func:`advance` once per stress sample.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+
+from sheared.kernels.forces import (
+    STATUS_NEIGHBOUR_OVERFLOW,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    compute_forces,
+)
+from sheared.kernels.lees_edwards import wrap_into_box
+from sheared.kernels.neighbours import build_pair_list, carry_pair_state
+
+# Shear protocols.
+STEADY = 0
+OSCILLATORY = 1
+
+# Indices of the shear/list parameter vector.
+S_PROTOCOL = 0
+S_GAMMA0 = 1
+S_OMEGA = 2
+S_RATE = 3
+S_R_LIST = 4
+S_SKIN = 5
+
+# Indices of the neighbour-list bookkeeping vector (float64).
+L_STRAIN_SINCE_BUILD = 0
+L_N_BUILDS = 1
+
+
+@nb.njit(cache=True, inline="always")
+def box_strain(t, shear):
+    """Imposed strain gamma(t): rate * t (steady) or gamma0 sin(omega t) (oscillatory)."""
+    if shear[S_PROTOCOL] == OSCILLATORY:
+        return shear[S_GAMMA0] * math.sin(shear[S_OMEGA] * t)
+    return shear[S_RATE] * t
+
+
+@nb.njit(cache=True, inline="always")
+def shear_rate(t, shear):
+    """Imposed rate gdot(t): rate (steady) or gamma0 omega cos(omega t) (oscillatory)."""
+    if shear[S_PROTOCOL] == OSCILLATORY:
+        return shear[S_GAMMA0] * shear[S_OMEGA] * math.cos(shear[S_OMEGA] * t)
+    return shear[S_RATE]
+
+
+@nb.njit(cache=True, inline="always")
+def lees_edwards_shift(t, box, shear):
+    """Shift x_sh(t) = gamma(t) L mod L in [0, L) and image velocity u_sh(t) = gdot(t) L."""
+    s = box_strain(t, shear) * box
+    s -= box * math.floor(s / box)
+    return s, shear_rate(t, shear) * box
+
+
+@nb.njit(cache=True)
+def rebuild_pairs(
+    pos,
+    box,
+    shift,
+    r_list,
+    pairs,
+    n_pairs,
+    stretch,
+    touching,
+    scratch_i,
+    scratch_j,
+    scratch_stretch,
+    scratch_touching,
+):
+    """Rebuild the pair list in place, carrying tangential history. Returns the new count or -1."""
+    m = build_pair_list(pos, box, shift, r_list, scratch_i, scratch_j)
+    if m < 0:
+        return -1
+    carry_pair_state(
+        pairs[0],
+        pairs[1],
+        n_pairs,
+        stretch,
+        touching,
+        scratch_i,
+        scratch_j,
+        m,
+        scratch_stretch,
+        scratch_touching,
+    )
+    for k in range(m):
+        pairs[0, k] = scratch_i[k]
+        pairs[1, k] = scratch_j[k]
+        stretch[k, 0] = scratch_stretch[k, 0]
+        stretch[k, 1] = scratch_stretch[k, 1]
+        stretch[k, 2] = scratch_stretch[k, 2]
+        touching[k] = scratch_touching[k]
+    return m
+
+
+@nb.njit(cache=True)
+def advance(
+    n_steps,
+    t_start,
+    dt,
+    pos,
+    vel,
+    spin,
+    acc,
+    ang_acc,
+    radius,
+    inv_mass,
+    inv_inertia,
+    params,
+    flags,
+    shear,
+    pairs,
+    n_pairs_box,
+    stretch,
+    touching,
+    disp,
+    list_state,
+    scratch_i,
+    scratch_j,
+    scratch_stretch,
+    scratch_touching,
+    vel_pred,
+    spin_pred,
+    force,
+    torque,
+    stress,
+    diag,
+    active,
+    fail_step,
+):
+    """Advance ``n_steps`` steps of length ``dt`` from time ``t_start``.
+
+    The stresslet sums of the last step are accumulated into ``stress``. ``disp`` holds each
+    particle's non-affine displacement since the last list build; the list is rebuilt when
+    2 max|disp| + (strain since build) * r_list could exceed the skin. Returns a status code;
+    on failure ``fail_step[0]`` is the step (0-based within this call).
+    """
+    n = pos.shape[0]
+    box = params[0]
+    half = 0.5 * box
+    r_list = shear[S_R_LIST]
+    skin = shear[S_SKIN]
+    for step in range(n_steps):
+        t_old = t_start + step * dt
+        t = t_start + (step + 1) * dt
+        gdot_mid = shear_rate(0.5 * (t_old + t), shear)
+        max_disp2 = 0.0
+        for i in range(n):
+            for c in range(3):
+                delta = dt * vel[i, c] + 0.5 * dt * dt * acc[i, c]
+                vel_pred[i, c] = vel[i, c] + 0.5 * dt * acc[i, c]
+                spin_pred[i, c] = spin[i, c] + 0.5 * dt * ang_acc[i, c]
+                if c == 0:
+                    disp[i, 0] += delta - dt * gdot_mid * (pos[i, 1] - half)
+                else:
+                    disp[i, c] += delta
+                pos[i, c] += delta
+            d2 = disp[i, 0] ** 2 + disp[i, 1] ** 2 + disp[i, 2] ** 2
+            if d2 > max_disp2:
+                max_disp2 = d2
+        shift, u_shift = lees_edwards_shift(t, box, shear)
+        wrap_into_box(pos, vel, vel_pred, box, shift, u_shift)
+        list_state[L_STRAIN_SINCE_BUILD] += abs(gdot_mid) * dt
+        # 0.9: margin for the O(dt^2) error of the affine-displacement estimate.
+        if 2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list > 0.9 * skin:
+            m = rebuild_pairs(
+                pos,
+                box,
+                shift,
+                r_list,
+                pairs,
+                n_pairs_box[0],
+                stretch,
+                touching,
+                scratch_i,
+                scratch_j,
+                scratch_stretch,
+                scratch_touching,
+            )
+            if m < 0:
+                fail_step[0] = step
+                return STATUS_NEIGHBOUR_OVERFLOW
+            n_pairs_box[0] = m
+            list_state[L_STRAIN_SINCE_BUILD] = 0.0
+            list_state[L_N_BUILDS] += 1
+            for i in range(n):
+                disp[i, 0] = 0.0
+                disp[i, 1] = 0.0
+                disp[i, 2] = 0.0
+        gdot = shear_rate(t, shear)
+        status = compute_forces(
+            pos,
+            vel_pred,
+            spin_pred,
+            radius,
+            pairs[0],
+            pairs[1],
+            n_pairs_box[0],
+            stretch,
+            touching,
+            shift,
+            u_shift,
+            gdot,
+            params,
+            flags,
+            dt,
+            step == n_steps - 1,
+            force,
+            torque,
+            stress,
+            diag,
+            active,
+        )
+        if status != STATUS_OK:
+            fail_step[0] = step
+            return status
+        for i in range(n):
+            for c in range(3):
+                a_new = force[i, c] * inv_mass[i]
+                vel[i, c] += 0.5 * dt * (acc[i, c] + a_new)
+                acc[i, c] = a_new
+                w_new = torque[i, c] * inv_inertia[i]
+                spin[i, c] += 0.5 * dt * (ang_acc[i, c] + w_new)
+                ang_acc[i, c] = w_new
+        if not (math.isfinite(pos[0, 0]) and math.isfinite(vel[n - 1, 0])):
+            fail_step[0] = step
+            return STATUS_NONFINITE
+    return STATUS_OK

@@ -1,0 +1,183 @@
+"""The run-file schema: turning a finished simulation into an xarray Dataset (docs/run_file.md)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from sheared.dimensionless import OSCILLATORY
+from sheared.kernels.forces import COMPONENTS, CONTRIBUTIONS
+from sheared.provenance import global_attributes
+
+RUN_FILE_VERSION = 1
+
+
+def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
+    return xr.Variable(dims, data, {"units": units, "long_name": long_name, **extra})
+
+
+def build_run_dataset(
+    *,
+    config,
+    params,
+    packing,
+    schedule,
+    state,
+    recorder,
+    shear,
+    wall_time: float,
+    n_steps: int,
+    sr_definition: str,
+) -> xr.Dataset:
+    """Assemble the run file of a finished simulation."""
+    n_samples = schedule.n_samples
+    times = schedule.interval * np.arange(1, n_samples + 1)
+    if params.protocol == OSCILLATORY:
+        strain = params.gamma0 * np.sin(params.omega * times)
+        rate = np.cos(params.omega * times)
+        # |gdot| integrated: 4 gamma0 per period, exact at quarter periods
+        phase = params.omega * times
+        quarter = np.floor(phase / (0.5 * np.pi))
+        rem = phase - quarter * 0.5 * np.pi
+        odd = (quarter % 2).astype(bool)
+        partial = np.where(odd, 1.0 - np.cos(rem), np.sin(rem))
+        strain_total = params.gamma0 * (quarter + partial)
+    else:
+        strain = times.copy()
+        rate = np.ones_like(times)
+        strain_total = times.copy()
+
+    data: dict[str, xr.Variable] = {
+        "gamma_dot": _var("sample", rate, "1", "imposed shear rate gdot(t) / gdot_ref"),
+        "strain_total": _var("sample", strain_total, "1", "accumulated strain integral |gdot| dt"),
+        "stress": _var(
+            ("sample", "contribution", "component"),
+            recorder.stress,
+            "mu*gdot_ref",
+            "bulk stress per contribution (tensile positive)",
+            comment="stk includes the solvent 2 mu E_inf; total = sum over contribution",
+        ),
+        "dt": _var("sample", recorder.dt, "1/gdot_ref", "time step in use"),
+        "max_overlap": _var(
+            "sample", recorder.max_overlap, "a_1", "largest overlap -h since the previous sample"
+        ),
+        "max_tangential_stretch": _var(
+            "sample",
+            recorder.max_tangential_stretch,
+            "a_1",
+            "largest tangential spring stretch since the previous sample",
+        ),
+        "min_gap": _var(
+            "sample",
+            recorder.min_gap,
+            "a_1",
+            "smallest surface gap h since the previous sample (inf: none within h_outer)",
+        ),
+        "n_contacts": _var("sample", recorder.n_contacts, "1", "pairs with h < 0 at the instant"),
+        "n_large_overlaps": _var(
+            "sample",
+            recorder.n_large_overlaps,
+            "1",
+            "pair-steps with overlap above limits.large_overlap since the previous sample",
+        ),
+        "n_list_builds": _var(
+            "sample", recorder.n_list_builds, "1", "neighbour-list builds so far (cumulative)"
+        ),
+        "radius": _var("particle", packing.radii, "a_1", "sphere radius a_i"),
+        "final_position": _var(("particle", "xyz"), state.pos, "a_1", "final positions"),
+        "final_velocity": _var(("particle", "xyz"), state.vel, "a_1*gdot_ref", "final velocities"),
+        "final_spin": _var(("particle", "xyz"), state.spin, "gdot_ref", "final angular velocities"),
+    }
+    m = int(state.n_pairs[0])
+    live = np.flatnonzero(state.touching[:m])
+    data["final_contact_i"] = _var(
+        "final_contact", state.pairs[0, live], "1", "first particle of a touching pair at the end"
+    )
+    data["final_contact_j"] = _var(
+        "final_contact", state.pairs[1, live], "1", "second particle of a touching pair at the end"
+    )
+    data["final_stretch"] = _var(
+        ("final_contact", "xyz"), state.stretch[live], "a_1", "tangential spring stretch at the end"
+    )
+    coords: dict[str, Any] = {
+        "time": _var("sample", times, "1/gdot_ref", "sampling instant"),
+        "strain": _var("sample", strain, "1", "box strain gamma(t)"),
+        "contribution": _var("contribution", list(CONTRIBUTIONS), "1", "stress contribution"),
+        "component": _var("component", list(COMPONENTS), "1", "stress tensor component"),
+        "xyz": _var("xyz", ["x", "y", "z"], "1", "axis (x flow, y gradient, z vorticity)"),
+    }
+    if recorder.stroboscopic:
+        n_frames = schedule.n_frames
+        frame_k = np.arange(n_frames) * schedule.per_frame
+        frame_time = frame_k * schedule.interval
+        total_at = np.concatenate([[0.0], strain_total])
+        coords["frame_time"] = _var("frame", frame_time, "1/gdot_ref", "stroboscopic instant")
+        data["frame_strain_total"] = _var(
+            "frame", total_at[frame_k], "1", "accumulated strain at the frame"
+        )
+        data["frame_shift"] = _var(
+            "frame",
+            recorder.frame_shift,
+            "a_1",
+            "Lees-Edwards offset x_sh at the frame (0 in oscillation)",
+        )
+        data["positions"] = _var(
+            ("frame", "particle", "xyz"), recorder.positions, "a_1", "positions wrapped into [0, L)"
+        )
+        data["active"] = _var(
+            ("period", "particle"),
+            recorder.active,
+            "1",
+            "1 if the particle had a contact (h < 0) during the period",
+        )
+        frames = (
+            np.concatenate(recorder.contact_frame)
+            if recorder.contact_frame
+            else np.zeros(0, np.int64)
+        )
+        pairs = (
+            np.concatenate(recorder.contact_pairs)
+            if recorder.contact_pairs
+            else np.zeros((0, 2), np.int64)
+        )
+        data["contact_frame"] = _var("contact", frames, "1", "frame index of the contact pair")
+        data["contact_i"] = _var("contact", pairs[:, 0], "1", "first particle (i < j)")
+        data["contact_j"] = _var("contact", pairs[:, 1], "1", "second particle")
+        coords["period"] = _var(
+            "period", np.arange(1, n_frames), "1", "period (or frame interval) index"
+        )
+
+    attrs = global_attributes(
+        config,
+        f"sheared run: {params.protocol} shear, phi = {config['phi']}, Sr = {config['Sr']}",
+        extra={
+            "run_file_version": RUN_FILE_VERSION,
+            "protocol": params.protocol,
+            "phi": float(config["phi"]),
+            "N": int(packing.n_particles),
+            "box_length": float(packing.box_length),
+            "gamma0": params.gamma0,
+            "omega": params.omega,
+            "period": params.period,
+            "Sr": str(config["Sr"]) if config["Sr"] == "inf" else float(config["Sr"]),
+            "Sr_definition": sr_definition,
+            "hamaker": params.hamaker,
+            "k_n": params.k_n,
+            "k_t": params.k_t,
+            "mu_c": params.mu_c,
+            "h_inner": params.h_inner,
+            "h_outer": params.h_outer,
+            "eps2": params.eps2,
+            "St": params.density,
+            "integrator": config["integrator"]["scheme"],
+            "seed": int(config["seed"]),
+            "wall_time_s": float(wall_time),
+            "n_steps": int(n_steps),
+            "steps_per_sample": int(schedule.steps_per_sample),
+            "completed": True,
+            "units_note": "code units: a_1 = mu = gdot_ref = 1",
+        },
+    )
+    return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -1,0 +1,263 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: sheared run configuration
+description: >
+  One simulation, in dimensionless groups. Lengths in a_1 (small-sphere radius), times in
+  1/gdot_ref (gdot_ref = gamma0*omega in oscillation, gdot in steady shear). See
+  docs/parameters.md for the mapping to code units.
+type: object
+additionalProperties: false
+properties:
+  protocol:
+    type: string
+    enum: [oscillatory, steady]
+    description: Oscillatory shear gamma(t) = gamma0 sin(omega t), or steady shear at rate gdot.
+    default: oscillatory
+  phi:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 0.58
+    description: Solid volume fraction.
+    default: 0.4
+  N:
+    type: integer
+    minimum: 2
+    maximum: 1000000
+    description: Number of spheres.
+    default: 500
+  size_ratio:
+    type: number
+    minimum: 1.0
+    maximum: 10.0
+    description: Radius ratio a_2/a_1.
+    default: 1.4
+  volume_ratio:
+    type: number
+    minimum: 0.0
+    maximum: 100.0
+    description: Volume-fraction ratio phi_2/phi_1 (1 = equal volumes).
+    default: 1.0
+  gamma0:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 100.0
+    description: Strain amplitude (oscillatory protocol only).
+    default: 0.05
+  Sr:
+    description: >
+      Characteristic rate (hydrodynamic over peak van der Waals stress). Oscillatory:
+      Sr = 6 mu eps^2 a_1 gamma0 omega / A. Steady: Sr = 12 pi mu eps^2 a_1 gdot / A.
+      "inf" switches the attraction off (A = 0).
+    oneOf:
+      - {type: number, exclusiveMinimum: 0.0, maximum: 1.0e+12}
+      - {type: string, enum: [inf]}
+    type: [number, string]
+    default: 100.0
+  mu_c:
+    type: number
+    minimum: 0.0
+    maximum: 10.0
+    description: Coulomb friction coefficient (0 = frictionless; the tangential spring is off).
+    default: 0.5
+  stiffness:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 1.0e+12
+    description: k_n / (6 pi mu a_1 gdot_ref). The authors' k_n = 1e4 at gdot_ref = 0.005 gives 1.061e5.
+    default: 106103.29
+  kt_over_kn:
+    type: number
+    minimum: 0.0
+    maximum: 10.0
+    description: Tangential to normal contact stiffness ratio k_t/k_n.
+    default: 0.2857142857142857
+  h_inner:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 0.1
+    description: Inner lubrication cutoff (gap / a_1); resistances saturate below it.
+    default: 0.001
+  h_outer:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 1.0
+    description: Outer cutoff (gap / a_1) of lubrication and van der Waals attraction.
+    default: 0.2
+  eps2:
+    type: number
+    exclusiveMinimum: 0.0
+    maximum: 0.01
+    description: Squared van der Waals regularisation length, eps^2 / a_1^2.
+    default: 1.0e-5
+  interactions:
+    type: object
+    additionalProperties: false
+    description: Switches for each pair interaction (a switched-off one is never evaluated).
+    default: {}
+    properties:
+      lubrication:
+        type: boolean
+        description: Pairwise lubrication.
+        default: true
+      contact:
+        type: boolean
+        description: Contact springs (normal, and tangential when mu_c > 0).
+        default: true
+  integrator:
+    type: object
+    additionalProperties: false
+    description: Time integration.
+    default: {}
+    properties:
+      scheme:
+        type: string
+        enum: [verlet]
+        description: verlet = the small-inertia explicit reference scheme of model.md §1.1.
+        default: verlet
+      St:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: Stokes number rho gdot_ref a_1^2 / mu of the inertial scheme (authors 0.005).
+        default: 0.005
+      dt:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.1
+        description: >
+          Largest time step, units of 1/gdot_ref (authors: 2e-4 at gdot_ref = 0.005, i.e. 1e-6).
+          The step actually used is shortened so that whole steps land on every sampling instant.
+        default: 1.0e-6
+      skin:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 5.0
+        description: Neighbour-list skin (a_1) beyond the largest interaction range.
+        default: 0.5
+  length:
+    type: object
+    additionalProperties: false
+    description: Length of the run.
+    default: {}
+    properties:
+      periods:
+        type: integer
+        minimum: 1
+        maximum: 1000000
+        description: Number of oscillation periods (oscillatory protocol).
+        default: 2
+      strain:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0e+6
+        description: Total strain (steady protocol).
+        default: 1.0
+  sampling:
+    type: object
+    additionalProperties: false
+    description: Stress and diagnostics sampling.
+    default: {}
+    properties:
+      per_period:
+        type: integer
+        minimum: 8
+        maximum: 100000
+        description: Stress samples per oscillation period (equally spaced, the last at t = kT).
+        default: 200
+      per_strain:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: Stress samples per unit strain in steady shear.
+        default: 100
+  record:
+    type: object
+    additionalProperties: false
+    description: What the run file stores beyond the stress series.
+    default: {}
+    properties:
+      stroboscopic:
+        type: boolean
+        description: >
+          Positions, contact pairs and per-period active flags at stroboscopic instants (needed
+          for diffusivity, active fraction and clusters).
+        default: true
+      frame_strain:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1000.0
+        description: Strain between stroboscopic frames in steady shear.
+        default: 1.0
+  initial:
+    type: object
+    additionalProperties: false
+    description: Initial configuration.
+    default: {}
+    properties:
+      packing:
+        type: string
+        enum: [random, file]
+        description: random = a seeded random packing; file = read a seed file.
+        default: random
+      file:
+        type: string
+        pattern: "^.*$"
+        description: Seed file (authors' / LF_DEM text format) when packing = file.
+        default: ""
+      min_gap:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        description: Smallest surface gap (a_1) of a random packing.
+        default: 0.001
+  seed:
+    type: integer
+    minimum: 0
+    maximum: 4294967295
+    description: Seed of the random packing.
+    default: 1
+  limits:
+    type: object
+    additionalProperties: false
+    description: Health limits that stop a run.
+    default: {}
+    properties:
+      max_overlap:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: Overlap (a_1) at which the run stops with an error.
+        default: 0.1
+      large_overlap:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: Overlaps above this (a_1) are counted in n_large_overlaps.
+        default: 0.05
+      max_neighbours:
+        type: integer
+        minimum: 4
+        maximum: 10000
+        description: Capacity of the pair list per particle; exceeding it stops the run.
+        default: 40
+  checkpoint:
+    type: object
+    additionalProperties: false
+    description: Checkpointing of long runs.
+    default: {}
+    properties:
+      every_seconds:
+        type: number
+        minimum: 0.0
+        maximum: 1.0e+6
+        description: Wall-time interval between checkpoints (0 = only by sample count).
+        default: 600.0
+      every_samples:
+        type: integer
+        minimum: 0
+        maximum: 100000000
+        description: Also checkpoint every this many stress samples (0 = off).
+        default: 0
+  progress:
+    type: boolean
+    description: Show a progress bar with ETA on stderr.
+    default: true

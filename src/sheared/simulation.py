@@ -1,0 +1,475 @@
+"""The run driver: ``simulate(run_config, out_path)``.
+
+Orchestrates the compiled kernels: builds the initial state, calls the integrator once per
+stress sample, records stress, diagnostics and stroboscopic frames, checkpoints, and writes
+the run file (layout: docs/run_file.md). Re-running the same call after a kill resumes from the
+checkpoint ``<out_path>.checkpoint.npz`` and gives arrays identical to an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sheared.config import ConfigError, load_yaml, package_schema, validate
+from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
+from sheared.kernels import forces as kf
+from sheared.kernels import verlet as kv
+from sheared.kernels.neighbours import build_pair_list
+from sheared.netcdf import atomic_path
+from sheared.packing import Packing, random_packing, read_seed_file
+from sheared.provenance import config_sha256
+
+
+class SimulationError(RuntimeError):
+    """A run stopped because its numerical health failed (NaN, overlap, neighbour overflow)."""
+
+
+def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[str, Any]:
+    """Validate a run config (a mapping or a YAML path) and fill in its defaults."""
+    schema = package_schema("run")
+    if isinstance(source, Mapping):
+        config = validate(dict(source), schema, source="run config")
+    else:
+        config = validate(load_yaml(source), schema, source=str(source))
+    if config["initial"]["packing"] == "file" and not config["initial"]["file"]:
+        raise ConfigError(
+            "run config: key 'initial.file' must name a seed file when packing = file"
+        )
+    return config
+
+
+def initial_packing(config: Mapping[str, Any]) -> Packing:
+    """The initial configuration requested by ``config['initial']``."""
+    initial = config["initial"]
+    if initial["packing"] == "file":
+        packing = read_seed_file(initial["file"])
+        if packing.n_particles != config["N"]:
+            raise ConfigError(
+                f"run config: N = {config['N']} but {initial['file']} holds "
+                f"{packing.n_particles} particles"
+            )
+        if abs(packing.volume_fraction - config["phi"]) > 1e-3:
+            raise ConfigError(
+                f"run config: phi = {config['phi']} but {initial['file']} is at "
+                f"{packing.volume_fraction:.4f}"
+            )
+        return packing
+    return random_packing(
+        config["N"],
+        config["phi"],
+        size_ratio=config["size_ratio"],
+        volume_ratio=config["volume_ratio"],
+        seed=config["seed"],
+        min_gap=initial["min_gap"],
+    )
+
+
+class Schedule:
+    """Sampling instants and stroboscopic frames of a run (all exact multiples of an interval)."""
+
+    def __init__(self, config: Mapping[str, Any], params: CodeParameters):
+        if params.protocol == OSCILLATORY:
+            self.per_frame = config["sampling"]["per_period"]
+            self.interval = params.period / self.per_frame
+            self.n_samples = config["length"]["periods"] * self.per_frame
+        else:
+            per_strain = config["sampling"]["per_strain"]
+            self.interval = 1.0 / per_strain
+            self.n_samples = max(1, round(config["length"]["strain"] * per_strain))
+            self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
+        self.steps_per_sample = max(1, math.ceil(self.interval / params.dt_max * (1 - 1e-12)))
+        self.dt = self.interval / self.steps_per_sample
+        self.n_frames = self.n_samples // self.per_frame + 1
+
+    def time(self, k: int) -> float:
+        """Time of sample k (sample 0 is the initial instant)."""
+        return k * self.interval
+
+
+class State:
+    """All mutable arrays of a run; saved whole in checkpoints."""
+
+    ARRAYS = (
+        "pos",
+        "vel",
+        "spin",
+        "acc",
+        "ang_acc",
+        "pairs",
+        "n_pairs",
+        "stretch",
+        "touching",
+        "disp",
+        "list_state",
+        "active",
+    )
+
+    def __init__(self, packing: Packing, capacity: int):
+        n = packing.n_particles
+        self.pos = packing.positions.astype(np.float64).copy()
+        self.vel = np.zeros((n, 3))
+        self.spin = np.zeros((n, 3))
+        self.acc = np.zeros((n, 3))
+        self.ang_acc = np.zeros((n, 3))
+        self.pairs = np.zeros((2, capacity), dtype=np.int64)
+        self.n_pairs = np.zeros(1, dtype=np.int64)
+        self.stretch = np.zeros((capacity, 3))
+        self.touching = np.zeros(capacity, dtype=np.int8)
+        self.disp = np.zeros((n, 3))
+        self.list_state = np.zeros(2)
+        self.active = np.zeros(n, dtype=np.int8)
+
+
+class Recorder:
+    """Accumulates the per-sample series and stroboscopic frames in memory."""
+
+    SERIES = (
+        "stress",
+        "dt",
+        "max_overlap",
+        "max_tangential_stretch",
+        "min_gap",
+        "n_contacts",
+        "n_large_overlaps",
+        "n_list_builds",
+    )
+
+    def __init__(self, n_samples: int, n_frames: int, n_particles: int, stroboscopic: bool):
+        self.stress = np.zeros((n_samples, 4, 6))
+        self.dt = np.zeros(n_samples)
+        self.max_overlap = np.zeros(n_samples)
+        self.max_tangential_stretch = np.zeros(n_samples)
+        self.min_gap = np.zeros(n_samples)
+        self.n_contacts = np.zeros(n_samples, dtype=np.int64)
+        self.n_large_overlaps = np.zeros(n_samples, dtype=np.int64)
+        self.n_list_builds = np.zeros(n_samples, dtype=np.int64)
+        self.stroboscopic = stroboscopic
+        if stroboscopic:
+            self.positions = np.zeros((n_frames, n_particles, 3))
+            self.frame_shift = np.zeros(n_frames)
+            self.active = np.zeros((max(n_frames - 1, 0), n_particles), dtype=np.int8)
+            self.contact_frame: list[np.ndarray] = []
+            self.contact_pairs: list[np.ndarray] = []
+
+
+def _kernel_inputs(packing: Packing, params: CodeParameters, config: Mapping[str, Any]):
+    radius = packing.radii.astype(np.float64)
+    mass = params.density * 4.0 / 3.0 * math.pi * radius**3
+    inertia = 0.4 * mass * radius**2
+    vector = np.zeros(kf.N_PARAMS)
+    vector[kf.P_BOX] = packing.box_length
+    vector[kf.P_KN] = params.k_n
+    vector[kf.P_KT] = params.k_t
+    vector[kf.P_MU_C] = params.mu_c
+    vector[kf.P_H_INNER] = params.h_inner
+    vector[kf.P_H_OUTER] = params.h_outer
+    vector[kf.P_HAMAKER] = params.hamaker
+    vector[kf.P_EPS2] = params.eps2
+    vector[kf.P_LARGE_OVERLAP] = config["limits"]["large_overlap"]
+    vector[kf.P_OVERLAP_LIMIT] = config["limits"]["max_overlap"]
+    flags = 0
+    if config["interactions"]["lubrication"]:
+        flags |= kf.USE_LUBRICATION
+    if config["interactions"]["contact"]:
+        flags |= kf.USE_CONTACT
+        if params.mu_c > 0 and params.k_t > 0:
+            flags |= kf.USE_FRICTION
+    if params.hamaker > 0:
+        flags |= kf.USE_ATTRACTION
+    skin = config["integrator"]["skin"]
+    shear = np.zeros(6)
+    shear[kv.S_PROTOCOL] = kv.OSCILLATORY if params.protocol == OSCILLATORY else kv.STEADY
+    shear[kv.S_GAMMA0] = params.gamma0
+    shear[kv.S_OMEGA] = params.omega
+    shear[kv.S_RATE] = params.rate
+    shear[kv.S_R_LIST] = 2.0 * radius.max() + params.h_outer + skin
+    shear[kv.S_SKIN] = skin
+    return radius, 1.0 / mass, 1.0 / inertia, vector, flags, shear
+
+
+def _failure_message(status: int, step: int, t: float, diag: np.ndarray) -> str:
+    if status == kf.STATUS_OVERLAP:
+        return (
+            f"overlap {diag[kf.D_BAD_VALUE]:.4g} a_1 between particles {int(diag[kf.D_BAD_I])} "
+            f"and {int(diag[kf.D_BAD_J])} exceeds limits.max_overlap at step {step} "
+            f"(t = {t:.9g} / gdot_ref)"
+        )
+    if status == kf.STATUS_NONFINITE:
+        return f"non-finite force, position or velocity at step {step} (t = {t:.9g} / gdot_ref)"
+    if status == kf.STATUS_NEIGHBOUR_OVERFLOW:
+        return (
+            f"neighbour list overflow at step {step} (t = {t:.9g} / gdot_ref): more pairs than "
+            "limits.max_neighbours x N / 2; the configuration has probably blown up"
+        )
+    return f"integrator status {status} at step {step} (t = {t:.9g})"
+
+
+def _contacts_now(state: State, radius: np.ndarray, box: float, shift: float) -> np.ndarray:
+    return kf.list_contacts(
+        state.pos, radius, state.pairs[0], state.pairs[1], int(state.n_pairs[0]), box, shift
+    )
+
+
+def checkpoint_path(out_path: str | os.PathLike[str]) -> Path:
+    """Where the checkpoint of a run writing ``out_path`` lives."""
+    out = Path(out_path)
+    return out.with_name(out.name + ".checkpoint.npz")
+
+
+def _save_checkpoint(path: Path, sha: str, k: int, state: State, rec: Recorder, wall: float):
+    arrays: dict[str, Any] = {f"state_{name}": getattr(state, name) for name in State.ARRAYS}
+    arrays |= {f"rec_{name}": getattr(rec, name) for name in Recorder.SERIES}
+    if rec.stroboscopic:
+        arrays["rec_positions"] = rec.positions
+        arrays["rec_frame_shift"] = rec.frame_shift
+        arrays["rec_active"] = rec.active
+        frames = rec.contact_frame or [np.zeros(0, dtype=np.int64)]
+        pairs = rec.contact_pairs or [np.zeros((0, 2), dtype=np.int64)]
+        arrays["rec_contact_frame"] = np.concatenate(frames)
+        arrays["rec_contact_pairs"] = np.concatenate(pairs)
+    arrays["meta_sample"] = np.array(k)
+    arrays["meta_wall"] = np.array(wall)
+    arrays["meta_sha"] = np.array(sha)
+    with atomic_path(path) as tmp, open(tmp, "wb") as handle:
+        np.savez(handle, **arrays)
+
+
+def _load_checkpoint(path: Path, sha: str, state: State, rec: Recorder) -> tuple[int, float]:
+    with np.load(path) as data:
+        if str(data["meta_sha"]) != sha:
+            raise ConfigError(
+                f"{path}: checkpoint belongs to a different run config "
+                f"(sha256 {str(data['meta_sha'])[:12]}..., this config {sha[:12]}...); "
+                "delete it to start afresh"
+            )
+        for name in State.ARRAYS:
+            getattr(state, name)[...] = data[f"state_{name}"]
+        for name in Recorder.SERIES:
+            getattr(rec, name)[...] = data[f"rec_{name}"]
+        if rec.stroboscopic:
+            rec.positions[...] = data["rec_positions"]
+            rec.frame_shift[...] = data["rec_frame_shift"]
+            rec.active[...] = data["rec_active"]
+            rec.contact_frame = [data["rec_contact_frame"]]
+            rec.contact_pairs = [data["rec_contact_pairs"]]
+        return int(data["meta_sample"]), float(data["meta_wall"])
+
+
+def simulate(
+    run_config: Mapping[str, Any] | str | os.PathLike[str],
+    out_path: str | os.PathLike[str],
+    *,
+    stop_after_samples: int | None = None,
+) -> Path:
+    """Run one simulation and write its run file to ``out_path`` (netCDF, atomically).
+
+    ``run_config`` is a mapping or a YAML file valid against ``schemas/run.schema.yaml``.
+    ``stop_after_samples`` (for tests) checkpoints and returns early after that many samples of
+    this call, as a kill would. Raises :class:`SimulationError` on NaN, excessive overlap or
+    neighbour overflow, naming the step, the time and the pair.
+    """
+    from sheared.netcdf import write_dataset
+    from sheared.runfile import build_run_dataset
+
+    config = load_run_config(run_config)
+    sha = config_sha256(config)
+    params = code_parameters(config)
+    packing = initial_packing(config)
+    schedule = Schedule(config, params)
+    n = packing.n_particles
+    box = packing.box_length
+    capacity = max(64, config["limits"]["max_neighbours"] * n // 2)
+    radius, inv_mass, inv_inertia, pvec, flags, shear = _kernel_inputs(packing, params, config)
+    stroboscopic = bool(config["record"]["stroboscopic"])
+    state = State(packing, capacity)
+    rec = Recorder(schedule.n_samples, schedule.n_frames, n, stroboscopic)
+
+    scratch_i = np.zeros(capacity, dtype=np.int64)
+    scratch_j = np.zeros(capacity, dtype=np.int64)
+    scratch_stretch = np.zeros((capacity, 3))
+    scratch_touching = np.zeros(capacity, dtype=np.int8)
+    vel_pred = np.zeros((n, 3))
+    spin_pred = np.zeros((n, 3))
+    force = np.zeros((n, 3))
+    torque = np.zeros((n, 3))
+    stress = np.zeros((4, 6))
+    fail_step = np.zeros(1, dtype=np.int64)
+    volume = box**3
+    einstein = 1.0 + 10.0 / 3.0 * math.pi * float(np.sum(radius**3)) / volume
+
+    ckpt = checkpoint_path(out_path)
+    start_sample = 0
+    wall_before = 0.0
+    if ckpt.exists():
+        start_sample, wall_before = _load_checkpoint(ckpt, sha, state, rec)
+    else:
+        # affine start, zero spins; initial forces give a(0)
+        state.vel[:, 0] = kv.shear_rate(0.0, shear) * (state.pos[:, 1] - 0.5 * box)
+        shift0, u_shift0 = kv.lees_edwards_shift(0.0, box, shear)
+        m = build_pair_list(
+            state.pos, box, shift0, shear[kv.S_R_LIST], state.pairs[0], state.pairs[1]
+        )
+        if m < 0:
+            raise SimulationError(_failure_message(kf.STATUS_NEIGHBOUR_OVERFLOW, 0, 0.0, stress))
+        state.n_pairs[0] = m
+        diag = kf.new_diagnostics()
+        status = kf.compute_forces(
+            state.pos,
+            state.vel,
+            state.spin,
+            radius,
+            state.pairs[0],
+            state.pairs[1],
+            m,
+            state.stretch,
+            state.touching,
+            shift0,
+            u_shift0,
+            kv.shear_rate(0.0, shear),
+            pvec,
+            flags,
+            schedule.dt,
+            False,
+            force,
+            torque,
+            stress,
+            diag,
+            state.active,
+        )
+        if status != kf.STATUS_OK:
+            raise SimulationError(_failure_message(status, 0, 0.0, diag))
+        state.acc[...] = force * inv_mass[:, None]
+        state.ang_acc[...] = torque * inv_inertia[:, None]
+        state.active[:] = 0
+        if stroboscopic:
+            rec.positions[0] = state.pos
+            rec.frame_shift[0] = shift0
+
+    progress = _progress(config, schedule.n_samples, start_sample)
+    wall_start = time.perf_counter()
+    last_checkpoint = wall_start
+    every_samples = config["checkpoint"]["every_samples"]
+    every_seconds = config["checkpoint"]["every_seconds"]
+    stop_at = schedule.n_samples
+    if stop_after_samples is not None:
+        stop_at = min(stop_at, start_sample + stop_after_samples)
+    steps_done = start_sample * schedule.steps_per_sample
+    for k in range(start_sample + 1, stop_at + 1):
+        t0 = schedule.time(k - 1)
+        stress[...] = 0.0
+        diag = kf.new_diagnostics()
+        status = kv.advance(
+            schedule.steps_per_sample,
+            t0,
+            schedule.dt,
+            state.pos,
+            state.vel,
+            state.spin,
+            state.acc,
+            state.ang_acc,
+            radius,
+            inv_mass,
+            inv_inertia,
+            pvec,
+            flags,
+            shear,
+            state.pairs,
+            state.n_pairs,
+            state.stretch,
+            state.touching,
+            state.disp,
+            state.list_state,
+            scratch_i,
+            scratch_j,
+            scratch_stretch,
+            scratch_touching,
+            vel_pred,
+            spin_pred,
+            force,
+            torque,
+            stress,
+            diag,
+            state.active,
+            fail_step,
+        )
+        if status != kf.STATUS_OK:
+            step = steps_done + int(fail_step[0])
+            t_fail = t0 + (int(fail_step[0]) + 1) * schedule.dt
+            progress.close()
+            raise SimulationError(_failure_message(status, step, t_fail, diag))
+        steps_done += schedule.steps_per_sample
+        i = k - 1
+        t = schedule.time(k)
+        rec.stress[i] = stress / volume
+        rec.stress[i, kf.C_STK, :] = 0.0
+        rec.stress[i, kf.C_STK, 3] = kv.shear_rate(t, shear) * einstein
+        rec.dt[i] = schedule.dt
+        rec.max_overlap[i] = diag[kf.D_MAX_OVERLAP]
+        rec.max_tangential_stretch[i] = diag[kf.D_MAX_STRETCH]
+        rec.min_gap[i] = diag[kf.D_MIN_GAP]
+        rec.n_contacts[i] = int(diag[kf.D_N_CONTACTS])
+        rec.n_large_overlaps[i] = int(diag[kf.D_N_LARGE_OVERLAP])
+        rec.n_list_builds[i] = int(state.list_state[kv.L_N_BUILDS])
+        if stroboscopic and k % schedule.per_frame == 0:
+            frame = k // schedule.per_frame
+            shift, _ = kv.lees_edwards_shift(t, box, shear)
+            rec.positions[frame] = state.pos
+            rec.frame_shift[frame] = shift
+            rec.active[frame - 1] = state.active
+            state.active[:] = 0
+            contacts = _contacts_now(state, radius, box, shift)
+            rec.contact_frame.append(np.full(contacts.shape[0], frame, dtype=np.int64))
+            rec.contact_pairs.append(contacts)
+        progress.update(1)
+        now = time.perf_counter()
+        due = (every_samples and k % every_samples == 0) or (
+            every_seconds and now - last_checkpoint >= every_seconds
+        )
+        if due and k < schedule.n_samples:
+            _save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
+            last_checkpoint = now
+    progress.close()
+    wall = wall_before + time.perf_counter() - wall_start
+    if stop_at < schedule.n_samples:
+        _save_checkpoint(ckpt, sha, stop_at, state, rec, wall)
+        return ckpt
+
+    ds = build_run_dataset(
+        config=config,
+        params=params,
+        packing=packing,
+        schedule=schedule,
+        state=state,
+        recorder=rec,
+        shear=shear,
+        wall_time=wall,
+        n_steps=steps_done,
+        sr_definition=SR_DEFINITIONS[params.protocol],
+    )
+    write_dataset(ds, out_path)
+    ckpt.unlink(missing_ok=True)
+    return Path(out_path)
+
+
+def _progress(config: Mapping[str, Any], total: int, initial: int):
+    from tqdm import tqdm
+
+    interactive = sys.stderr.isatty()
+    return tqdm(
+        total=total,
+        initial=initial,
+        unit="sample",
+        file=sys.stderr,
+        disable=not config["progress"],
+        mininterval=0.5 if interactive else 60.0,
+        dynamic_ncols=interactive,
+        desc="simulate",
+    )
