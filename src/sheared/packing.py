@@ -105,7 +105,7 @@ def random_packing(
         )
     rng = np.random.default_rng(seed)
     positions = rng.uniform(0.0, box, size=(n_particles, 3))
-    sweeps, gap = remove_overlaps(positions, radii, box, 2.0 * min_gap, min_gap, max_sweeps)
+    sweeps, gap = remove_overlaps(positions, radii, box, 2.0 * min_gap + 1e-9, min_gap, max_sweeps)
     if gap < min_gap:
         raise PackingError(
             f"overlap removal did not converge in {sweeps} sweeps at phi = {phi} "
