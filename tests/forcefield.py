@@ -13,8 +13,23 @@ ALL = kf.USE_LUBRICATION | kf.USE_CONTACT | kf.USE_FRICTION | kf.USE_ATTRACTION
 class ForceField:
     """Holds a configuration and the per-pair history between kernel calls."""
 
-    def __init__(self, pos, radius, box, *, k_n=1e3, k_t=300.0, mu_c=0.5, h_inner=1e-3,
-                 h_outer=0.2, hamaker=0.0, eps2=1e-5, flags=ALL, shift=0.0, u_shift=0.0):
+    def __init__(
+        self,
+        pos,
+        radius,
+        box,
+        *,
+        k_n=1e3,
+        k_t=300.0,
+        mu_c=0.5,
+        h_inner=1e-3,
+        h_outer=0.2,
+        hamaker=0.0,
+        eps2=1e-5,
+        flags=ALL,
+        shift=0.0,
+        u_shift=0.0,
+    ):
         self.pos = np.asarray(pos, dtype=float).copy()
         self.radius = np.asarray(radius, dtype=float)
         self.box = float(box)
@@ -51,9 +66,27 @@ class ForceField:
         stress = np.zeros((4, 6))
         diag = kf.new_diagnostics()
         status = kf.compute_forces(
-            self.pos, vel, spin, self.radius, self.pair_i, self.pair_j, self.n_pairs,
-            self.stretch, self.touching, self.shift, self.u_shift, gdot, self.params,
-            self.flags, dt, want_stress, force, torque, stress, diag, self.active,
+            self.pos,
+            vel,
+            spin,
+            self.radius,
+            self.pair_i,
+            self.pair_j,
+            self.n_pairs,
+            self.stretch,
+            self.touching,
+            self.shift,
+            self.u_shift,
+            gdot,
+            self.params,
+            self.flags,
+            dt,
+            want_stress,
+            force,
+            torque,
+            stress,
+            diag,
+            self.active,
         )
         assert status == kf.STATUS_OK, status
         return force, torque, stress, diag

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from forcefield import ALL, ForceField
+from forcefield import ForceField
 
 from sheared.kernels import forces as kf
 from sheared.kernels import resistance as kr
@@ -87,7 +87,7 @@ def test_internal_forces_sum_to_zero_and_pairs_are_opposite(seed):
     field = ForceField(pos, radius, box, hamaker=1e-4, shift=1.3, u_shift=0.7)
     vel = rng.normal(size=pos.shape)
     spin = rng.normal(size=pos.shape)
-    force, torque, _, diag = field.evaluate(vel, spin)
+    force, _torque, _, diag = field.evaluate(vel, spin)
     assert diag[kf.D_N_CONTACTS] > 0, "the test needs contacts"
     drag_f, _ = field.drag(vel, spin)
     internal = force - drag_f
@@ -96,7 +96,7 @@ def test_internal_forces_sum_to_zero_and_pairs_are_opposite(seed):
 
 
 def test_pair_forces_equal_and_opposite_for_one_pair():
-    field, n = two_spheres(1.0, 1.4, -0.01, [0.3, 1.0, -0.2], hamaker=1e-3)
+    field, _n = two_spheres(1.0, 1.4, -0.01, [0.3, 1.0, -0.2], hamaker=1e-3)
     rng = np.random.default_rng(3)
     vel, spin = rng.normal(size=(2, 3)), rng.normal(size=(2, 3))
     field.evaluate(vel, spin)  # first touching step: stretch starts at zero
@@ -159,16 +159,22 @@ def test_normal_contact_spring_and_compressive_stress():
 
 def test_coulomb_stick_then_slide():
     k_n, k_t, mu_c, overlap, dt = 1000.0, 400.0, 0.3, 0.01, 1e-3
-    field, n = two_spheres(
-        1.0, 1.0, -overlap, [0, 1, 0], flags=kf.USE_CONTACT | kf.USE_FRICTION,
-        k_n=k_n, k_t=k_t, mu_c=mu_c,
+    field, _n = two_spheres(
+        1.0,
+        1.0,
+        -overlap,
+        [0, 1, 0],
+        flags=kf.USE_CONTACT | kf.USE_FRICTION,
+        k_n=k_n,
+        k_t=k_t,
+        mu_c=mu_c,
     )
     slip = 0.5  # relative tangential velocity of i w.r.t. j along x
     vel = np.array([[slip, 0, 0], [0, 0, 0]])
     limit = mu_c * k_n * overlap
     tangential = []
     for _ in range(40):
-        force, torque, _, _ = field.evaluate(vel, dt=dt)
+        force, _torque, _, _ = field.evaluate(vel, dt=dt)
         tangential.append(force[0, 0] - field.drag(vel, np.zeros((2, 3)))[0][0, 0])
     tangential = np.array(tangential)
     # first touching step: no stretch yet; then the spring loads linearly while sticking
@@ -183,10 +189,10 @@ def test_coulomb_stick_then_slide():
 
 
 def test_frictionless_contact_has_no_tangential_force():
-    field, n = two_spheres(1.0, 1.0, -0.01, [0, 1, 0], flags=kf.USE_CONTACT, mu_c=0.0)
+    field, _n = two_spheres(1.0, 1.0, -0.01, [0, 1, 0], flags=kf.USE_CONTACT, mu_c=0.0)
     vel = np.array([[1.0, 0, 0], [0, 0, 0]])
     for _ in range(3):
-        force, torque, _, _ = field.evaluate(vel)
+        force, _torque, _, _ = field.evaluate(vel)
     pair = force - field.drag(vel, np.zeros((2, 3)))[0]
     assert pair[0, 0] == 0.0 and pair[0, 2] == 0.0
     assert not field.stretch.any()
@@ -195,8 +201,9 @@ def test_frictionless_contact_has_no_tangential_force():
 @pytest.mark.parametrize("gap", [-0.005, 0.0, 0.003, 0.05, 0.1999])
 def test_van_der_waals_law(gap):
     a_i, a_j, hamaker, eps2 = 1.0, 1.4, 2e-3, 1e-5
-    field, n = two_spheres(a_i, a_j, gap, [1, 1, 0], flags=kf.USE_ATTRACTION, hamaker=hamaker,
-                           eps2=eps2)
+    field, n = two_spheres(
+        a_i, a_j, gap, [1, 1, 0], flags=kf.USE_ATTRACTION, hamaker=hamaker, eps2=eps2
+    )
     force, torque, stress, _ = field.evaluate()
     abar = 2 * a_i * a_j / (a_i + a_j)
     expected = hamaker * abar / (12 * (gap**2 + eps2))
@@ -225,8 +232,9 @@ def test_lubrication_dissipation_is_non_negative():
     rng = np.random.default_rng(11)
     for _ in range(200):
         a_i, a_j = rng.choice([1.0, 1.4], size=2)
-        field, _ = two_spheres(a_i, a_j, rng.uniform(1e-3, 0.19), rng.normal(size=3),
-                               flags=kf.USE_LUBRICATION)
+        field, _ = two_spheres(
+            a_i, a_j, rng.uniform(1e-3, 0.19), rng.normal(size=3), flags=kf.USE_LUBRICATION
+        )
         vel, spin = rng.normal(size=(2, 3)), rng.normal(size=(2, 3))
         force, torque, _, _ = field.evaluate(vel, spin)
         drag_f, drag_t = field.drag(vel, spin)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from sheared._version import full_version
 from sheared.config import ConfigError
+from sheared.errors import PackingError, SimulationError
 
 
 def _cmd_record_config(args: argparse.Namespace) -> int:
@@ -40,6 +41,21 @@ def _cmd_check_config(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from sheared.simulation import simulate
+
+    out = simulate(args.run_config, args.output)
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from sheared.runinfo import summary
+
+    print(summary(args.run_file))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``sheared`` command."""
     parser = argparse.ArgumentParser(
@@ -49,6 +65,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"sheared {full_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = sub.add_parser("simulate", help="run one simulation from a run config")
+    p.add_argument("run_config", type=Path, help="run config YAML (schemas/run.schema.yaml)")
+    p.add_argument("-o", "--output", type=Path, required=True, help="run file (netCDF) to write")
+    p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("info", help="summarise a run file")
+    p.add_argument("run_file", type=Path, help="run file (netCDF)")
+    p.set_defaults(func=_cmd_info)
 
     p = sub.add_parser("check-config", help="validate a workflow config and print it resolved")
     p.add_argument("config", type=Path, help="workflow config YAML")
@@ -78,9 +103,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return args.func(args)
-    except ConfigError as exc:
+    except (ConfigError, PackingError) as exc:
         print(f"sheared {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except SimulationError as exc:
+        print(f"sheared {args.command}: simulation failed: {exc}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

@@ -25,11 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sheared.errors import PackingError
 from sheared.kernels.packing import remove_overlaps
-
-
-class PackingError(ValueError):
-    """A packing cannot be built or read as requested."""
 
 
 @dataclass(frozen=True)

@@ -20,16 +20,13 @@ import numpy as np
 
 from sheared.config import ConfigError, load_yaml, package_schema, validate
 from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
+from sheared.errors import SimulationError
 from sheared.kernels import forces as kf
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
 from sheared.netcdf import atomic_path
 from sheared.packing import Packing, random_packing, read_seed_file
 from sheared.provenance import config_sha256
-
-
-class SimulationError(RuntimeError):
-    """A run stopped because its numerical health failed (NaN, overlap, neighbour overflow)."""
 
 
 def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[str, Any]:
