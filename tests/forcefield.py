@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from sheared.kernels import forces as kf
+from sheared.kernels import resistance as kr
 from sheared.kernels.neighbours import build_pair_list
 
 ALL = kf.USE_LUBRICATION | kf.USE_CONTACT | kf.USE_FRICTION | kf.USE_ATTRACTION
@@ -32,6 +33,8 @@ class ForceField:
     ):
         self.pos = np.asarray(pos, dtype=float).copy()
         self.radius = np.asarray(radius, dtype=float)
+        self.species, species_radii = kr.species_of(self.radius)
+        self.table = kr.resistance_table(species_radii)
         self.box = float(box)
         self.params = np.zeros(kf.N_PARAMS)
         self.params[kf.P_BOX] = box
@@ -70,6 +73,8 @@ class ForceField:
             vel,
             spin,
             self.radius,
+            self.species,
+            self.table,
             self.pair_i,
             self.pair_j,
             self.n_pairs,

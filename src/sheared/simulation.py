@@ -22,6 +22,7 @@ from sheared.config import ConfigError, load_yaml, package_schema, validate
 from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
 from sheared.errors import SimulationError
 from sheared.kernels import forces as kf
+from sheared.kernels import resistance as kr
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
 from sheared.netcdf import atomic_path
@@ -285,6 +286,8 @@ def simulate(
     box = packing.box_length
     capacity = max(64, config["limits"]["max_neighbours"] * n // 2)
     radius, inv_mass, inv_inertia, pvec, flags, shear = _kernel_inputs(packing, params, config)
+    species, species_radii = kr.species_of(radius)
+    lub_table = kr.resistance_table(species_radii)
     stroboscopic = bool(config["record"]["stroboscopic"])
     state = State(packing, capacity)
     rec = Recorder(schedule.n_samples, schedule.n_frames, n, stroboscopic)
@@ -323,6 +326,8 @@ def simulate(
             state.vel,
             state.spin,
             radius,
+            species,
+            lub_table,
             state.pairs[0],
             state.pairs[1],
             m,
@@ -373,6 +378,8 @@ def simulate(
             state.acc,
             state.ang_acc,
             radius,
+            species,
+            lub_table,
             inv_mass,
             inv_inertia,
             pvec,

@@ -17,8 +17,8 @@ import math
 import numba as nb
 import numpy as np
 
+from sheared.kernels import resistance as kr
 from sheared.kernels.lees_edwards import pair_vector
-from sheared.kernels.resistance import pair_resistances
 
 # Indices of the float parameter vector.
 P_BOX = 0
@@ -89,9 +89,20 @@ def _add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
 
 
 @nb.njit(cache=True, inline="always")
-def _lubrication(i, j, a_i, a_j, gap, nx, ny, nz, du, spin, h_inner, out):
-    """Lubrication force on i (out[0:3]) and torques on i (out[3:6]) and j (out[6:9])."""
-    x_a, y_a, y_b_ii, y_b_ji, y_c_ii, y_c_ij, y_c_jj = pair_resistances(a_i, a_j, gap, h_inner)
+def _lubrication(i, j, coef, gap, nx, ny, nz, du, spin, h_inner, out):
+    """Lubrication force on i (out[0:3]) and torques on i (out[3:6]) and j (out[6:9]).
+
+    ``coef`` is the row of :func:`sheared.kernels.resistance.resistance_table` for the pair.
+    """
+    delta = max(gap, h_inner) * coef[kr.T_GAP_SCALE]
+    log_term = math.log(1.0 / delta)
+    x_a = coef[kr.T_XA1] / delta + coef[kr.T_XA2] * log_term
+    y_a = coef[kr.T_YA] * log_term
+    y_b_ii = coef[kr.T_YB_II] * log_term
+    y_b_ji = coef[kr.T_YB_JI] * log_term
+    y_c_ii = coef[kr.T_YC_II] * log_term
+    y_c_ij = coef[kr.T_YC_IJ] * log_term
+    y_c_jj = coef[kr.T_YC_JJ] * log_term
     un = du[0] * nx + du[1] * ny + du[2] * nz
     utx = du[0] - un * nx
     uty = du[1] - un * ny
@@ -213,6 +224,8 @@ def compute_forces(
     vel,
     spin,
     radius,
+    species,
+    lub_table,
     pair_i,
     pair_j,
     n_pairs,
@@ -291,7 +304,9 @@ def compute_forces(
         fy = 0.0
         fz = 0.0
         if use_lub:
-            _lubrication(i, j, a_i, a_j, gap, nx, ny, nz, du, spin, h_inner, lub)
+            _lubrication(
+                i, j, lub_table[species[i], species[j]], gap, nx, ny, nz, du, spin, h_inner, lub
+            )
             fx += lub[0]
             fy += lub[1]
             fz += lub[2]

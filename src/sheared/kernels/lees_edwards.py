@@ -33,8 +33,20 @@ def pair_vector(pos, i, j, box, shift):
         dy += box
         dx += shift
         image = 1
-    dx -= box * math.floor(dx / box + 0.5)
-    dz -= box * math.floor(dz / box + 0.5)
+    # Positions live in [0, L), so |dx| < 2L and |dz| < L: two conditional shifts suffice and
+    # are much cheaper than floor().
+    if dx > half:
+        dx -= box
+        if dx > half:
+            dx -= box
+    elif dx < -half:
+        dx += box
+        if dx < -half:
+            dx += box
+    if dz > half:
+        dz -= box
+    elif dz < -half:
+        dz += box
     return dx, dy, dz, image
 
 

@@ -132,7 +132,7 @@ properties:
         exclusiveMinimum: 0.0
         maximum: 5.0
         description: Neighbour-list skin (a_1) beyond the largest interaction range.
-        default: 0.5
+        default: 0.3
   length:
     type: object
     additionalProperties: false

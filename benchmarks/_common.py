@@ -1,0 +1,47 @@
+"""Shared helpers of the benchmark scripts: machine description and result files."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+from pathlib import Path
+from typing import Any
+
+from sheared._version import full_version
+from sheared.netcdf import atomic_path
+from sheared.provenance import library_versions, utc_timestamp
+
+RESULTS = Path(os.environ.get("SHEARED_BENCHMARK_DIR", "results/benchmarks"))
+SEEDS = Path(__file__).resolve().parents[1] / "tests" / "fixtures" / "seeds"
+
+
+def machine() -> dict[str, Any]:
+    """What the numbers were measured on."""
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "platform": platform.platform(),
+        "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
+        "load_average": os.getloadavg(),
+        "sheared": full_version(),
+        "libraries": library_versions(),
+        "measured": utc_timestamp(),
+    }
+
+
+def write_result(name: str, payload: dict[str, Any]) -> Path:
+    """Write ``payload`` plus the machine description to results/benchmarks/<name>.json."""
+    path = RESULTS / f"{name}.json"
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps({"machine": machine(), **payload}, indent=2) + "\n")
+    print(f"wrote {path}")
+    return path
