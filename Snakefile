@@ -21,6 +21,7 @@ RESULTS = config["results_dir"]
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/provenance.smk"
+include: "workflow/rules/simulate.smk"
 
 
 rule all:

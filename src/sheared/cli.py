@@ -20,10 +20,7 @@ def _cmd_record_config(args: argparse.Namespace) -> int:
     from sheared.netcdf import write_dataset
     from sheared.provenance import global_attributes
 
-    try:
-        config = json.loads(args.config_json)
-    except json.JSONDecodeError as exc:
-        raise ConfigError(f"--config-json: not valid JSON: {exc}") from exc
+    config = _json_argument(args.config_json, "--config-json")
     ds = xr.Dataset(attrs=global_attributes(config, "sheared workflow configuration record"))
     write_dataset(ds, args.output)
     print(f"wrote {args.output} (config sha256 {ds.attrs['config_sha256']})")
@@ -41,11 +38,40 @@ def _cmd_check_config(args: argparse.Namespace) -> int:
     return 0
 
 
+def _json_argument(text: str, option: str):
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"{option}: not valid JSON: {exc}") from exc
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from sheared.simulation import simulate
 
-    out = simulate(args.run_config, args.output)
+    if (args.run_config is None) == (args.config_json is None):
+        raise ConfigError("give either a run config file or --config-json, not both")
+    source = args.run_config or _json_argument(args.config_json, "--config-json")
+    out = simulate(source, args.output)
     print(f"wrote {out}")
+    return 0
+
+
+def _cmd_pack(args: argparse.Namespace) -> int:
+    from sheared.packing import random_packing, write_seed_file
+
+    packing = random_packing(
+        args.N,
+        args.phi,
+        size_ratio=args.size_ratio,
+        volume_ratio=args.volume_ratio,
+        seed=args.seed,
+        min_gap=args.min_gap,
+    )
+    write_seed_file(packing, args.output)
+    print(
+        f"wrote {args.output}: N = {packing.n_particles}, phi = {packing.volume_fraction:.6f}, "
+        f"L = {packing.box_length:.6f}, min gap {packing.min_gap():.4g}"
+    )
     return 0
 
 
@@ -67,9 +93,22 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     p = sub.add_parser("simulate", help="run one simulation from a run config")
-    p.add_argument("run_config", type=Path, help="run config YAML (schemas/run.schema.yaml)")
+    p.add_argument(
+        "run_config", type=Path, nargs="?", help="run config YAML (schemas/run.schema.yaml)"
+    )
+    p.add_argument("--config-json", help="the run config as JSON text instead of a file")
     p.add_argument("-o", "--output", type=Path, required=True, help="run file (netCDF) to write")
     p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("pack", help="write a random bidisperse packing as a seed file")
+    p.add_argument("--phi", type=float, required=True, help="volume fraction")
+    p.add_argument("-N", type=int, required=True, help="number of spheres")
+    p.add_argument("--size-ratio", type=float, default=1.4, help="a_2/a_1 (default 1.4)")
+    p.add_argument("--volume-ratio", type=float, default=1.0, help="phi_2/phi_1 (default 1)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--min-gap", type=float, default=1e-3, help="smallest gap / a_1")
+    p.add_argument("-o", "--output", type=Path, required=True, help="seed file to write")
+    p.set_defaults(func=_cmd_pack)
 
     p = sub.add_parser("info", help="summarise a run file")
     p.add_argument("run_file", type=Path, help="run file (netCDF)")

@@ -2,11 +2,17 @@
 # inside shell commands.
 
 
+from sheared.provenance import canonical_json
+
+
 def config_json(section=None):
     """Canonical JSON of the validated config (or one section), for params:."""
-    from sheared.provenance import canonical_json
-
     return canonical_json(config if section is None else config[section])
+
+
+def config_json_of(value):
+    """Canonical JSON of any mapping, for params:."""
+    return canonical_json(value)
 
 
 # Conda environment of every rule (used only with --sdm conda).

@@ -1,0 +1,128 @@
+"""From the workflow config's sweeps to individual runs, and back from a run id.
+
+A run id names every swept parameter with its exact value, so it round-trips:
+
+    osc/phi0.4_gamma0.05_Sr100.0_seed1        (oscillatory)
+    steady/phi0.4_Sr100.0_seed1               (steady)
+
+Numbers are written with ``repr`` (the shortest text that reads back to the same float), so
+``float(text) == value`` exactly. The run config of an id is the sweep's shared settings
+(``run_defaults`` plus the sweep's length and recording) with the id's values filled in.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Mapping
+from typing import Any
+
+PROTOCOL_DIRS = {"oscillatory": "osc", "steady": "steady"}
+_NUMBER = r"[0-9.eE+-]+"
+RUN_ID_PATTERNS = {
+    "oscillatory": re.compile(
+        rf"osc/phi(?P<phi>{_NUMBER})_gamma(?P<gamma0>{_NUMBER})_Sr(?P<Sr>{_NUMBER}|inf)"
+        rf"_seed(?P<seed>[0-9]+)"
+    ),
+    "steady": re.compile(
+        rf"steady/phi(?P<phi>{_NUMBER})_Sr(?P<Sr>{_NUMBER}|inf)_seed(?P<seed>[0-9]+)"
+    ),
+}
+#: Snakemake wildcard constraint for run ids (parse_run_id checks the details).
+RUN_ID_WILDCARD = r"(osc|steady)/[A-Za-z0-9._+-]+"
+
+
+def _num(value: float | str) -> str:
+    return "inf" if value == "inf" else repr(float(value))
+
+
+def run_id(protocol: str, *, phi: float, seed: int, Sr: float | str, gamma0: float = 0.0) -> str:
+    """The run id of one parameter combination."""
+    if protocol == "oscillatory":
+        return f"osc/phi{_num(phi)}_gamma{_num(gamma0)}_Sr{_num(Sr)}_seed{int(seed)}"
+    if protocol == "steady":
+        return f"steady/phi{_num(phi)}_Sr{_num(Sr)}_seed{int(seed)}"
+    raise ValueError(f"unknown protocol {protocol!r}")
+
+
+def parse_run_id(text: str) -> dict[str, Any]:
+    """Protocol and swept values of a run id (inverse of :func:`run_id`)."""
+    for protocol, pattern in RUN_ID_PATTERNS.items():
+        match = pattern.fullmatch(text)
+        if match:
+            values: dict[str, Any] = {"protocol": protocol}
+            for key, raw in match.groupdict().items():
+                if key == "seed":
+                    values[key] = int(raw)
+                elif raw == "inf":
+                    values[key] = "inf"
+                else:
+                    values[key] = float(raw)
+            return values
+    raise ValueError(f"not a run id: {text!r} (expected e.g. 'osc/phi0.4_gamma0.05_Sr10.0_seed1')")
+
+
+def run_ids(config: Mapping[str, Any], protocol: str | None = None) -> list[str]:
+    """Every run of the sweeps (optionally of one protocol), in a stable order."""
+    sweeps = config["sweeps"]
+    ids: list[str] = []
+    if protocol in (None, "oscillatory"):
+        osc = sweeps["oscillatory"]
+        for phi, gamma0, sr, seed in itertools.product(
+            osc["phi"], osc["gamma0"], osc["Sr"], osc["seeds"]
+        ):
+            ids.append(run_id("oscillatory", phi=phi, gamma0=gamma0, Sr=sr, seed=seed))
+    if protocol in (None, "steady"):
+        steady = sweeps["steady"]
+        for phi, sr, seed in itertools.product(steady["phi"], steady["Sr"], steady["seeds"]):
+            ids.append(run_id("steady", phi=phi, Sr=sr, seed=seed))
+    return ids
+
+
+def packing_id(config: Mapping[str, Any], rid: str) -> str:
+    """Name of the initial packing of run ``rid`` (shared by runs with equal phi and seed)."""
+    values = parse_run_id(rid)
+    return f"phi{_num(values['phi'])}_N{config['run_defaults']['N']}_seed{values['seed']}"
+
+
+def packing_parameters(config: Mapping[str, Any], pid: str) -> dict[str, Any]:
+    """Arguments of :func:`sheared.packing.random_packing` for packing id ``pid``."""
+    match = re.fullmatch(rf"phi(?P<phi>{_NUMBER})_N(?P<N>[0-9]+)_seed(?P<seed>[0-9]+)", pid)
+    if not match:
+        raise ValueError(f"not a packing id: {pid!r} (expected e.g. 'phi0.4_N500_seed1')")
+    defaults = config["run_defaults"]
+    return {
+        "n_particles": int(match["N"]),
+        "phi": float(match["phi"]),
+        "seed": int(match["seed"]),
+        "size_ratio": defaults["size_ratio"],
+        "volume_ratio": defaults["volume_ratio"],
+    }
+
+
+def run_config(
+    config: Mapping[str, Any], rid: str, packing_file: str | None = None
+) -> dict[str, Any]:
+    """The run config (schemas/run.schema.yaml) of run ``rid`` under workflow ``config``.
+
+    With ``packing_file`` the run starts from that seed file instead of its own packing.
+    """
+    values = parse_run_id(rid)
+    protocol = values["protocol"]
+    run: dict[str, Any] = {
+        key: value for key, value in config["run_defaults"].items() if key != "integrator"
+    }
+    run.update(protocol=protocol, phi=values["phi"], Sr=values["Sr"], seed=values["seed"])
+    run["progress"] = True
+    if protocol == "oscillatory":
+        sweep = config["sweeps"]["oscillatory"]
+        run["gamma0"] = values["gamma0"]
+        run["length"] = {"periods": sweep["periods"]}
+        run["record"] = {"stroboscopic": True}
+    else:
+        sweep = config["sweeps"]["steady"]
+        run["length"] = {"strain": sweep["strain"]}
+        run["record"] = {"stroboscopic": False}
+    if packing_file is not None:
+        run["initial"] = {"packing": "file", "file": str(packing_file)}
+    return run

@@ -1,0 +1,52 @@
+"""Sweeps: run ids round-trip exactly and expand to valid run configs."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from sheared.config import load_yaml, validate
+from sheared.simulation import load_run_config
+from sheared.sweeps import packing_id, packing_parameters, parse_run_id, run_config, run_id, run_ids
+
+finite = st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False)
+
+
+@given(phi=finite, gamma0=finite, sr=finite, seed=st.integers(0, 2**32 - 1))
+def test_oscillatory_run_id_round_trips_exactly(phi, gamma0, sr, seed):
+    rid = run_id("oscillatory", phi=phi, gamma0=gamma0, Sr=sr, seed=seed)
+    back = parse_run_id(rid)
+    assert back == {"protocol": "oscillatory", "phi": phi, "gamma0": gamma0, "Sr": sr, "seed": seed}
+
+
+@given(phi=finite, sr=st.one_of(finite, st.just("inf")), seed=st.integers(0, 2**32 - 1))
+def test_steady_run_id_round_trips_exactly(phi, sr, seed):
+    back = parse_run_id(run_id("steady", phi=phi, Sr=sr, seed=seed))
+    assert back == {"protocol": "steady", "phi": phi, "Sr": sr, "seed": seed}
+
+
+def test_bad_run_id_is_explained():
+    with pytest.raises(ValueError, match="not a run id"):
+        parse_run_id("osc/phi0.4_Sr10")
+
+
+@pytest.fixture(scope="module")
+def workflow_config(repo_root):
+    schema = load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+    return validate(load_yaml(repo_root / "config.yaml"), schema)
+
+
+def test_every_sweep_point_gives_a_valid_run_config(workflow_config):
+    ids = run_ids(workflow_config)
+    osc = workflow_config["sweeps"]["oscillatory"]
+    steady = workflow_config["sweeps"]["steady"]
+    expected = len(osc["phi"]) * len(osc["gamma0"]) * len(osc["Sr"]) * len(osc["seeds"])
+    expected += len(steady["phi"]) * len(steady["Sr"]) * len(steady["seeds"])
+    assert len(ids) == len(set(ids)) == expected
+    for rid in ids:
+        run = load_run_config(run_config(workflow_config, rid, packing_file="p.dat"))
+        assert run["initial"]["file"] == "p.dat"
+        assert run["record"]["stroboscopic"] == (run["protocol"] == "oscillatory")
+        params = packing_parameters(workflow_config, packing_id(workflow_config, rid))
+        assert params["phi"] == run["phi"] and params["seed"] == run["seed"]
