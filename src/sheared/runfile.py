@@ -26,12 +26,11 @@ def build_run_dataset(
     schedule,
     state,
     recorder,
-    shear,
     wall_time: float,
-    n_steps: int,
     sr_definition: str,
 ) -> xr.Dataset:
     """Assemble the run file of a finished simulation."""
+    velocity, spin = state.velocities(config["integrator"]["scheme"])
     n_samples = schedule.n_samples
     times = schedule.interval * np.arange(1, n_samples + 1)
     if params.protocol == OSCILLATORY:
@@ -59,7 +58,16 @@ def build_run_dataset(
             "bulk stress per contribution (tensile positive)",
             comment="stk includes the solvent 2 mu E_inf; total = sum over contribution",
         ),
-        "dt": _var("sample", recorder.dt, "1/gdot_ref", "time step in use"),
+        "dt": _var(
+            "sample", recorder.dt, "1/gdot_ref", "smallest time step used since the previous sample"
+        ),
+        "steps": _var("sample", recorder.steps, "1", "time steps since the previous sample"),
+        "cg_iterations": _var(
+            "sample",
+            recorder.cg_iterations,
+            "1",
+            "conjugate-gradient iterations since the previous sample (implicit)",
+        ),
         "max_overlap": _var(
             "sample", recorder.max_overlap, "a_1", "largest overlap -h since the previous sample"
         ),
@@ -87,8 +95,8 @@ def build_run_dataset(
         ),
         "radius": _var("particle", packing.radii, "a_1", "sphere radius a_i"),
         "final_position": _var(("particle", "xyz"), state.pos, "a_1", "final positions"),
-        "final_velocity": _var(("particle", "xyz"), state.vel, "a_1*gdot_ref", "final velocities"),
-        "final_spin": _var(("particle", "xyz"), state.spin, "gdot_ref", "final angular velocities"),
+        "final_velocity": _var(("particle", "xyz"), velocity, "a_1*gdot_ref", "final velocities"),
+        "final_spin": _var(("particle", "xyz"), spin, "gdot_ref", "final angular velocities"),
     }
     m = int(state.n_pairs[0])
     live = np.flatnonzero(state.touching[:m])
@@ -174,8 +182,9 @@ def build_run_dataset(
             "integrator": config["integrator"]["scheme"],
             "seed": int(config["seed"]),
             "wall_time_s": float(wall_time),
-            "n_steps": int(n_steps),
+            "n_steps": int(state.steps_done[0]),
             "steps_per_sample": int(schedule.steps_per_sample),
+            "tolerance": float(config["integrator"]["tolerance"]),
             "completed": True,
             "units_note": "code units: a_1 = mu = gdot_ref = 1",
         },

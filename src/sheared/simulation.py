@@ -22,6 +22,7 @@ from sheared.config import ConfigError, load_yaml, package_schema, validate
 from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
 from sheared.errors import SimulationError
 from sheared.kernels import forces as kf
+from sheared.kernels import implicit as ki
 from sheared.kernels import resistance as kr
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
@@ -83,8 +84,13 @@ class Schedule:
             self.interval = 1.0 / per_strain
             self.n_samples = max(1, round(config["length"]["strain"] * per_strain))
             self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
-        self.steps_per_sample = max(1, math.ceil(self.interval / params.dt_max * (1 - 1e-12)))
-        self.dt = self.interval / self.steps_per_sample
+        self.scheme = config["integrator"]["scheme"]
+        if self.scheme == "verlet":
+            self.steps_per_sample = max(1, math.ceil(self.interval / params.dt_max * (1 - 1e-12)))
+            self.dt = self.interval / self.steps_per_sample
+        else:
+            self.steps_per_sample = 0  # adaptive
+            self.dt = min(config["integrator"]["dt_max"], self.interval)
         self.n_frames = self.n_samples // self.per_frame + 1
 
     def time(self, k: int) -> float:
@@ -101,6 +107,7 @@ class State:
         "spin",
         "acc",
         "ang_acc",
+        "vel6",
         "pairs",
         "n_pairs",
         "stretch",
@@ -108,6 +115,8 @@ class State:
         "disp",
         "list_state",
         "active",
+        "dt_next",
+        "steps_done",
     )
 
     def __init__(self, packing: Packing, capacity: int):
@@ -117,6 +126,7 @@ class State:
         self.spin = np.zeros((n, 3))
         self.acc = np.zeros((n, 3))
         self.ang_acc = np.zeros((n, 3))
+        self.vel6 = np.zeros((n, 6))
         self.pairs = np.zeros((2, capacity), dtype=np.int64)
         self.n_pairs = np.zeros(1, dtype=np.int64)
         self.stretch = np.zeros((capacity, 3))
@@ -124,6 +134,14 @@ class State:
         self.disp = np.zeros((n, 3))
         self.list_state = np.zeros(2)
         self.active = np.zeros(n, dtype=np.int8)
+        self.dt_next = np.zeros(1)
+        self.steps_done = np.zeros(1, dtype=np.int64)
+
+    def velocities(self, scheme: str) -> tuple[np.ndarray, np.ndarray]:
+        """(translational, angular) velocities of the integrator that ran."""
+        if scheme == "verlet":
+            return self.vel, self.spin
+        return self.vel6[:, :3].copy(), self.vel6[:, 3:].copy()
 
 
 class Recorder:
@@ -132,6 +150,8 @@ class Recorder:
     SERIES = (
         "stress",
         "dt",
+        "steps",
+        "cg_iterations",
         "max_overlap",
         "max_tangential_stretch",
         "min_gap",
@@ -143,6 +163,8 @@ class Recorder:
     def __init__(self, n_samples: int, n_frames: int, n_particles: int, stroboscopic: bool):
         self.stress = np.zeros((n_samples, 4, 6))
         self.dt = np.zeros(n_samples)
+        self.steps = np.zeros(n_samples, dtype=np.int64)
+        self.cg_iterations = np.zeros(n_samples, dtype=np.int64)
         self.max_overlap = np.zeros(n_samples)
         self.max_tangential_stretch = np.zeros(n_samples)
         self.min_gap = np.zeros(n_samples)
@@ -158,42 +180,274 @@ class Recorder:
             self.contact_pairs: list[np.ndarray] = []
 
 
-def _kernel_inputs(packing: Packing, params: CodeParameters, config: Mapping[str, Any]):
-    radius = packing.radii.astype(np.float64)
-    mass = params.density * 4.0 / 3.0 * math.pi * radius**3
-    inertia = 0.4 * mass * radius**2
-    vector = np.zeros(kf.N_PARAMS)
-    vector[kf.P_BOX] = packing.box_length
-    vector[kf.P_KN] = params.k_n
-    vector[kf.P_KT] = params.k_t
-    vector[kf.P_MU_C] = params.mu_c
-    vector[kf.P_H_INNER] = params.h_inner
-    vector[kf.P_H_OUTER] = params.h_outer
-    vector[kf.P_HAMAKER] = params.hamaker
-    vector[kf.P_EPS2] = params.eps2
-    vector[kf.P_LARGE_OVERLAP] = config["limits"]["large_overlap"]
-    vector[kf.P_OVERLAP_LIMIT] = config["limits"]["max_overlap"]
-    flags = 0
-    if config["interactions"]["lubrication"]:
-        flags |= kf.USE_LUBRICATION
-    if config["interactions"]["contact"]:
-        flags |= kf.USE_CONTACT
-        if params.mu_c > 0 and params.k_t > 0:
-            flags |= kf.USE_FRICTION
-    if params.hamaker > 0:
-        flags |= kf.USE_ATTRACTION
-    skin = config["integrator"]["skin"]
-    shear = np.zeros(6)
-    shear[kv.S_PROTOCOL] = kv.OSCILLATORY if params.protocol == OSCILLATORY else kv.STEADY
-    shear[kv.S_GAMMA0] = params.gamma0
-    shear[kv.S_OMEGA] = params.omega
-    shear[kv.S_RATE] = params.rate
-    shear[kv.S_R_LIST] = 2.0 * radius.max() + params.h_outer + skin
-    shear[kv.S_SKIN] = skin
-    return radius, 1.0 / mass, 1.0 / inertia, vector, flags, shear
+class Setup:
+    """Everything fixed during a run, as the plain arrays the kernels take."""
+
+    def __init__(self, packing: Packing, params: CodeParameters, config: Mapping[str, Any]):
+        self.box = packing.box_length
+        self.volume = self.box**3
+        self.radius = packing.radii.astype(np.float64)
+        self.species, species_radii = kr.species_of(self.radius)
+        self.lub_table = kr.resistance_table(species_radii)
+        mass = params.density * 4.0 / 3.0 * math.pi * self.radius**3
+        self.inv_mass = 1.0 / mass
+        self.inv_inertia = 1.0 / (0.4 * mass * self.radius**2)
+        self.einstein = 1.0 + 10.0 / 3.0 * math.pi * float(np.sum(self.radius**3)) / self.volume
+        vector = np.zeros(kf.N_PARAMS)
+        vector[kf.P_BOX] = self.box
+        vector[kf.P_KN] = params.k_n
+        vector[kf.P_KT] = params.k_t
+        vector[kf.P_MU_C] = params.mu_c
+        vector[kf.P_H_INNER] = params.h_inner
+        vector[kf.P_H_OUTER] = params.h_outer
+        vector[kf.P_HAMAKER] = params.hamaker
+        vector[kf.P_EPS2] = params.eps2
+        vector[kf.P_LARGE_OVERLAP] = config["limits"]["large_overlap"]
+        vector[kf.P_OVERLAP_LIMIT] = config["limits"]["max_overlap"]
+        self.params = vector
+        flags = 0
+        if config["interactions"]["lubrication"]:
+            flags |= kf.USE_LUBRICATION
+        if config["interactions"]["contact"]:
+            flags |= kf.USE_CONTACT
+            if params.mu_c > 0 and params.k_t > 0:
+                flags |= kf.USE_FRICTION
+        if params.hamaker > 0:
+            flags |= kf.USE_ATTRACTION
+        self.flags = flags
+        skin = config["integrator"]["skin"]
+        shear = np.zeros(6)
+        shear[kv.S_PROTOCOL] = kv.OSCILLATORY if params.protocol == OSCILLATORY else kv.STEADY
+        shear[kv.S_GAMMA0] = params.gamma0
+        shear[kv.S_OMEGA] = params.omega
+        shear[kv.S_RATE] = params.rate
+        shear[kv.S_R_LIST] = 2.0 * self.radius.max() + params.h_outer + skin
+        shear[kv.S_SKIN] = skin
+        self.shear = shear
+        integrator = config["integrator"]
+        control = np.zeros(ki.N_CONTROL)
+        control[ki.C_TOL] = integrator["tolerance"]
+        control[ki.C_DT_MAX] = integrator["dt_max"]
+        control[ki.C_DT_MIN] = integrator["dt_min"]
+        control[ki.C_CG_TOL] = integrator["cg_tolerance"]
+        control[ki.C_CG_MAXITER] = 20 * packing.n_particles
+        self.control = control
+        self.capacity = max(64, config["limits"]["max_neighbours"] * packing.n_particles // 2)
 
 
-def _failure_message(status: int, step: int, t: float, diag: np.ndarray) -> str:
+class Stepper:
+    """Advances a run from one sampling instant to the next with one of the integrators."""
+
+    def __init__(self, setup: Setup, state: State, schedule: Schedule):
+        self.setup = setup
+        self.state = state
+        self.schedule = schedule
+        n = state.pos.shape[0]
+        cap = setup.capacity
+        self.scratch_i = np.zeros(cap, dtype=np.int64)
+        self.scratch_j = np.zeros(cap, dtype=np.int64)
+        self.scratch_stretch = np.zeros((cap, 3))
+        self.scratch_touching = np.zeros(cap, dtype=np.int8)
+        self.force = np.zeros((n, 3))
+        self.torque = np.zeros((n, 3))
+        self.stress = np.zeros((4, 6))
+        self.fail_step = np.zeros(1, dtype=np.int64)
+        if schedule.scheme == "verlet":
+            self.vel_pred = np.zeros((n, 3))
+            self.spin_pred = np.zeros((n, 3))
+        else:
+            self.act_k = np.zeros(cap, dtype=np.int64)
+            self.act = np.zeros((cap, ki.N_ACOL))
+            self.blocks = np.zeros((n, 6, 6))
+            self.work = np.zeros((4, n, 6))
+            self.rhs = np.zeros((n, 6))
+            self.stats = np.zeros(ki.N_ISTAT)
+
+    def initialise(self) -> None:
+        """Pair list, affine start velocities and (Verlet) the initial accelerations."""
+        su, st = self.setup, self.state
+        shift0, u_shift0 = kv.lees_edwards_shift(0.0, su.box, su.shear)
+        m = build_pair_list(st.pos, su.box, shift0, su.shear[kv.S_R_LIST], st.pairs[0], st.pairs[1])
+        if m < 0:
+            raise SimulationError(_failure_message(kf.STATUS_NEIGHBOUR_OVERFLOW, 0, 0.0, None))
+        st.n_pairs[0] = m
+        gdot0 = kv.shear_rate(0.0, su.shear)
+        st.vel[:, 0] = gdot0 * (st.pos[:, 1] - 0.5 * su.box)
+        st.vel6[:, 0] = st.vel[:, 0]
+        st.vel6[:, 5] = -0.5 * gdot0
+        st.dt_next[0] = self.schedule.dt
+        if self.schedule.scheme != "verlet":
+            return
+        diag = kf.new_diagnostics()
+        status = kf.compute_forces(
+            st.pos,
+            st.vel,
+            st.spin,
+            su.radius,
+            su.species,
+            su.lub_table,
+            st.pairs[0],
+            st.pairs[1],
+            m,
+            st.stretch,
+            st.touching,
+            shift0,
+            u_shift0,
+            gdot0,
+            su.params,
+            su.flags,
+            self.schedule.dt,
+            False,
+            self.force,
+            self.torque,
+            self.stress,
+            diag,
+            st.active,
+        )
+        if status != kf.STATUS_OK:
+            raise SimulationError(_failure_message(status, 0, 0.0, diag))
+        st.acc[...] = self.force * su.inv_mass[:, None]
+        st.ang_acc[...] = self.torque * su.inv_inertia[:, None]
+        st.active[:] = 0
+
+    def advance(self, k: int, diag: np.ndarray) -> tuple[int, int, float]:
+        """Integrate from sample k-1 to sample k; stresslet sums are left in ``self.stress``.
+
+        Returns (steps taken, CG iterations, smallest step used).
+        """
+        self.stress[...] = 0.0
+        if self.schedule.scheme == "verlet":
+            return self._advance_verlet(k, diag)
+        return self._advance_implicit(k, diag)
+
+    def _advance_verlet(self, k, diag):
+        su, st, sc = self.setup, self.state, self.schedule
+        t0 = sc.time(k - 1)
+        status = kv.advance(
+            sc.steps_per_sample,
+            t0,
+            sc.dt,
+            st.pos,
+            st.vel,
+            st.spin,
+            st.acc,
+            st.ang_acc,
+            su.radius,
+            su.species,
+            su.lub_table,
+            su.inv_mass,
+            su.inv_inertia,
+            su.params,
+            su.flags,
+            su.shear,
+            st.pairs,
+            st.n_pairs,
+            st.stretch,
+            st.touching,
+            st.disp,
+            st.list_state,
+            self.scratch_i,
+            self.scratch_j,
+            self.scratch_stretch,
+            self.scratch_touching,
+            self.vel_pred,
+            self.spin_pred,
+            self.force,
+            self.torque,
+            self.stress,
+            diag,
+            st.active,
+            self.fail_step,
+        )
+        if status != kf.STATUS_OK:
+            step = int(st.steps_done[0]) + int(self.fail_step[0])
+            t_fail = t0 + (int(self.fail_step[0]) + 1) * sc.dt
+            raise SimulationError(_failure_message(status, step, t_fail, diag))
+        st.steps_done[0] += sc.steps_per_sample
+        return sc.steps_per_sample, 0, sc.dt
+
+    def _advance_implicit(self, k, diag):
+        su, st, sc = self.setup, self.state, self.schedule
+        t0, t1 = sc.time(k - 1), sc.time(k)
+        stats = self.stats
+        stats[:] = 0.0
+        stats[ki.I_DT_MIN] = np.inf
+        status, dt_next = ki.advance_implicit(
+            t0,
+            t1,
+            float(st.dt_next[0]),
+            st.pos,
+            st.vel6,
+            su.radius,
+            su.species,
+            su.lub_table,
+            su.params,
+            su.flags,
+            su.shear,
+            su.control,
+            st.pairs,
+            st.n_pairs,
+            st.stretch,
+            st.touching,
+            st.disp,
+            st.list_state,
+            self.scratch_i,
+            self.scratch_j,
+            self.scratch_stretch,
+            self.scratch_touching,
+            self.act_k,
+            self.act,
+            self.blocks,
+            self.work,
+            self.rhs,
+            diag,
+            st.active,
+            stats,
+        )
+        steps = int(stats[ki.I_STEPS])
+        if status != kf.STATUS_OK:
+            raise SimulationError(
+                _failure_message(status, int(st.steps_done[0]) + steps, t0, diag)
+                + f" [implicit integrator, last dt {dt_next:.3g}]"
+            )
+        st.steps_done[0] += steps
+        st.dt_next[0] = dt_next
+        iters = ki.sample_state(
+            t1,
+            st.pos,
+            st.vel6,
+            su.radius,
+            su.species,
+            su.lub_table,
+            su.params,
+            su.flags,
+            su.shear,
+            su.control,
+            st.pairs,
+            st.n_pairs,
+            st.stretch,
+            st.touching,
+            self.act_k,
+            self.act,
+            self.blocks,
+            self.work,
+            self.rhs,
+            diag,
+            st.active,
+            self.stress,
+        )
+        if iters < 0:
+            raise SimulationError(
+                f"conjugate gradients did not converge at the sampling instant t = {t1:.9g}"
+            )
+        if diag[kf.D_BAD_I] >= 0:
+            raise SimulationError(
+                _failure_message(kf.STATUS_OVERLAP, int(st.steps_done[0]), t1, diag)
+            )
+        return steps, int(stats[ki.I_CG_ITERS]) + iters, float(stats[ki.I_DT_MIN])
+
+
+def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) -> str:
     if status == kf.STATUS_OVERLAP:
         return (
             f"overlap {diag[kf.D_BAD_VALUE]:.4g} a_1 between particles {int(diag[kf.D_BAD_I])} "
@@ -208,12 +462,6 @@ def _failure_message(status: int, step: int, t: float, diag: np.ndarray) -> str:
             "limits.max_neighbours x N / 2; the configuration has probably blown up"
         )
     return f"integrator status {status} at step {step} (t = {t:.9g})"
-
-
-def _contacts_now(state: State, radius: np.ndarray, box: float, shift: float) -> np.ndarray:
-    return kf.list_contacts(
-        state.pos, radius, state.pairs[0], state.pairs[1], int(state.n_pairs[0]), box, shift
-    )
 
 
 def checkpoint_path(out_path: str | os.PathLike[str]) -> Path:
@@ -282,28 +530,11 @@ def simulate(
     params = code_parameters(config)
     packing = initial_packing(config)
     schedule = Schedule(config, params)
-    n = packing.n_particles
-    box = packing.box_length
-    capacity = max(64, config["limits"]["max_neighbours"] * n // 2)
-    radius, inv_mass, inv_inertia, pvec, flags, shear = _kernel_inputs(packing, params, config)
-    species, species_radii = kr.species_of(radius)
-    lub_table = kr.resistance_table(species_radii)
+    setup = Setup(packing, params, config)
     stroboscopic = bool(config["record"]["stroboscopic"])
-    state = State(packing, capacity)
-    rec = Recorder(schedule.n_samples, schedule.n_frames, n, stroboscopic)
-
-    scratch_i = np.zeros(capacity, dtype=np.int64)
-    scratch_j = np.zeros(capacity, dtype=np.int64)
-    scratch_stretch = np.zeros((capacity, 3))
-    scratch_touching = np.zeros(capacity, dtype=np.int8)
-    vel_pred = np.zeros((n, 3))
-    spin_pred = np.zeros((n, 3))
-    force = np.zeros((n, 3))
-    torque = np.zeros((n, 3))
-    stress = np.zeros((4, 6))
-    fail_step = np.zeros(1, dtype=np.int64)
-    volume = box**3
-    einstein = 1.0 + 10.0 / 3.0 * math.pi * float(np.sum(radius**3)) / volume
+    state = State(packing, setup.capacity)
+    rec = Recorder(schedule.n_samples, schedule.n_frames, packing.n_particles, stroboscopic)
+    stepper = Stepper(setup, state, schedule)
 
     ckpt = checkpoint_path(out_path)
     start_sample = 0
@@ -311,49 +542,10 @@ def simulate(
     if ckpt.exists():
         start_sample, wall_before = _load_checkpoint(ckpt, sha, state, rec)
     else:
-        # affine start, zero spins; initial forces give a(0)
-        state.vel[:, 0] = kv.shear_rate(0.0, shear) * (state.pos[:, 1] - 0.5 * box)
-        shift0, u_shift0 = kv.lees_edwards_shift(0.0, box, shear)
-        m = build_pair_list(
-            state.pos, box, shift0, shear[kv.S_R_LIST], state.pairs[0], state.pairs[1]
-        )
-        if m < 0:
-            raise SimulationError(_failure_message(kf.STATUS_NEIGHBOUR_OVERFLOW, 0, 0.0, stress))
-        state.n_pairs[0] = m
-        diag = kf.new_diagnostics()
-        status = kf.compute_forces(
-            state.pos,
-            state.vel,
-            state.spin,
-            radius,
-            species,
-            lub_table,
-            state.pairs[0],
-            state.pairs[1],
-            m,
-            state.stretch,
-            state.touching,
-            shift0,
-            u_shift0,
-            kv.shear_rate(0.0, shear),
-            pvec,
-            flags,
-            schedule.dt,
-            False,
-            force,
-            torque,
-            stress,
-            diag,
-            state.active,
-        )
-        if status != kf.STATUS_OK:
-            raise SimulationError(_failure_message(status, 0, 0.0, diag))
-        state.acc[...] = force * inv_mass[:, None]
-        state.ang_acc[...] = torque * inv_inertia[:, None]
-        state.active[:] = 0
+        stepper.initialise()
         if stroboscopic:
             rec.positions[0] = state.pos
-            rec.frame_shift[0] = shift0
+            rec.frame_shift[0] = kv.lees_edwards_shift(0.0, setup.box, setup.shear)[0]
 
     progress = _progress(config, schedule.n_samples, start_sample)
     wall_start = time.perf_counter()
@@ -363,84 +555,23 @@ def simulate(
     stop_at = schedule.n_samples
     if stop_after_samples is not None:
         stop_at = min(stop_at, start_sample + stop_after_samples)
-    steps_done = start_sample * schedule.steps_per_sample
-    for k in range(start_sample + 1, stop_at + 1):
-        t0 = schedule.time(k - 1)
-        stress[...] = 0.0
-        diag = kf.new_diagnostics()
-        status = kv.advance(
-            schedule.steps_per_sample,
-            t0,
-            schedule.dt,
-            state.pos,
-            state.vel,
-            state.spin,
-            state.acc,
-            state.ang_acc,
-            radius,
-            species,
-            lub_table,
-            inv_mass,
-            inv_inertia,
-            pvec,
-            flags,
-            shear,
-            state.pairs,
-            state.n_pairs,
-            state.stretch,
-            state.touching,
-            state.disp,
-            state.list_state,
-            scratch_i,
-            scratch_j,
-            scratch_stretch,
-            scratch_touching,
-            vel_pred,
-            spin_pred,
-            force,
-            torque,
-            stress,
-            diag,
-            state.active,
-            fail_step,
-        )
-        if status != kf.STATUS_OK:
-            step = steps_done + int(fail_step[0])
-            t_fail = t0 + (int(fail_step[0]) + 1) * schedule.dt
-            progress.close()
-            raise SimulationError(_failure_message(status, step, t_fail, diag))
-        steps_done += schedule.steps_per_sample
-        i = k - 1
-        t = schedule.time(k)
-        rec.stress[i] = stress / volume
-        rec.stress[i, kf.C_STK, :] = 0.0
-        rec.stress[i, kf.C_STK, 3] = kv.shear_rate(t, shear) * einstein
-        rec.dt[i] = schedule.dt
-        rec.max_overlap[i] = diag[kf.D_MAX_OVERLAP]
-        rec.max_tangential_stretch[i] = diag[kf.D_MAX_STRETCH]
-        rec.min_gap[i] = diag[kf.D_MIN_GAP]
-        rec.n_contacts[i] = int(diag[kf.D_N_CONTACTS])
-        rec.n_large_overlaps[i] = int(diag[kf.D_N_LARGE_OVERLAP])
-        rec.n_list_builds[i] = int(state.list_state[kv.L_N_BUILDS])
-        if stroboscopic and k % schedule.per_frame == 0:
-            frame = k // schedule.per_frame
-            shift, _ = kv.lees_edwards_shift(t, box, shear)
-            rec.positions[frame] = state.pos
-            rec.frame_shift[frame] = shift
-            rec.active[frame - 1] = state.active
-            state.active[:] = 0
-            contacts = _contacts_now(state, radius, box, shift)
-            rec.contact_frame.append(np.full(contacts.shape[0], frame, dtype=np.int64))
-            rec.contact_pairs.append(contacts)
-        progress.update(1)
-        now = time.perf_counter()
-        due = (every_samples and k % every_samples == 0) or (
-            every_seconds and now - last_checkpoint >= every_seconds
-        )
-        if due and k < schedule.n_samples:
-            _save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
-            last_checkpoint = now
-    progress.close()
+    try:
+        for k in range(start_sample + 1, stop_at + 1):
+            diag = kf.new_diagnostics()
+            steps, cg_iterations, dt_min = stepper.advance(k, diag)
+            _record_sample(rec, k - 1, stepper, setup, schedule, diag, steps, cg_iterations, dt_min)
+            if stroboscopic and k % schedule.per_frame == 0:
+                _record_frame(rec, k, state, setup, schedule)
+            progress.update(1)
+            now = time.perf_counter()
+            due = (every_samples and k % every_samples == 0) or (
+                every_seconds and now - last_checkpoint >= every_seconds
+            )
+            if due and k < schedule.n_samples:
+                _save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
+                last_checkpoint = now
+    finally:
+        progress.close()
     wall = wall_before + time.perf_counter() - wall_start
     if stop_at < schedule.n_samples:
         _save_checkpoint(ckpt, sha, stop_at, state, rec, wall)
@@ -453,14 +584,48 @@ def simulate(
         schedule=schedule,
         state=state,
         recorder=rec,
-        shear=shear,
         wall_time=wall,
-        n_steps=steps_done,
         sr_definition=SR_DEFINITIONS[params.protocol],
     )
     write_dataset(ds, out_path)
     ckpt.unlink(missing_ok=True)
     return Path(out_path)
+
+
+def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations, dt_min):
+    t = schedule.time(i + 1)
+    rec.stress[i] = stepper.stress / setup.volume
+    rec.stress[i, kf.C_STK, :] = 0.0
+    rec.stress[i, kf.C_STK, 3] = kv.shear_rate(t, setup.shear) * setup.einstein
+    rec.dt[i] = dt_min
+    rec.steps[i] = steps
+    rec.cg_iterations[i] = cg_iterations
+    rec.max_overlap[i] = diag[kf.D_MAX_OVERLAP]
+    rec.max_tangential_stretch[i] = diag[kf.D_MAX_STRETCH]
+    rec.min_gap[i] = diag[kf.D_MIN_GAP]
+    rec.n_contacts[i] = int(diag[kf.D_N_CONTACTS])
+    rec.n_large_overlaps[i] = int(diag[kf.D_N_LARGE_OVERLAP])
+    rec.n_list_builds[i] = int(stepper.state.list_state[kv.L_N_BUILDS])
+
+
+def _record_frame(rec, k, state, setup, schedule):
+    frame = k // schedule.per_frame
+    shift, _ = kv.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
+    rec.positions[frame] = state.pos
+    rec.frame_shift[frame] = shift
+    rec.active[frame - 1] = state.active
+    state.active[:] = 0
+    contacts = kf.list_contacts(
+        state.pos,
+        setup.radius,
+        state.pairs[0],
+        state.pairs[1],
+        int(state.n_pairs[0]),
+        setup.box,
+        shift,
+    )
+    rec.contact_frame.append(np.full(contacts.shape[0], frame, dtype=np.int64))
+    rec.contact_pairs.append(contacts)
 
 
 def _progress(config: Mapping[str, Any], total: int, initial: int):

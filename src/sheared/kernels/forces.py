@@ -74,7 +74,7 @@ def new_diagnostics() -> np.ndarray:
 
 
 @nb.njit(cache=True, inline="always")
-def _add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
+def add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
     stress[c, 0] += fx * rx
     stress[c, 1] += fy * ry
     stress[c, 2] += fz * rz
@@ -89,37 +89,49 @@ def _add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
 
 
 @nb.njit(cache=True, inline="always")
-def _lubrication(i, j, coef, gap, nx, ny, nz, du, spin, h_inner, out):
-    """Lubrication force on i (out[0:3]) and torques on i (out[3:6]) and j (out[6:9]).
+def lubrication_scalars(coef, gap, h_inner, out):
+    """The seven resistances of a pair at surface gap ``gap`` into ``out[0:7]``.
 
-    ``coef`` is the row of :func:`sheared.kernels.resistance.resistance_table` for the pair.
+    Order: X_A, Y_A, Y_B_ii, Y_B_ji, Y_C_ii, Y_C_ij, Y_C_jj. ``coef`` is the row of
+    :func:`sheared.kernels.resistance.resistance_table` for the pair's species.
     """
     delta = max(gap, h_inner) * coef[kr.T_GAP_SCALE]
     log_term = math.log(1.0 / delta)
-    x_a = coef[kr.T_XA1] / delta + coef[kr.T_XA2] * log_term
-    y_a = coef[kr.T_YA] * log_term
-    y_b_ii = coef[kr.T_YB_II] * log_term
-    y_b_ji = coef[kr.T_YB_JI] * log_term
-    y_c_ii = coef[kr.T_YC_II] * log_term
-    y_c_ij = coef[kr.T_YC_IJ] * log_term
-    y_c_jj = coef[kr.T_YC_JJ] * log_term
+    out[0] = coef[kr.T_XA1] / delta + coef[kr.T_XA2] * log_term
+    out[1] = coef[kr.T_YA] * log_term
+    out[2] = coef[kr.T_YB_II] * log_term
+    out[3] = coef[kr.T_YB_JI] * log_term
+    out[4] = coef[kr.T_YC_II] * log_term
+    out[5] = coef[kr.T_YC_IJ] * log_term
+    out[6] = coef[kr.T_YC_JJ] * log_term
+
+
+@nb.njit(cache=True, inline="always")
+def lubrication_action(res, nx, ny, nz, du, wi, wj, out):
+    """Lubrication force on i (out[0:3]) and torques on i (out[3:6]) and j (out[6:9]).
+
+    ``res`` holds the scalars of :func:`lubrication_scalars`; ``du = u_i - u_j`` (image
+    velocity of j), ``wi``/``wj`` the absolute spins. The map (du, wi, wj) -> forces is linear
+    and minus a symmetric positive semi-definite matrix.
+    """
+    x_a = res[0]
+    y_a = res[1]
+    y_b_ii = res[2]
+    y_b_ji = res[3]
+    y_c_ii = res[4]
+    y_c_ij = res[5]
+    y_c_jj = res[6]
     un = du[0] * nx + du[1] * ny + du[2] * nz
     utx = du[0] - un * nx
     uty = du[1] - un * ny
     utz = du[2] - un * nz
-    wix = spin[i, 0]
-    wiy = spin[i, 1]
-    wiz = spin[i, 2]
-    wjx = spin[j, 0]
-    wjy = spin[j, 1]
-    wjz = spin[j, 2]
     # w x n for both spins
-    cix = wiy * nz - wiz * ny
-    ciy = wiz * nx - wix * nz
-    ciz = wix * ny - wiy * nx
-    cjx = wjy * nz - wjz * ny
-    cjy = wjz * nx - wjx * nz
-    cjz = wjx * ny - wjy * nx
+    cix = wi[1] * nz - wi[2] * ny
+    ciy = wi[2] * nx - wi[0] * nz
+    ciz = wi[0] * ny - wi[1] * nx
+    cjx = wj[1] * nz - wj[2] * ny
+    cjy = wj[2] * nx - wj[0] * nz
+    cjz = wj[0] * ny - wj[1] * nx
     out[0] = -(x_a * un * nx + y_a * utx) + y_b_ii * cix + y_b_ji * cjx
     out[1] = -(x_a * un * ny + y_a * uty) + y_b_ii * ciy + y_b_ji * cjy
     out[2] = -(x_a * un * nz + y_a * utz) + y_b_ii * ciz + y_b_ji * cjz
@@ -128,16 +140,16 @@ def _lubrication(i, j, coef, gap, nx, ny, nz, du, spin, h_inner, out):
     dny = du[2] * nx - du[0] * nz
     dnz = du[0] * ny - du[1] * nx
     # tangential projections of the spin combinations
-    sx = y_c_ii * wix + y_c_ij * wjx
-    sy = y_c_ii * wiy + y_c_ij * wjy
-    sz = y_c_ii * wiz + y_c_ij * wjz
+    sx = y_c_ii * wi[0] + y_c_ij * wj[0]
+    sy = y_c_ii * wi[1] + y_c_ij * wj[1]
+    sz = y_c_ii * wi[2] + y_c_ij * wj[2]
     sn = sx * nx + sy * ny + sz * nz
     out[3] = -y_b_ii * dnx - (sx - sn * nx)
     out[4] = -y_b_ii * dny - (sy - sn * ny)
     out[5] = -y_b_ii * dnz - (sz - sn * nz)
-    sx = y_c_ij * wix + y_c_jj * wjx
-    sy = y_c_ij * wiy + y_c_jj * wjy
-    sz = y_c_ij * wiz + y_c_jj * wjz
+    sx = y_c_ij * wi[0] + y_c_jj * wj[0]
+    sy = y_c_ij * wi[1] + y_c_jj * wj[1]
+    sz = y_c_ij * wi[2] + y_c_jj * wj[2]
     sn = sx * nx + sy * ny + sz * nz
     out[6] = -y_b_ji * dnx - (sx - sn * nx)
     out[7] = -y_b_ji * dny - (sy - sn * ny)
@@ -278,6 +290,7 @@ def compute_forces(
         torque[i, 2] = -rot * (spin[i, 2] + 0.5 * gdot)
 
     du = np.empty(3)
+    res = np.empty(7)
     lub = np.empty(9)
     ctt = np.empty(6)
     n_contacts = 0
@@ -304,9 +317,8 @@ def compute_forces(
         fy = 0.0
         fz = 0.0
         if use_lub:
-            _lubrication(
-                i, j, lub_table[species[i], species[j]], gap, nx, ny, nz, du, spin, h_inner, lub
-            )
+            lubrication_scalars(lub_table[species[i], species[j]], gap, h_inner, res)
+            lubrication_action(res, nx, ny, nz, du, spin[i], spin[j], lub)
             fx += lub[0]
             fy += lub[1]
             fz += lub[2]
@@ -317,7 +329,7 @@ def compute_forces(
             torque[j, 1] += lub[7]
             torque[j, 2] += lub[8]
             if want_stress:
-                _add_stress(stress, C_LUB, lub[0], lub[1], lub[2], dx, dy, dz, True)
+                add_stress(stress, C_LUB, lub[0], lub[1], lub[2], dx, dy, dz, True)
         if gap < 0.0:
             overlap = -gap
             n_contacts += 1
@@ -368,7 +380,7 @@ def compute_forces(
                 torque[j, 1] += a_j * ty
                 torque[j, 2] += a_j * tz
                 if want_stress:
-                    _add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
+                    add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
             touching[k] = 1
         else:
             touching[k] = 0
@@ -379,7 +391,7 @@ def compute_forces(
             fy += fa * ny
             fz += fa * nz
             if want_stress:
-                _add_stress(stress, C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)
+                add_stress(stress, C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)
         force[i, 0] += fx
         force[i, 1] += fy
         force[i, 2] += fz

@@ -110,8 +110,11 @@ properties:
     properties:
       scheme:
         type: string
-        enum: [verlet]
-        description: verlet = the small-inertia explicit reference scheme of model.md §1.1.
+        enum: [verlet, implicit]
+        description: >
+          verlet = the small-inertia explicit reference scheme of model.md §1.1 (fixed dt);
+          implicit = the overdamped (St -> 0) scheme with implicit contact springs and
+          adaptive steps (dt_max, dt_min, tolerance, cg_tolerance).
         default: verlet
       St:
         type: number
@@ -127,6 +130,32 @@ properties:
           Largest time step, units of 1/gdot_ref (authors: 2e-4 at gdot_ref = 0.005, i.e. 1e-6).
           The step actually used is shortened so that whole steps land on every sampling instant.
         default: 1.0e-6
+      dt_max:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: Largest step of the implicit scheme, units of 1/gdot_ref.
+        default: 0.01
+      dt_min:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.01
+        description: Smallest step of the implicit scheme; needing a shorter one is an error.
+        default: 1.0e-9
+      tolerance:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: >
+          Displacement budget of the implicit scheme per step: non-affine displacement
+          <= tolerance * a_1 and gap closure <= tolerance * max(h, h_inner).
+        default: 0.05
+      cg_tolerance:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.01
+        description: Relative residual at which the conjugate-gradient solve stops.
+        default: 1.0e-8
       skin:
         type: number
         exclusiveMinimum: 0.0

@@ -1,0 +1,947 @@
+"""Overdamped (St -> 0) integrator with implicit contact springs and adaptive steps.
+
+Each step solves the force balance of every sphere for the velocities V = (u_i, w_i):
+
+    (R_S + R_L + dt K_C) V = R_S V_inf - sum_p R_p V_off,p + F_C(x_n) + F_A(x_n)
+
+R_S: one-body Stokes drag; R_L: the pair lubrication resistance (model.md §3); K_C: the
+stiffness of the contact springs (normal k_n n n on the relative translation, tangential k_t on
+the contact-point slip of sticking contacts), so that the contact forces are evaluated at the
+end of the step, F_C(x_n) + dt K_C V (backward Euler in the springs): the step is not limited by
+k_n or k_t. V_off,p carries the Lees-Edwards velocity offset of pairs across the sheared faces.
+Coulomb sliding is enforced by an active-set iteration: a contact whose trial tangential force
+exceeds mu_c |F_n| is re-solved with the tangential spring replaced by the sliding force.
+
+The matrix is symmetric positive definite (drag is diagonal and positive, the pair terms are
+positive semi-definite), so the solve is preconditioned conjugate gradients (6x6 block Jacobi,
+warm-started from the last velocities), matrix-free over the pair list, fully compiled.
+
+Positions advance by x_{n+1} = x_n + dt u (first order). The step is adapted so that no sphere
+moves (non-affinely) by more than ``tol * a_1`` and no gap closes by more than
+``tol * max(h, h_inner)`` per step, and always lands exactly on the end of the interval.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from sheared.kernels import forces as kf
+from sheared.kernels.lees_edwards import pair_vector, wrap_into_box
+from sheared.kernels.verlet import (
+    L_N_BUILDS,
+    L_STRAIN_SINCE_BUILD,
+    S_R_LIST,
+    S_SKIN,
+    lees_edwards_shift,
+    rebuild_pairs,
+    shear_rate,
+)
+
+# Columns of the active-pair float table.
+A_NX = 0
+A_NY = 1
+A_NZ = 2
+A_GAP = 3
+A_OFF = 4  # Lees-Edwards x-velocity offset of j's image
+A_KN_DT = 5  # implicit normal stiffness times dt (0 if not touching)
+A_KT_DT = 6  # implicit tangential stiffness times dt (0 unless a sticking frictional contact)
+A_RES = 7  # 7 lubrication scalars (X_A ... Y_C_jj), zero when lubrication is off
+A_FN = 14  # explicit normal spring + van der Waals force on i (3)
+A_FT = 17  # explicit tangential force on i (3): -k_t xi (stick) or the sliding force
+A_KN = 20  # k_n when touching (for the sliding test)
+N_ACOL = 21
+
+# Indices of the integrator control vector.
+C_TOL = 0
+C_DT_MAX = 1
+C_DT_MIN = 2
+C_CG_TOL = 3
+C_CG_MAXITER = 4
+N_CONTROL = 5
+
+# Integrator statistics vector (accumulated by the caller over a sample).
+I_STEPS = 0
+I_CG_ITERS = 1
+I_RESOLVES = 2
+I_SLIDES = 3
+I_DT_MIN = 4
+I_DT_MAX = 5
+I_LAST_DT = 6
+I_MAX_RESIDUAL = 7
+N_ISTAT = 8
+
+STATUS_CG_FAILED = 4
+STATUS_STEP_TOO_SMALL = 5
+
+
+@nb.njit(cache=True)
+def collect_pairs(
+    pos,
+    radius,
+    species,
+    lub_table,
+    pairs,
+    n_pairs,
+    stretch,
+    touching,
+    shift,
+    u_shift,
+    params,
+    flags,
+    act_k,
+    act,
+    diag,
+    active,
+):
+    """Geometry, resistances and explicit forces of every pair with gap < h_outer.
+
+    Tangential stretches are projected onto the current tangent plane (and reset for new
+    contacts). Returns the number of active pairs written to ``act_k`` / ``act``.
+    """
+    box = params[kf.P_BOX]
+    h_inner = params[kf.P_H_INNER]
+    h_outer = params[kf.P_H_OUTER]
+    hamaker = params[kf.P_HAMAKER]
+    eps2 = params[kf.P_EPS2]
+    k_n = params[kf.P_KN]
+    k_t = params[kf.P_KT]
+    use_lub = (flags & kf.USE_LUBRICATION) != 0
+    use_contact = (flags & kf.USE_CONTACT) != 0
+    use_friction = (flags & kf.USE_FRICTION) != 0
+    use_vdw = (flags & kf.USE_ATTRACTION) != 0
+    res = np.zeros(7)
+    m = 0
+    n_contacts = 0
+    for k in range(n_pairs):
+        i = pairs[0, k]
+        j = pairs[1, k]
+        dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        gap = dist - radius[i] - radius[j]
+        if gap >= h_outer:
+            touching[k] = 0
+            continue
+        nx = dx / dist
+        ny = dy / dist
+        nz = dz / dist
+        row = act[m]
+        row[A_NX] = nx
+        row[A_NY] = ny
+        row[A_NZ] = nz
+        row[A_GAP] = gap
+        row[A_OFF] = image * u_shift
+        if use_lub:
+            kf.lubrication_scalars(lub_table[species[i], species[j]], gap, h_inner, res)
+            for c in range(7):
+                row[A_RES + c] = res[c]
+        else:
+            for c in range(7):
+                row[A_RES + c] = 0.0
+        fnx = 0.0
+        fny = 0.0
+        fnz = 0.0
+        row[A_FT] = 0.0
+        row[A_FT + 1] = 0.0
+        row[A_FT + 2] = 0.0
+        row[A_KN_DT] = 0.0
+        row[A_KT_DT] = 0.0
+        row[A_KN] = 0.0
+        if gap < diag[kf.D_MIN_GAP]:
+            diag[kf.D_MIN_GAP] = gap
+        if gap < 0.0:
+            overlap = -gap
+            n_contacts += 1
+            active[i] = 1
+            active[j] = 1
+            if overlap > diag[kf.D_MAX_OVERLAP]:
+                diag[kf.D_MAX_OVERLAP] = overlap
+            if overlap > params[kf.P_LARGE_OVERLAP]:
+                diag[kf.D_N_LARGE_OVERLAP] += 1
+            if overlap > params[kf.P_OVERLAP_LIMIT] and diag[kf.D_BAD_I] < 0:
+                diag[kf.D_BAD_I] = i
+                diag[kf.D_BAD_J] = j
+                diag[kf.D_BAD_VALUE] = overlap
+            if use_contact:
+                row[A_KN] = k_n
+                fnx -= k_n * overlap * nx
+                fny -= k_n * overlap * ny
+                fnz -= k_n * overlap * nz
+                if use_friction:
+                    if touching[k] == 0:
+                        stretch[k, 0] = 0.0
+                        stretch[k, 1] = 0.0
+                        stretch[k, 2] = 0.0
+                    xn = stretch[k, 0] * nx + stretch[k, 1] * ny + stretch[k, 2] * nz
+                    stretch[k, 0] -= xn * nx
+                    stretch[k, 1] -= xn * ny
+                    stretch[k, 2] -= xn * nz
+                    row[A_FT] = -k_t * stretch[k, 0]
+                    row[A_FT + 1] = -k_t * stretch[k, 1]
+                    row[A_FT + 2] = -k_t * stretch[k, 2]
+            touching[k] = 1
+        else:
+            touching[k] = 0
+        if use_vdw:
+            abar = 2.0 * radius[i] * radius[j] / (radius[i] + radius[j])
+            fa = hamaker * abar / (12.0 * (gap * gap + eps2))
+            fnx += fa * nx
+            fny += fa * ny
+            fnz += fa * nz
+        row[A_FN] = fnx
+        row[A_FN + 1] = fny
+        row[A_FN + 2] = fnz
+        act_k[m] = k
+        m += 1
+    diag[kf.D_N_CONTACTS] = n_contacts
+    return m
+
+
+@nb.njit(cache=True, inline="always")
+def _pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
+    """Velocity-dependent force on i and torques on i and j of one active pair.
+
+    Lubrication (model.md §3) plus the implicit spring increments dt K_C of a touching pair;
+    linear in (du, w_i, w_j) with du = u_i - u_j. Written out in scalars because it is the
+    innermost operation of every conjugate-gradient iteration.
+    Returns (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz).
+    """
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    x_a = row[A_RES]
+    y_a = row[A_RES + 1]
+    y_b_ii = row[A_RES + 2]
+    y_b_ji = row[A_RES + 3]
+    y_c_ii = row[A_RES + 4]
+    y_c_ij = row[A_RES + 5]
+    y_c_jj = row[A_RES + 6]
+    kn_dt = row[A_KN_DT]
+    kt_dt = row[A_KT_DT]
+    un = dux * nx + duy * ny + duz * nz
+    cn = x_a + kn_dt
+    fx = -(cn * un * nx + y_a * (dux - un * nx))
+    fy = -(cn * un * ny + y_a * (duy - un * ny))
+    fz = -(cn * un * nz + y_a * (duz - un * nz))
+    fx += y_b_ii * (wiy * nz - wiz * ny) + y_b_ji * (wjy * nz - wjz * ny)
+    fy += y_b_ii * (wiz * nx - wix * nz) + y_b_ji * (wjz * nx - wjx * nz)
+    fz += y_b_ii * (wix * ny - wiy * nx) + y_b_ji * (wjx * ny - wjy * nx)
+    dnx = duy * nz - duz * ny
+    dny = duz * nx - dux * nz
+    dnz = dux * ny - duy * nx
+    sx = y_c_ii * wix + y_c_ij * wjx
+    sy = y_c_ii * wiy + y_c_ij * wjy
+    sz = y_c_ii * wiz + y_c_ij * wjz
+    sn = sx * nx + sy * ny + sz * nz
+    tix = -y_b_ii * dnx - (sx - sn * nx)
+    tiy = -y_b_ii * dny - (sy - sn * ny)
+    tiz = -y_b_ii * dnz - (sz - sn * nz)
+    sx = y_c_ij * wix + y_c_jj * wjx
+    sy = y_c_ij * wiy + y_c_jj * wjy
+    sz = y_c_ij * wiz + y_c_jj * wjz
+    sn = sx * nx + sy * ny + sz * nz
+    tjx = -y_b_ji * dnx - (sx - sn * nx)
+    tjy = -y_b_ji * dny - (sy - sn * ny)
+    tjz = -y_b_ji * dnz - (sz - sn * nz)
+    if kt_dt > 0.0:
+        wx = a_i * wix + a_j * wjx
+        wy = a_i * wiy + a_j * wjy
+        wz = a_i * wiz + a_j * wjz
+        px = dux + wy * nz - wz * ny
+        py = duy + wz * nx - wx * nz
+        pz = duz + wx * ny - wy * nx
+        pn = px * nx + py * ny + pz * nz
+        ftx = -kt_dt * (px - pn * nx)
+        fty = -kt_dt * (py - pn * ny)
+        ftz = -kt_dt * (pz - pn * nz)
+        fx += ftx
+        fy += fty
+        fz += ftz
+        cx = ny * ftz - nz * fty
+        cy = nz * ftx - nx * ftz
+        cz = nx * fty - ny * ftx
+        tix += a_i * cx
+        tiy += a_i * cy
+        tiz += a_i * cz
+        tjx += a_j * cx
+        tjy += a_j * cy
+        tjz += a_j * cz
+    return fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz
+
+
+@nb.njit(cache=True)
+def apply_resistance(x, radius, act_k, act, m, pairs, y):
+    """y = (R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
+    n = x.shape[0]
+    for i in range(n):
+        a = radius[i]
+        ct = 6.0 * math.pi * a
+        cr = 8.0 * math.pi * a * a * a
+        y[i, 0] = ct * x[i, 0]
+        y[i, 1] = ct * x[i, 1]
+        y[i, 2] = ct * x[i, 2]
+        y[i, 3] = cr * x[i, 3]
+        y[i, 4] = cr * x[i, 4]
+        y[i, 5] = cr * x[i, 5]
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz = _pair_response(
+            act[p],
+            radius[i],
+            radius[j],
+            x[i, 0] - x[j, 0],
+            x[i, 1] - x[j, 1],
+            x[i, 2] - x[j, 2],
+            x[i, 3],
+            x[i, 4],
+            x[i, 5],
+            x[j, 3],
+            x[j, 4],
+            x[j, 5],
+        )
+        y[i, 0] -= fx
+        y[i, 1] -= fy
+        y[i, 2] -= fz
+        y[j, 0] += fx
+        y[j, 1] += fy
+        y[j, 2] += fz
+        y[i, 3] -= tix
+        y[i, 4] -= tiy
+        y[i, 5] -= tiz
+        y[j, 3] -= tjx
+        y[j, 4] -= tjy
+        y[j, 5] -= tjz
+
+
+@nb.njit(cache=True)
+def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
+    """Right-hand side: drag towards the imposed flow, Lees-Edwards offsets, explicit forces."""
+    n = pos.shape[0]
+    half = 0.5 * box
+    for i in range(n):
+        a = radius[i]
+        b[i, 0] = 6.0 * math.pi * a * gdot * (pos[i, 1] - half)
+        b[i, 1] = 0.0
+        b[i, 2] = 0.0
+        b[i, 3] = 0.0
+        b[i, 4] = 0.0
+        b[i, 5] = -8.0 * math.pi * a * a * a * 0.5 * gdot
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        row = act[p]
+        fx = row[A_FN] + row[A_FT]
+        fy = row[A_FN + 1] + row[A_FT + 1]
+        fz = row[A_FN + 2] + row[A_FT + 2]
+        a_i = radius[i]
+        a_j = radius[j]
+        # tangential explicit force exerts n x F_t torques on both spheres
+        nx = row[A_NX]
+        ny = row[A_NY]
+        nz = row[A_NZ]
+        tx = ny * row[A_FT + 2] - nz * row[A_FT + 1]
+        ty = nz * row[A_FT] - nx * row[A_FT + 2]
+        tz = nx * row[A_FT + 1] - ny * row[A_FT]
+        b[i, 3] += a_i * tx
+        b[i, 4] += a_i * ty
+        b[i, 5] += a_i * tz
+        b[j, 3] += a_j * tx
+        b[j, 4] += a_j * ty
+        b[j, 5] += a_j * tz
+        if row[A_OFF] != 0.0:
+            # j's image moves with the extra velocity A_OFF along x
+            ox, oy, oz, oix, oiy, oiz, ojx, ojy, ojz = _pair_response(
+                row, a_i, a_j, -row[A_OFF], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+            )
+            fx += ox
+            fy += oy
+            fz += oz
+            b[i, 3] += oix
+            b[i, 4] += oiy
+            b[i, 5] += oiz
+            b[j, 3] += ojx
+            b[j, 4] += ojy
+            b[j, 5] += ojz
+        b[i, 0] += fx
+        b[i, 1] += fy
+        b[i, 2] += fz
+        b[j, 0] -= fx
+        b[j, 1] -= fy
+        b[j, 2] -= fz
+
+
+@nb.njit(cache=True)
+def block_preconditioner(radius, act_k, act, m, pairs, blocks):
+    """Cholesky factors of the 6x6 diagonal blocks of the matrix, one per sphere."""
+    n = radius.shape[0]
+    blocks[:] = 0.0
+    for i in range(n):
+        a = radius[i]
+        for c in range(3):
+            blocks[i, c, c] = 6.0 * math.pi * a
+            blocks[i, c + 3, c + 3] = 8.0 * math.pi * a * a * a
+    e = np.zeros(6)
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        a_i = radius[i]
+        a_j = radius[j]
+        row = act[p]
+        for col in range(6):
+            e[:] = 0.0
+            e[col] = 1.0
+            # unit velocity of sphere i: column col of the (i, i) block
+            fx, fy, fz, tix, tiy, tiz, _, _, _ = _pair_response(
+                row, a_i, a_j, e[0], e[1], e[2], e[3], e[4], e[5], 0.0, 0.0, 0.0
+            )
+            blocks[i, 0, col] -= fx
+            blocks[i, 1, col] -= fy
+            blocks[i, 2, col] -= fz
+            blocks[i, 3, col] -= tix
+            blocks[i, 4, col] -= tiy
+            blocks[i, 5, col] -= tiz
+            # unit velocity of sphere j: column col of the (j, j) block
+            fx, fy, fz, _, _, _, tjx, tjy, tjz = _pair_response(
+                row, a_i, a_j, -e[0], -e[1], -e[2], 0.0, 0.0, 0.0, e[3], e[4], e[5]
+            )
+            blocks[j, 0, col] += fx
+            blocks[j, 1, col] += fy
+            blocks[j, 2, col] += fz
+            blocks[j, 3, col] -= tjx
+            blocks[j, 4, col] -= tjy
+            blocks[j, 5, col] -= tjz
+    for i in range(n):
+        b = blocks[i]
+        for c in range(6):
+            s = b[c, c]
+            for q in range(c):
+                s -= b[c, q] * b[c, q]
+            if s <= 0.0:
+                return False
+            d = math.sqrt(s)
+            b[c, c] = d
+            for r in range(c + 1, 6):
+                s = 0.5 * (b[r, c] + b[c, r])
+                for q in range(c):
+                    s -= b[r, q] * b[c, q]
+                b[r, c] = s / d
+    return True
+
+
+@nb.njit(cache=True, inline="always")
+def _precondition(blocks, r, z):
+    n = r.shape[0]
+    tmp = np.empty(6)
+    for i in range(n):
+        b = blocks[i]
+        for c in range(6):
+            s = r[i, c]
+            for q in range(c):
+                s -= b[c, q] * tmp[q]
+            tmp[c] = s / b[c, c]
+        for c in range(5, -1, -1):
+            s = tmp[c]
+            for q in range(c + 1, 6):
+                s -= b[q, c] * z[i, q]
+            z[i, c] = s / b[c, c]
+
+
+@nb.njit(cache=True)
+def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work):
+    """Preconditioned CG for (R_S + R_L + dt K_C) x = b, warm-started from ``x``.
+
+    Returns (iterations, relative residual); iterations = -1 if not converged.
+    """
+    r = work[0]
+    z = work[1]
+    p = work[2]
+    q = work[3]
+    if not block_preconditioner(radius, act_k, act, m, pairs, blocks):
+        return -1, np.inf
+    n = b.shape[0]
+    apply_resistance(x, radius, act_k, act, m, pairs, q)
+    b2 = 0.0
+    r2 = 0.0
+    for i in range(n):
+        for c in range(6):
+            b2 += b[i, c] * b[i, c]
+            r[i, c] = b[i, c] - q[i, c]
+            r2 += r[i, c] * r[i, c]
+    if b2 == 0.0:
+        x[:] = 0.0
+        return 0, 0.0
+    b_norm = math.sqrt(b2)
+    _precondition(blocks, r, z)
+    rz = 0.0
+    for i in range(n):
+        for c in range(6):
+            p[i, c] = z[i, c]
+            rz += r[i, c] * z[i, c]
+    res = math.sqrt(r2) / b_norm
+    it = 0
+    while res > tol:
+        if it >= maxiter:
+            return -1, res
+        apply_resistance(p, radius, act_k, act, m, pairs, q)
+        pq = 0.0
+        for i in range(n):
+            for c in range(6):
+                pq += p[i, c] * q[i, c]
+        alpha = rz / pq
+        r2 = 0.0
+        for i in range(n):
+            for c in range(6):
+                x[i, c] += alpha * p[i, c]
+                r[i, c] -= alpha * q[i, c]
+                r2 += r[i, c] * r[i, c]
+        res = math.sqrt(r2) / b_norm
+        _precondition(blocks, r, z)
+        rz_new = 0.0
+        for i in range(n):
+            for c in range(6):
+                rz_new += r[i, c] * z[i, c]
+        beta = rz_new / rz
+        for i in range(n):
+            for c in range(6):
+                p[i, c] = z[i, c] + beta * p[i, c]
+        rz = rz_new
+        it += 1
+    return it, res
+
+
+@nb.njit(cache=True)
+def _set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch):
+    """Implicit spring stiffnesses for step dt: every contact closed, every one sticking."""
+    for p in range(m):
+        row = act[p]
+        if row[A_KT_DT] == -2.0:
+            # re-close a contact opened by a previous attempt with another dt
+            overlap = -row[A_GAP]
+            row[A_FN] -= row[A_KN] * overlap * row[A_NX]
+            row[A_FN + 1] -= row[A_KN] * overlap * row[A_NY]
+            row[A_FN + 2] -= row[A_KN] * overlap * row[A_NZ]
+        row[A_KN_DT] = row[A_KN] * dt
+        if use_friction and row[A_KN] != 0.0:
+            k = act_k[p]
+            row[A_KT_DT] = k_t * dt
+            row[A_FT] = -k_t * stretch[k, 0]
+            row[A_FT + 1] = -k_t * stretch[k, 1]
+            row[A_FT + 2] = -k_t * stretch[k, 2]
+        else:
+            row[A_KT_DT] = 0.0
+
+
+@nb.njit(cache=True)
+def _slip_and_normal(row, a_i, a_j, vel, i, j, dt):
+    """Relative normal velocity du.n and contact-point slip (true image velocities)."""
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    dux = vel[i, 0] - vel[j, 0] - row[A_OFF]
+    duy = vel[i, 1] - vel[j, 1]
+    duz = vel[i, 2] - vel[j, 2]
+    un = dux * nx + duy * ny + duz * nz
+    wx = a_i * vel[i, 3] + a_j * vel[j, 3]
+    wy = a_i * vel[i, 4] + a_j * vel[j, 4]
+    wz = a_i * vel[i, 5] + a_j * vel[j, 5]
+    sx = dux + wy * nz - wz * ny
+    sy = duy + wz * nx - wx * nz
+    sz = duz + wx * ny - wy * nx
+    sn = sx * nx + sy * ny + sz * nz
+    return un, sx - sn * nx, sy - sn * ny, sz - sn * nz
+
+
+@nb.njit(cache=True)
+def _contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, mu_c, use_friction):
+    """Active-set update of the contacts after a solve. Returns the number of changes.
+
+    * A contact whose overlap would be gone by the end of the step (overlap + dt du.n < 0) is
+      opened: a linearised spring would otherwise pull the spheres together, but a contact
+      spring cannot carry tension. Its spring and friction are removed for this step
+      (A_KN_DT = 0, no explicit normal spring, marker A_KT_DT = -2).
+    * A sticking contact whose trial tangential force exceeds mu_c |F_n| slides: its
+      tangential spring is replaced by the Coulomb force along the trial direction
+      (marker A_KT_DT = -1).
+    """
+    changes = 0
+    for p in range(m):
+        row = act[p]
+        if row[A_KN] == 0.0 or row[A_KT_DT] == -2.0:
+            continue
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        un, sx, sy, sz = _slip_and_normal(row, radius[i], radius[j], vel, i, j, dt)
+        overlap_end = -row[A_GAP] + dt * un
+        if overlap_end < 0.0:
+            overlap = -row[A_GAP]
+            kn = row[A_KN]
+            row[A_FN] += kn * overlap * row[A_NX]
+            row[A_FN + 1] += kn * overlap * row[A_NY]
+            row[A_FN + 2] += kn * overlap * row[A_NZ]
+            row[A_KN_DT] = 0.0
+            row[A_KT_DT] = -2.0
+            row[A_FT] = 0.0
+            row[A_FT + 1] = 0.0
+            row[A_FT + 2] = 0.0
+            changes += 1
+            continue
+        if not use_friction or mu_c <= 0.0 or row[A_KT_DT] <= 0.0:
+            continue
+        fn = row[A_KN] * overlap_end
+        ftx = -k_t * (stretch[k, 0] + dt * sx)
+        fty = -k_t * (stretch[k, 1] + dt * sy)
+        ftz = -k_t * (stretch[k, 2] + dt * sz)
+        ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
+        limit = mu_c * fn
+        if ft > limit * (1.0 + 1e-12):
+            scale = limit / ft if ft > 0.0 else 0.0
+            row[A_FT] = ftx * scale
+            row[A_FT + 1] = fty * scale
+            row[A_FT + 2] = ftz * scale
+            row[A_KT_DT] = -1.0
+            changes += 1
+    return changes
+
+
+@nb.njit(cache=True)
+def _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag):
+    """xi <- xi + dt v_t for sticking contacts, or the Coulomb-limited value for sliding ones."""
+    if not use_friction:
+        return
+    for p in range(m):
+        row = act[p]
+        if row[A_KN] == 0.0:
+            continue
+        k = act_k[p]
+        if row[A_KT_DT] == -2.0:
+            stretch[k, 0] = 0.0
+            stretch[k, 1] = 0.0
+            stretch[k, 2] = 0.0
+        elif row[A_KT_DT] == -1.0:
+            stretch[k, 0] = -row[A_FT] / k_t
+            stretch[k, 1] = -row[A_FT + 1] / k_t
+            stretch[k, 2] = -row[A_FT + 2] / k_t
+        else:
+            i = pairs[0, k]
+            j = pairs[1, k]
+            _, sx, sy, sz = _slip_and_normal(row, radius[i], radius[j], vel, i, j, dt)
+            stretch[k, 0] += dt * sx
+            stretch[k, 1] += dt * sy
+            stretch[k, 2] += dt * sz
+        xi = math.sqrt(stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+        if xi > diag[kf.D_MAX_STRETCH]:
+            diag[kf.D_MAX_STRETCH] = xi
+
+
+@nb.njit(cache=True)
+def _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner):
+    """Largest dt keeping non-affine displacements <= tol a_1 and gap closure <= tol gap."""
+    n = pos.shape[0]
+    half = 0.5 * box
+    worst = 0.0
+    for i in range(n):
+        ux = vel[i, 0] - gdot * (pos[i, 1] - half)
+        s = math.sqrt(ux * ux + vel[i, 1] ** 2 + vel[i, 2] ** 2)
+        if s > worst:
+            worst = s
+    dt = np.inf if worst == 0.0 else tol / worst
+    for p in range(m):
+        row = act[p]
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        closing = (
+            (vel[i, 0] - vel[j, 0] - row[A_OFF]) * row[A_NX]
+            + (vel[i, 1] - vel[j, 1]) * row[A_NY]
+            + (vel[i, 2] - vel[j, 2]) * row[A_NZ]
+        )
+        if closing > 0.0:
+            limit = tol * max(row[A_GAP], h_inner) / closing
+            if limit < dt:
+                dt = limit
+    return dt
+
+
+@nb.njit(cache=True)
+def advance_implicit(
+    t_start,
+    t_end,
+    dt_proposal,
+    pos,
+    vel,
+    radius,
+    species,
+    lub_table,
+    params,
+    flags,
+    shear,
+    control,
+    pairs,
+    n_pairs_box,
+    stretch,
+    touching,
+    disp,
+    list_state,
+    scratch_i,
+    scratch_j,
+    scratch_stretch,
+    scratch_touching,
+    act_k,
+    act,
+    blocks,
+    work,
+    rhs,
+    diag,
+    active,
+    stats,
+):
+    """Integrate the overdamped dynamics from ``t_start`` to exactly ``t_end``.
+
+    ``vel`` (N, 6) holds (u, w): on entry the warm start, on exit the velocities solved at the
+    last step. Returns (status, next proposed dt). ``stats`` accumulates step counts, CG
+    iterations, re-solves, slides and the range of steps used.
+    """
+    n = pos.shape[0]
+    box = params[kf.P_BOX]
+    half = 0.5 * box
+    h_inner = params[kf.P_H_INNER]
+    k_t = params[kf.P_KT]
+    mu_c = params[kf.P_MU_C]
+    use_friction = (flags & kf.USE_FRICTION) != 0
+    tol = control[C_TOL]
+    dt_max = control[C_DT_MAX]
+    dt_min = control[C_DT_MIN]
+    cg_tol = control[C_CG_TOL]
+    maxiter = int(control[C_CG_MAXITER])
+    r_list = shear[S_R_LIST]
+    skin = shear[S_SKIN]
+    pos_trial = np.empty((n, 3))
+    no_velocity = np.zeros((n, 3))
+    t = t_start
+    dt = min(dt_proposal, dt_max)
+    while t < t_end:
+        remaining = t_end - t
+        last = dt >= remaining * (1.0 - 1e-12)
+        if last:
+            dt = remaining
+        shift, u_shift = lees_edwards_shift(t, box, shear)
+        gdot = shear_rate(t, shear)
+        m = collect_pairs(
+            pos,
+            radius,
+            species,
+            lub_table,
+            pairs,
+            n_pairs_box[0],
+            stretch,
+            touching,
+            shift,
+            u_shift,
+            params,
+            flags,
+            act_k,
+            act,
+            diag,
+            active,
+        )
+        if diag[kf.D_BAD_I] >= 0:
+            return kf.STATUS_OVERLAP, dt
+        allowed = dt_max
+        for _attempt in range(20):
+            _set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch)
+            for _sweep in range(10):
+                build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
+                iters, residual = solve_velocities(
+                    radius, act_k, act, m, pairs, rhs, vel, blocks, cg_tol, maxiter, work
+                )
+                if iters < 0:
+                    return STATUS_CG_FAILED, dt
+                stats[I_CG_ITERS] += iters
+                if residual > stats[I_MAX_RESIDUAL]:
+                    stats[I_MAX_RESIDUAL] = residual
+                changes = _contact_check(
+                    act, act_k, m, pairs, radius, vel, stretch, dt, k_t, mu_c, use_friction
+                )
+                stats[I_SLIDES] += changes
+                if changes == 0:
+                    break
+            allowed = _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner)
+            if dt <= 1.5 * allowed or dt <= dt_min:
+                break
+            # too long for the displacement budget: shorten and solve again (the implicit
+            # spring terms depend on dt, so the velocities must be recomputed)
+            stats[I_RESOLVES] += 1
+            dt = max(allowed, dt_min)
+            last = False
+        if not math.isfinite(vel[0, 0]) or not math.isfinite(vel[n - 1, 5]):
+            return kf.STATUS_NONFINITE, dt
+        _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag)
+        t_new = t_end if last else t + dt
+        max_disp2 = 0.0
+        for i in range(n):
+            dxi = dt * vel[i, 0]
+            disp[i, 0] += dxi - dt * gdot * (pos[i, 1] - half)
+            pos_trial[i, 0] = pos[i, 0] + dxi
+            for c in range(1, 3):
+                d = dt * vel[i, c]
+                disp[i, c] += d
+                pos_trial[i, c] = pos[i, c] + d
+            d2 = disp[i, 0] ** 2 + disp[i, 1] ** 2 + disp[i, 2] ** 2
+            if d2 > max_disp2:
+                max_disp2 = d2
+        pos[:] = pos_trial
+        shift_new, u_shift_new = lees_edwards_shift(t_new, box, shear)
+        # the warm-start velocity of a sphere crossing a sheared face jumps with it
+        wrap_into_box(pos, vel, no_velocity, box, shift_new, u_shift_new)
+        list_state[L_STRAIN_SINCE_BUILD] += abs(gdot) * dt
+        if 2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list > 0.9 * skin:
+            built = rebuild_pairs(
+                pos,
+                box,
+                shift_new,
+                r_list,
+                pairs,
+                n_pairs_box[0],
+                stretch,
+                touching,
+                scratch_i,
+                scratch_j,
+                scratch_stretch,
+                scratch_touching,
+            )
+            if built < 0:
+                return kf.STATUS_NEIGHBOUR_OVERFLOW, dt
+            n_pairs_box[0] = built
+            list_state[L_STRAIN_SINCE_BUILD] = 0.0
+            list_state[L_N_BUILDS] += 1
+            disp[:] = 0.0
+        stats[I_STEPS] += 1
+        if dt < stats[I_DT_MIN]:
+            stats[I_DT_MIN] = dt
+        if dt > stats[I_DT_MAX]:
+            stats[I_DT_MAX] = dt
+        t = t_new
+        if not last:
+            stats[I_LAST_DT] = dt
+            # grow gently after an accepted step
+            dt = min(1.25 * dt, dt_max, max(allowed, dt_min))
+        if dt < dt_min:
+            return STATUS_STEP_TOO_SMALL, dt
+    return kf.STATUS_OK, dt
+
+
+@nb.njit(cache=True)
+def sample_state(
+    t,
+    pos,
+    vel,
+    radius,
+    species,
+    lub_table,
+    params,
+    flags,
+    shear,
+    control,
+    pairs,
+    n_pairs_box,
+    stretch,
+    touching,
+    act_k,
+    act,
+    blocks,
+    work,
+    rhs,
+    diag,
+    active,
+    stress,
+):
+    """Solve the instantaneous force balance at time ``t`` (springs explicit, dt = 0) and add
+    the pair stresslets (not divided by the volume) to ``stress``. Returns the CG iterations
+    (negative on failure)."""
+    box = params[kf.P_BOX]
+    shift, u_shift = lees_edwards_shift(t, box, shear)
+    gdot = shear_rate(t, shear)
+    m = collect_pairs(
+        pos,
+        radius,
+        species,
+        lub_table,
+        pairs,
+        n_pairs_box[0],
+        stretch,
+        touching,
+        shift,
+        u_shift,
+        params,
+        flags,
+        act_k,
+        act,
+        diag,
+        active,
+    )
+    _set_spring_terms(act, act_k, m, 0.0, params[kf.P_KT], (flags & kf.USE_FRICTION) != 0, stretch)
+    build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
+    iters, _ = solve_velocities(
+        radius,
+        act_k,
+        act,
+        m,
+        pairs,
+        rhs,
+        vel,
+        blocks,
+        control[C_CG_TOL],
+        int(control[C_CG_MAXITER]),
+        work,
+    )
+    if iters < 0:
+        return iters
+    k_n = params[kf.P_KN]
+    hamaker = params[kf.P_HAMAKER]
+    eps2 = params[kf.P_EPS2]
+    use_vdw = (flags & kf.USE_ATTRACTION) != 0
+    du = np.empty(3)
+    lub = np.empty(9)
+    for p in range(m):
+        row = act[p]
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        nx = row[A_NX]
+        ny = row[A_NY]
+        nz = row[A_NZ]
+        gap = row[A_GAP]
+        dist = gap + radius[i] + radius[j]
+        rx = dist * nx
+        ry = dist * ny
+        rz = dist * nz
+        du[0] = vel[i, 0] - vel[j, 0] - row[A_OFF]
+        du[1] = vel[i, 1] - vel[j, 1]
+        du[2] = vel[i, 2] - vel[j, 2]
+        kf.lubrication_action(row[A_RES : A_RES + 7], nx, ny, nz, du, vel[i, 3:6], vel[j, 3:6], lub)
+        kf.add_stress(stress, kf.C_LUB, lub[0], lub[1], lub[2], rx, ry, rz, True)
+        if row[A_KN] != 0.0:
+            fn = -k_n * (-gap)
+            kf.add_stress(
+                stress,
+                kf.C_CTT,
+                fn * nx + row[A_FT],
+                fn * ny + row[A_FT + 1],
+                fn * nz + row[A_FT + 2],
+                rx,
+                ry,
+                rz,
+                False,
+            )
+        if use_vdw:
+            abar = 2.0 * radius[i] * radius[j] / (radius[i] + radius[j])
+            fa = hamaker * abar / (12.0 * (gap * gap + eps2))
+            kf.add_stress(stress, kf.C_VDW, fa * nx, fa * ny, fa * nz, rx, ry, rz, False)
+    return iters
