@@ -95,11 +95,14 @@ def collect_pairs(
     act,
     diag,
     active,
+    gap_override,
 ):
     """Geometry, resistances and explicit forces of every pair with gap < h_outer.
 
-    Tangential stretches are projected onto the current tangent plane (and reset for new
-    contacts). Returns the number of active pairs written to ``act_k`` / ``act``.
+    ``gap_override[k]``, where finite, replaces the geometric gap of pair k (the corrector
+    stage passes first-order predicted gaps, see :func:`advance_implicit`). Tangential
+    stretches are projected onto the current tangent plane (and reset for new contacts).
+    Returns the number of active pairs written to ``act_k`` / ``act``.
     """
     box = params[kf.P_BOX]
     h_inner = params[kf.P_H_INNER]
@@ -120,7 +123,7 @@ def collect_pairs(
         j = pairs[1, k]
         dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        gap = dist - radius[i] - radius[j]
+        gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
         if gap >= h_outer:
             touching[k] = 0
             continue
@@ -670,6 +673,114 @@ def _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner):
 
 
 @nb.njit(cache=True)
+def _solve_stage(
+    pos,
+    vel,
+    t,
+    dt,
+    radius,
+    species,
+    lub_table,
+    params,
+    flags,
+    shear,
+    control,
+    pairs,
+    n_pairs,
+    stretch,
+    touching,
+    act_k,
+    act,
+    blocks,
+    work,
+    rhs,
+    diag,
+    active,
+    stats,
+    gap_override,
+):
+    """Collect the pairs at ``pos``, then solve the force balance for a step ``dt`` with the
+    contact active set iterated to consistency. Returns (status, number of active pairs)."""
+    box = params[kf.P_BOX]
+    k_t = params[kf.P_KT]
+    mu_c = params[kf.P_MU_C]
+    use_friction = (flags & kf.USE_FRICTION) != 0
+    shift, u_shift = lees_edwards_shift(t, box, shear)
+    gdot = shear_rate(t, shear)
+    m = collect_pairs(
+        pos,
+        radius,
+        species,
+        lub_table,
+        pairs,
+        n_pairs,
+        stretch,
+        touching,
+        shift,
+        u_shift,
+        params,
+        flags,
+        act_k,
+        act,
+        diag,
+        active,
+        gap_override,
+    )
+    if diag[kf.D_BAD_I] >= 0:
+        return kf.STATUS_OVERLAP, m
+    _set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch)
+    for _sweep in range(10):
+        build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
+        iters, residual = solve_velocities(
+            radius,
+            act_k,
+            act,
+            m,
+            pairs,
+            rhs,
+            vel,
+            blocks,
+            control[C_CG_TOL],
+            int(control[C_CG_MAXITER]),
+            work,
+        )
+        if iters < 0:
+            return STATUS_CG_FAILED, m
+        stats[I_CG_ITERS] += iters
+        if residual > stats[I_MAX_RESIDUAL]:
+            stats[I_MAX_RESIDUAL] = residual
+        changes = _contact_check(
+            act, act_k, m, pairs, radius, vel, stretch, dt, k_t, mu_c, use_friction
+        )
+        stats[I_SLIDES] += changes
+        if changes == 0:
+            break
+    if not math.isfinite(vel[0, 0]) or not math.isfinite(vel[vel.shape[0] - 1, 5]):
+        return kf.STATUS_NONFINITE, m
+    return kf.STATUS_OK, m
+
+
+@nb.njit(cache=True)
+def _store_slip(act, act_k, m, pairs, radius, vel, dt, slip, phase):
+    """slip[k] (phase 0: overwrite, 1: add) of every touching pair; untouched pairs get 0."""
+    for p in range(m):
+        row = act[p]
+        k = act_k[p]
+        if phase == 0:
+            slip[k, 0] = 0.0
+            slip[k, 1] = 0.0
+            slip[k, 2] = 0.0
+        if row[A_KN] == 0.0 or row[A_KT_DT] == -2.0:
+            continue
+        i = pairs[0, k]
+        j = pairs[1, k]
+        _, sx, sy, sz = _slip_and_normal(row, radius[i], radius[j], vel, i, j, dt)
+        slip[k, 0] += sx
+        slip[k, 1] += sy
+        slip[k, 2] += sz
+
+
+@nb.njit(cache=True)
 def advance_implicit(
     t_start,
     t_end,
@@ -704,9 +815,15 @@ def advance_implicit(
 ):
     """Integrate the overdamped dynamics from ``t_start`` to exactly ``t_end``.
 
-    ``vel`` (N, 6) holds (u, w): on entry the warm start, on exit the velocities solved at the
-    last step. Returns (status, next proposed dt). ``stats`` accumulates step counts, CG
-    iterations, re-solves, slides and the range of steps used.
+    Heun predictor-corrector: velocities V1 at (x_n, t_n), a predicted x* = x_n + dt u1 (kept
+    unwrapped so that both stages see the same images), V2 at (x*, t_{n+1}), then
+    x_{n+1} = x_n + dt (u1 + u2) / 2 and likewise for the tangential stretches. Second order:
+    the O(dt^2)-per-step gap drift of a forward-Euler update of rotating close pairs, which
+    would open contacts spuriously, becomes O(dt^3).
+
+    ``vel`` (N, 6) holds (u, w): on entry the warm start, on exit the corrector velocities.
+    Returns (status, next proposed dt). ``stats`` accumulates steps, CG iterations, re-solves,
+    active-set changes and the range of steps used.
     """
     n = pos.shape[0]
     box = params[kf.P_BOX]
@@ -718,60 +835,54 @@ def advance_implicit(
     tol = control[C_TOL]
     dt_max = control[C_DT_MAX]
     dt_min = control[C_DT_MIN]
-    cg_tol = control[C_CG_TOL]
-    maxiter = int(control[C_CG_MAXITER])
     r_list = shear[S_R_LIST]
     skin = shear[S_SKIN]
-    pos_trial = np.empty((n, 3))
+    n_pairs = n_pairs_box[0]
+    pos_pred = np.empty((n, 3))
+    vel_pred = np.empty((n, 6))
+    stretch_old = np.empty_like(stretch)
+    slip = np.zeros_like(stretch)
+    no_override = np.full(stretch.shape[0], np.inf)
+    gap_pred = np.full(stretch.shape[0], np.inf)
     no_velocity = np.zeros((n, 3))
     t = t_start
     dt = min(dt_proposal, dt_max)
+    allowed = dt_max
     while t < t_end:
         remaining = t_end - t
         last = dt >= remaining * (1.0 - 1e-12)
         if last:
             dt = remaining
-        shift, u_shift = lees_edwards_shift(t, box, shear)
         gdot = shear_rate(t, shear)
-        m = collect_pairs(
-            pos,
-            radius,
-            species,
-            lub_table,
-            pairs,
-            n_pairs_box[0],
-            stretch,
-            touching,
-            shift,
-            u_shift,
-            params,
-            flags,
-            act_k,
-            act,
-            diag,
-            active,
-        )
-        if diag[kf.D_BAD_I] >= 0:
-            return kf.STATUS_OVERLAP, dt
-        allowed = dt_max
-        for _attempt in range(20):
-            _set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch)
-            for _sweep in range(10):
-                build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
-                iters, residual = solve_velocities(
-                    radius, act_k, act, m, pairs, rhs, vel, blocks, cg_tol, maxiter, work
-                )
-                if iters < 0:
-                    return STATUS_CG_FAILED, dt
-                stats[I_CG_ITERS] += iters
-                if residual > stats[I_MAX_RESIDUAL]:
-                    stats[I_MAX_RESIDUAL] = residual
-                changes = _contact_check(
-                    act, act_k, m, pairs, radius, vel, stretch, dt, k_t, mu_c, use_friction
-                )
-                stats[I_SLIDES] += changes
-                if changes == 0:
-                    break
+        for _attempt in range(30):
+            status, m = _solve_stage(
+                pos,
+                vel,
+                t,
+                dt,
+                radius,
+                species,
+                lub_table,
+                params,
+                flags,
+                shear,
+                control,
+                pairs,
+                n_pairs,
+                stretch,
+                touching,
+                act_k,
+                act,
+                blocks,
+                work,
+                rhs,
+                diag,
+                active,
+                stats,
+                no_override,
+            )
+            if status != kf.STATUS_OK:
+                return status, dt
             allowed = _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner)
             if dt <= 1.5 * allowed or dt <= dt_min:
                 break
@@ -780,27 +891,107 @@ def advance_implicit(
             stats[I_RESOLVES] += 1
             dt = max(allowed, dt_min)
             last = False
-        if not math.isfinite(vel[0, 0]) or not math.isfinite(vel[n - 1, 5]):
-            return kf.STATUS_NONFINITE, dt
-        _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag)
         t_new = t_end if last else t + dt
-        max_disp2 = 0.0
+        # predictor. The corrector sees each close pair at the gap of first-order kinematics,
+        # h_n - dt (du1 . n): the Euler predictor x* = x_n + dt u1 would also open every
+        # rotating pair by dt^2 |du_t|^2 / 2d, which at large steps exceeds the contact
+        # overlaps themselves and would bias the corrector's springs.
+        for p in range(m):
+            row = act[p]
+            k = act_k[p]
+            i = pairs[0, k]
+            j = pairs[1, k]
+            closing = (
+                (vel[i, 0] - vel[j, 0] - row[A_OFF]) * row[A_NX]
+                + (vel[i, 1] - vel[j, 1]) * row[A_NY]
+                + (vel[i, 2] - vel[j, 2]) * row[A_NZ]
+            )
+            gap_pred[k] = row[A_GAP] - dt * closing
+        stretch_old[:n_pairs] = stretch[:n_pairs]
+        _store_slip(act, act_k, m, pairs, radius, vel, dt, slip, 0)
+        _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag)
         for i in range(n):
-            dxi = dt * vel[i, 0]
-            disp[i, 0] += dxi - dt * gdot * (pos[i, 1] - half)
-            pos_trial[i, 0] = pos[i, 0] + dxi
+            for c in range(3):
+                pos_pred[i, c] = pos[i, c] + dt * vel[i, c]
+        vel_pred[:] = vel
+        # corrector: the same step from the predicted state
+        status, m2 = _solve_stage(
+            pos_pred,
+            vel_pred,
+            t_new,
+            dt,
+            radius,
+            species,
+            lub_table,
+            params,
+            flags,
+            shear,
+            control,
+            pairs,
+            n_pairs,
+            stretch,
+            touching,
+            act_k,
+            act,
+            blocks,
+            work,
+            rhs,
+            diag,
+            active,
+            stats,
+            gap_pred,
+        )
+        if status != kf.STATUS_OK:
+            return status, dt
+        _store_slip(act, act_k, m2, pairs, radius, vel_pred, dt, slip, 1)
+        # average of the two stages; a contact that slid in the corrector keeps its Coulomb
+        # force, and the stretches of contacts opened by the end of the step are cleared
+        for p in range(m2):
+            row = act[p]
+            k = act_k[p]
+            if row[A_KN] == 0.0 or not use_friction:
+                continue
+            if row[A_KT_DT] == -2.0:
+                stretch[k, 0] = 0.0
+                stretch[k, 1] = 0.0
+                stretch[k, 2] = 0.0
+                continue
+            xx = stretch_old[k, 0] + 0.5 * dt * slip[k, 0]
+            xy = stretch_old[k, 1] + 0.5 * dt * slip[k, 1]
+            xz = stretch_old[k, 2] + 0.5 * dt * slip[k, 2]
+            xi = math.sqrt(xx * xx + xy * xy + xz * xz)
+            fn = row[A_KN] * max(-row[A_GAP], 0.0)
+            cap = mu_c * fn / k_t
+            if row[A_KT_DT] == -1.0 or xi > cap:
+                scale = cap / xi if xi > 0.0 else 0.0
+                xx *= scale
+                xy *= scale
+                xz *= scale
+                xi = cap
+            stretch[k, 0] = xx
+            stretch[k, 1] = xy
+            stretch[k, 2] = xz
+            if xi > diag[kf.D_MAX_STRETCH]:
+                diag[kf.D_MAX_STRETCH] = xi
+        max_disp2 = 0.0
+        gdot_new = shear_rate(t_new, shear)
+        for i in range(n):
+            ux = 0.5 * (vel[i, 0] + vel_pred[i, 0])
+            affine = 0.5 * (gdot * (pos[i, 1] - half) + gdot_new * (pos_pred[i, 1] - half))
+            disp[i, 0] += dt * (ux - affine)
+            pos[i, 0] += dt * ux
             for c in range(1, 3):
-                d = dt * vel[i, c]
+                d = 0.5 * dt * (vel[i, c] + vel_pred[i, c])
                 disp[i, c] += d
-                pos_trial[i, c] = pos[i, c] + d
+                pos[i, c] += d
             d2 = disp[i, 0] ** 2 + disp[i, 1] ** 2 + disp[i, 2] ** 2
             if d2 > max_disp2:
                 max_disp2 = d2
-        pos[:] = pos_trial
+        vel[:] = vel_pred
         shift_new, u_shift_new = lees_edwards_shift(t_new, box, shear)
         # the warm-start velocity of a sphere crossing a sheared face jumps with it
         wrap_into_box(pos, vel, no_velocity, box, shift_new, u_shift_new)
-        list_state[L_STRAIN_SINCE_BUILD] += abs(gdot) * dt
+        list_state[L_STRAIN_SINCE_BUILD] += 0.5 * (abs(gdot) + abs(gdot_new)) * dt
         if 2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list > 0.9 * skin:
             built = rebuild_pairs(
                 pos,
@@ -819,6 +1010,7 @@ def advance_implicit(
             if built < 0:
                 return kf.STATUS_NEIGHBOUR_OVERFLOW, dt
             n_pairs_box[0] = built
+            n_pairs = built
             list_state[L_STRAIN_SINCE_BUILD] = 0.0
             list_state[L_N_BUILDS] += 1
             disp[:] = 0.0
@@ -885,6 +1077,7 @@ def sample_state(
         act,
         diag,
         active,
+        np.full(stretch.shape[0], np.inf),
     )
     _set_spring_terms(act, act_k, m, 0.0, params[kf.P_KT], (flags & kf.USE_FRICTION) != 0, stretch)
     build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
