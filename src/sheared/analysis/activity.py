@@ -1,0 +1,139 @@
+"""Fraction of active particles per period and its long-time mean <f_a^inf>.
+
+Two definitions (reproduction.md):
+
+* ``"contact"`` (primary, used for Fig. 4b): a particle is active in period ``k`` when it had at
+  least one contact (``h < 0``) at any step of the period: the run's ``active`` flags.
+* ``"displacement"``: a particle is active in period ``k`` when its stroboscopic displacement
+  ``|Delta_k| / a`` over the period exceeds ``threshold`` (default 0.1; ``a = a_1`` unless
+  ``length="a_i"``).
+
+``f_a(k)`` is the fraction of the ``N`` particles active in period ``k``. ``<f_a^inf>`` is the
+batch-means average of ``f_a(k)`` after the transient cut by MSER on ``f_a(k)``
+(:mod:`sheared.analysis.stats`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from sheared.analysis._common import (
+    AnalysisError,
+    RunLike,
+    coordinate,
+    finish,
+    open_run,
+    require,
+    require_protocol,
+    run_source,
+    variable,
+)
+from sheared.analysis.diffusion import stroboscopic_displacements
+from sheared.analysis.stats import steady_state_mean
+
+DEFAULT_DISPLACEMENT_THRESHOLD = 0.1
+
+
+def active_flags(
+    run: RunLike,
+    *,
+    definition: str = "contact",
+    threshold: float = DEFAULT_DISPLACEMENT_THRESHOLD,
+    length: str = "a_1",
+) -> xr.DataArray:
+    """Per-period, per-particle activity flags ``(period, particle)`` (int8, 0/1)."""
+    ds = open_run(run)
+    if definition == "contact":
+        require(ds, ["active"], "the active fraction")
+        flags = np.asarray(ds["active"].values)
+        if flags.ndim != 2:
+            raise AnalysisError(f"{run_source(ds)}: active has shape {flags.shape}")
+        long_name = "1 if the particle had a contact (h < 0) during the period"
+    elif definition == "displacement":
+        disp = stroboscopic_displacements(ds)
+        steps = disp["steps"].values
+        if length == "a_i":
+            require(ds, ["radius"], "a displacement threshold in units of each radius")
+            steps = steps / np.asarray(ds["radius"].values, dtype=float)[None, :, None]
+        elif length != "a_1":
+            raise ValueError(f"length must be 'a_1' or 'a_i', got {length!r}")
+        flags = np.linalg.norm(steps, axis=-1) > threshold
+        long_name = f"1 if the stroboscopic displacement over the period exceeds {threshold} a"
+    else:
+        raise ValueError(f"definition must be 'contact' or 'displacement', got {definition!r}")
+    n_per = flags.shape[0]
+    return variable(
+        flags.astype(np.int8),
+        ("period", "particle"),
+        units="1",
+        long_name=long_name,
+        coords={
+            "period": coordinate(
+                np.arange(1, n_per + 1), "period", units="1", long_name="period number"
+            )
+        },
+    )
+
+
+def active_fraction(
+    run: RunLike,
+    *,
+    definition: str = "contact",
+    threshold: float = DEFAULT_DISPLACEMENT_THRESHOLD,
+    length: str = "a_1",
+    discard_periods: int | None = None,
+) -> xr.Dataset:
+    """Period series ``f_a`` and long-time mean ``f_a_inf`` with batch-means error bar.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``f_a`` (period); scalars ``f_a_inf``, ``f_a_inf_se``, ``f_a_inf_ci95``,
+        ``transient_periods``, ``transient_at_limit``, ``n_periods_used``; attribute
+        ``definition``.
+    """
+    ds = open_run(run)
+    require_protocol(ds, "oscillatory", "the active fraction")
+    flags = active_flags(ds, definition=definition, threshold=threshold, length=length)
+    fa = flags.values.mean(axis=1)
+    src = run_source(ds)
+    cut = steady_state_mean(fa, discard=discard_periods, what=f"{src}: f_a period series")
+    est = cut.estimate
+    label = "contact" if definition == "contact" else f"displacement > {threshold} a"
+    out = xr.Dataset(
+        {
+            "f_a": variable(
+                fa, "period", units="1", long_name=f"fraction of active particles ({label})"
+            ),
+            "f_a_inf": variable(
+                est.mean, (), units="1", long_name=f"long-time mean active fraction ({label})"
+            ),
+            "f_a_inf_se": variable(
+                est.se, (), units="1", long_name="standard error of <f_a^inf> (batch means)"
+            ),
+            "f_a_inf_ci95": variable(
+                est.ci95, (), units="1", long_name="95% confidence half-width of <f_a^inf>"
+            ),
+            "transient_periods": variable(
+                cut.discarded, (), units="1", long_name="leading periods discarded as transient"
+            ),
+            "transient_at_limit": variable(
+                np.int8(cut.at_limit), (), units="1", long_name="1 if the MSER cut hit its limit"
+            ),
+            "n_periods_used": variable(
+                est.n_values, (), units="1", long_name="periods after the transient"
+            ),
+        },
+        coords={"period": flags["period"]},
+    )
+    return finish(
+        out,
+        ds,
+        title="active fraction",
+        definition=definition,
+        threshold=float(threshold) if definition == "displacement" else None,
+        length_scale=length if definition == "displacement" else None,
+        transient_rule="MSER on f_a per period",
+        block_rule="batch means, block size max(1, n // 10), Student t 95% interval",
+    )
