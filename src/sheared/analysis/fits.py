@@ -11,14 +11,18 @@ variance ``s^2 = RSS / (n - 2)``; at least 3 points. For ``eta* ~ Sr^-alpha``, `
 
 a plateau ``10^c`` for ``x >= x_c = 10^u_c`` and a power law ``y ~ x^p`` below, continuous at
 ``x_c``. For a given ``u_c`` the model is linear in ``(c, p)``; ``u_c`` minimises the residual
-sum of squares, found on a 400-point grid and refined by a bounded Brent search around the best
-grid point. ``x_c`` is restricted so that at least ``min_below = 3`` distinct ``x`` lie at or
-below it and ``min_above = 2`` at or above it. Several quantities measured at the same ``x``
-(e.g. ``|eta*|``, ``D_x``, ``f_a``) can share one ``x_c`` (a joint fit, each with its own ``c``
-and ``p``). Uncertainty: bootstrap over the points (cases resampled with replacement,
+sum of squares, found on a 400-point grid, refined by a bounded Brent search around the best
+grid point and polished by Gauss-Newton steps (so exact data give the exact break). ``x_c`` is
+restricted so that at least ``min_below = 3`` distinct ``x`` lie at or below it and
+``min_above = 2`` at or above it. Several series (e.g. ``|eta*|``, ``D_x``, ``f_a``, or one
+series per ``phi``) can share one ``x_c``: a joint fit, each series with its own ``c`` and ``p``
+and possibly its own ``x``.
+
+Uncertainty: bootstrap over the points (each series' points resampled with replacement,
 ``n_boot`` times, ``numpy.random.default_rng(seed)``), refitting each resample; the standard
 error of ``log10 x_c`` is the bootstrap standard deviation and the interval the 2.5-97.5
-percentiles. Resamples with too few distinct ``x`` for the restriction are skipped and counted.
+percentiles of ``x_c``. Resamples with too few distinct ``x`` for the restriction are skipped
+and counted (``n_boot_valid``).
 """
 
 from __future__ import annotations
@@ -118,93 +122,113 @@ def power_law_fit(
     )
 
 
-def _profile(u: np.ndarray, v: np.ndarray, uc: np.ndarray) -> np.ndarray:
-    """RSS of the linear (c, p) fits for each break in ``uc``; ``v`` is ``(quantity, point)``."""
-    m = np.minimum(0.0, u[None, :] - uc[:, None])  # (g, n)
-    mc = m - m.mean(axis=1, keepdims=True)
-    vc = v - v.mean(axis=1, keepdims=True)  # (q, n)
-    smm = np.einsum("gn,gn->g", mc, mc)
-    smv = np.einsum("gn,qn->gq", mc, vc)
-    svv = np.einsum("qn,qn->q", vc, vc)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rss = svv[None, :] - np.where(smm[:, None] > 0, smv**2 / smm[:, None], 0.0)
-    return np.maximum(rss, 0.0).sum(axis=1)
+def _profile(us: list[np.ndarray], vs: list[np.ndarray], uc: np.ndarray) -> np.ndarray:
+    """Total RSS of the per-series linear (c, p) fits for each break in ``uc`` (grid)."""
+    total = np.zeros(uc.size)
+    for u, v in zip(us, vs, strict=True):
+        m = np.minimum(0.0, u[None, :] - uc[:, None])  # (grid, point)
+        mc = m - m.mean(axis=1, keepdims=True)
+        vc = v - v.mean()
+        smm = np.einsum("gn,gn->g", mc, mc)
+        smv = mc @ vc
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rss = vc @ vc - np.where(smm > 0, smv**2 / smm, 0.0)
+        total += np.maximum(rss, 0.0)
+    return total
 
 
-def _coefficients(u: np.ndarray, v: np.ndarray, uc: float) -> tuple[np.ndarray, np.ndarray]:
+def _coefficients(u: np.ndarray, v: np.ndarray, uc: float) -> tuple[float, float]:
+    """Plateau ``c`` and slope ``p`` of one series for a given break."""
     m = np.minimum(0.0, u - uc)
     mc = m - m.mean()
-    p = (v - v.mean(axis=1, keepdims=True)) @ mc / (mc @ mc)
-    c = v.mean(axis=1) - p * m.mean()
-    return c, p
+    smm = float(mc @ mc)
+    p = float((v - v.mean()) @ mc / smm) if smm > 0 else 0.0
+    return float(v.mean() - p * m.mean()), p
 
 
-def _rss_at(u: np.ndarray, v: np.ndarray, uc: float) -> float:
+def _rss_at(us: list[np.ndarray], vs: list[np.ndarray], uc: float) -> float:
     """RSS at one break from the explicit residuals (no cancellation, unlike the profile)."""
-    c, p = _coefficients(u, v, uc)
-    resid = v - c[:, None] - p[:, None] * np.minimum(0.0, u - uc)[None, :]
-    return float(np.sum(resid**2))
+    total = 0.0
+    for u, v in zip(us, vs, strict=True):
+        c, p = _coefficients(u, v, uc)
+        total += float(np.sum((v - c - p * np.minimum(0.0, u - uc)) ** 2))
+    return total
 
 
-def _break_bounds(u: np.ndarray, min_below: int, min_above: int) -> tuple[float, float] | None:
-    distinct = np.unique(u)
-    if distinct.size < max(min_below, min_above) + 1:
-        return None
-    lo, hi = distinct[min_below - 1], distinct[distinct.size - min_above]
-    return (float(lo), float(hi)) if lo < hi else None
+def _break_bounds(
+    us: list[np.ndarray], min_below: int, min_above: int
+) -> tuple[float, float] | None:
+    """Allowed break interval: every series keeps enough distinct x on both sides."""
+    lo, hi = -np.inf, np.inf
+    for u in us:
+        distinct = np.unique(u)
+        if distinct.size < max(min_below, min_above) + 1:
+            return None
+        lo = max(lo, float(distinct[min_below - 1]))
+        hi = min(hi, float(distinct[distinct.size - min_above]))
+    return (lo, hi) if lo < hi else None
 
 
-def _fit_break(u: np.ndarray, v: np.ndarray, bounds: tuple[float, float]) -> tuple[float, float]:
+def _fit_break(
+    us: list[np.ndarray], vs: list[np.ndarray], bounds: tuple[float, float]
+) -> tuple[float, float]:
     lo, hi = bounds
     grid = np.linspace(lo, hi, GRID_POINTS)
-    rss = _profile(u, v, grid)
+    rss = _profile(us, vs, grid)
     g = int(np.argmin(rss))
     a, b = grid[max(g - 1, 0)], grid[min(g + 1, grid.size - 1)]
     res = minimize_scalar(
-        lambda t: _rss_at(u, v, t),
+        lambda t: _rss_at(us, vs, t),
         bounds=(a, b),
         method="bounded",
         options={"xatol": 1e-12},
     )
     best_uc = float(res.x) if res.fun <= rss[g] else float(grid[g])
-    return _polish(u, v, best_uc, _rss_at(u, v, best_uc), bounds)
+    return _polish(us, vs, best_uc, _rss_at(us, vs, best_uc), bounds)
 
 
 def _polish(
-    u: np.ndarray, v: np.ndarray, uc: float, rss: float, bounds: tuple[float, float]
+    us: list[np.ndarray],
+    vs: list[np.ndarray],
+    uc: float,
+    rss: float,
+    bounds: tuple[float, float],
 ) -> tuple[float, float]:
-    """Gauss-Newton steps on (c_q, p_q, u_c) jointly, keeping each point on its side.
+    """Gauss-Newton steps on all (c_q, p_q) and u_c jointly, points kept on their side.
 
     The profile search locates u_c only to about sqrt(machine epsilon), because the residual is
     quadratic at its minimum; these steps converge quadratically, so exact data give the exact
     break. A step is kept only if it lowers the residual and stays within the bounds.
     """
-    nq, npt = v.shape
+    nq = len(us)
     for _ in range(20):
-        c, p = _coefficients(u, v, uc)
-        below = u < uc
-        m = np.minimum(0.0, u - uc)
-        resid = (v - c[:, None] - p[:, None] * m[None, :]).ravel()
-        jac = np.zeros((nq * npt, 2 * nq + 1))
-        for q in range(nq):
-            rows = slice(q * npt, (q + 1) * npt)
-            jac[rows, q] = -1.0
-            jac[rows, nq + q] = -m
-            jac[rows, -1] = p[q] * below
-        step, *_ = np.linalg.lstsq(jac, -resid, rcond=None)
+        blocks_j, blocks_r = [], []
+        for q, (u, v) in enumerate(zip(us, vs, strict=True)):
+            c, p = _coefficients(u, v, uc)
+            m = np.minimum(0.0, u - uc)
+            jac = np.zeros((u.size, 2 * nq + 1))
+            jac[:, q] = -1.0
+            jac[:, nq + q] = -m
+            jac[:, -1] = p * (u < uc)
+            blocks_j.append(jac)
+            blocks_r.append(v - c - p * m)
+        step, *_ = np.linalg.lstsq(np.vstack(blocks_j), -np.concatenate(blocks_r), rcond=None)
         trial = uc + float(step[-1])
         if not bounds[0] <= trial <= bounds[1]:
             break
-        trial_rss = _rss_at(u, v, trial)
+        trial_rss = _rss_at(us, vs, trial)
         if trial_rss >= rss:
             break
         uc, rss = trial, trial_rss
     return uc, rss
 
 
+SeriesLike = xr.DataArray | np.ndarray
+
+
 def two_regime_fit(
-    x: xr.DataArray | np.ndarray,
-    y: xr.DataArray | np.ndarray | Mapping[str, xr.DataArray | np.ndarray],
+    x: SeriesLike | None,
+    y: SeriesLike | Mapping[str, SeriesLike | tuple[SeriesLike, SeriesLike]],
     *,
     n_boot: int = 1000,
     seed: int = 0,
@@ -217,9 +241,12 @@ def two_regime_fit(
     Parameters
     ----------
     x:
-        The rate (e.g. Sr, or gamma0 omega in 1/s for experiments), one value per point.
+        The rate (e.g. Sr, or gamma0 omega in 1/s for experiments), one value per point;
+        ``None`` if every series of ``y`` brings its own.
     y:
-        One series, or a mapping name -> series for a joint fit sharing ``x_c``.
+        One series, or a mapping name -> series (sharing ``x``) or name -> ``(x_q, y_q)``, for a
+        joint fit with one break ``x_c`` and a plateau and slope per series. The bootstrap
+        resamples the points of each series independently.
     x_name:
         Name of ``x`` used in the long names (``"Sr"`` gives ``Sr_c``).
 
@@ -230,41 +257,45 @@ def two_regime_fit(
         ``n_points``, ``n_boot_valid``, ``rss``; over ``quantity``: ``exponent`` (p, the
         power-law slope below ``x_c``), ``exponent_se``, ``plateau`` (``10^c``).
     """
-    series = (
-        dict(y)
-        if isinstance(y, Mapping)
-        else {(y.name if isinstance(y, xr.DataArray) and y.name else "y"): y}
-    )
-    names = [str(k) for k in series]
-    xs = _as_1d(x, f"{x_name}")
-    _check_positive(xs, x_name)
-    rows = []
-    for key in names:
-        vals = _as_1d(series[key], key)
+    if isinstance(y, Mapping):
+        raw = dict(y)
+    else:
+        raw = {(y.name if isinstance(y, xr.DataArray) and y.name else "y"): y}
+    names = [str(k) for k in raw]
+    us, vs, sources = [], [], []
+    for key, item in raw.items():
+        xq, yq = item if isinstance(item, tuple) else (x, item)
+        if xq is None:
+            raise AnalysisError(f"{key}: no x values given")
+        xs, vals = _as_1d(xq, f"{key}: {x_name}"), _as_1d(yq, str(key))
         if vals.size != xs.size:
             raise AnalysisError(f"{key}: {vals.size} values for {xs.size} {x_name} values")
-        _check_positive(vals, key)
-        rows.append(np.log10(vals))
-    u, v = np.log10(xs), np.vstack(rows)
-    bounds = _break_bounds(u, min_below, min_above)
+        _check_positive(xs, f"{key}: {x_name}")
+        _check_positive(vals, str(key))
+        us.append(np.log10(xs))
+        vs.append(np.log10(vals))
+        sources += [a for a in (xq, yq) if isinstance(a, xr.DataArray)]
+    bounds = _break_bounds(us, min_below, min_above)
     if bounds is None:
         raise AnalysisError(
-            f"two-regime fit of {', '.join(names)}: {np.unique(u).size} distinct {x_name} "
-            f"values; need more than {max(min_below, min_above)} with at least {min_below} at "
-            f"or below the break and {min_above} at or above it"
+            f"two-regime fit of {', '.join(names)}: too few distinct {x_name} values; each "
+            f"series needs at least {min_below} at or below the break and {min_above} at or "
+            f"above it ({[np.unique(u).size for u in us]} distinct)"
         )
-    uc, rss = _fit_break(u, v, bounds)
-    c, p = _coefficients(u, v, uc)
+    uc, rss = _fit_break(us, vs, bounds)
+    coef = [_coefficients(u, v, uc) for u, v in zip(us, vs, strict=True)]
     rng = np.random.default_rng(seed)
     boot_uc, boot_p = [], []
     for _ in range(n_boot):
-        idx = rng.integers(0, u.size, size=u.size)
-        b_bounds = _break_bounds(u[idx], min_below, min_above)
+        idx = [rng.integers(0, u.size, size=u.size) for u in us]
+        bu = [u[i] for u, i in zip(us, idx, strict=True)]
+        bv = [v[i] for v, i in zip(vs, idx, strict=True)]
+        b_bounds = _break_bounds(bu, min_below, min_above)
         if b_bounds is None:
             continue
-        b_uc, _ = _fit_break(u[idx], v[:, idx], b_bounds)
+        b_uc, _ = _fit_break(bu, bv, b_bounds)
         boot_uc.append(b_uc)
-        boot_p.append(_coefficients(u[idx], v[:, idx], b_uc)[1])
+        boot_p.append([_coefficients(u, v, b_uc)[1] for u, v in zip(bu, bv, strict=True)])
     if n_boot and len(boot_uc) < 2:
         raise AnalysisError(f"two-regime fit: fewer than 2 of {n_boot} bootstrap fits succeeded")
     buc = np.asarray(boot_uc)
@@ -286,7 +317,10 @@ def two_regime_fit(
                 ci[1], (), units="1", long_name=f"97.5th bootstrap percentile of {xc_name}"
             ),
             "exponent": variable(
-                p, "quantity", units="1", long_name=f"power-law slope below {xc_name}"
+                [p for _, p in coef],
+                "quantity",
+                units="1",
+                long_name=f"power-law slope below {xc_name}",
             ),
             "exponent_se": variable(
                 bp.std(axis=0, ddof=1) if bp.shape[0] > 1 else np.zeros(len(names)),
@@ -295,9 +329,14 @@ def two_regime_fit(
                 long_name="bootstrap standard error of the slope",
             ),
             "plateau": variable(
-                10.0**c, "quantity", units="1", long_name=f"plateau value above {xc_name}"
+                [10.0**c for c, _ in coef],
+                "quantity",
+                units="1",
+                long_name=f"plateau value above {xc_name}",
             ),
-            "n_points": variable(u.size, (), units="1", long_name="points in the fit"),
+            "n_points": variable(
+                sum(u.size for u in us), (), units="1", long_name="points in the fit"
+            ),
             "n_boot_valid": variable(
                 buc.size, (), units="1", long_name="bootstrap resamples that could be fitted"
             ),
@@ -305,7 +344,6 @@ def two_regime_fit(
         },
         coords={"quantity": ("quantity", names)},
     )
-    sources = [a for a in (x, *series.values()) if isinstance(a, xr.DataArray)]
     return finish(
         out,
         sources,
