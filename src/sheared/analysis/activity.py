@@ -70,7 +70,7 @@ def active_flags(
         long_name=long_name,
         coords={
             "period": coordinate(
-                np.arange(1, n_per + 1), "period", units="1", long_name="period number"
+                np.arange(1, n_per + 1), "period", units="1", long_name="oscillation period number"
             )
         },
     )

@@ -139,7 +139,7 @@ def stroboscopic_displacements(run: RunLike) -> xr.Dataset:
         coords={
             "frame": coordinate(np.arange(n_frames), "frame", units="1", long_name="frame"),
             "period": coordinate(
-                np.arange(1, n_frames), "period", units="1", long_name="period number"
+                np.arange(1, n_frames), "period", units="1", long_name="oscillation period number"
             ),
             "xyz": ("xyz", list(AXES)),
             "frame_gamma_tot": coordinate(
