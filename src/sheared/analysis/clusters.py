@@ -105,6 +105,8 @@ def frame_edges(
 
 
 def _n_frames(ds: xr.Dataset, method: str) -> int:
+    if method == "contacts":
+        require(ds, ["contact_frame", "contact_i", "contact_j"], "clusters from contacts")
     if method == "positions" or "positions" in ds.variables:
         require(ds, ["positions"], "clusters")
         return int(ds["positions"].shape[0])

@@ -1,0 +1,56 @@
+"""Active fraction per period and <f_a^inf>, contact and displacement definitions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sheared.analysis import AnalysisError, active_fraction
+from sheared.analysis.synthetic import oscillatory_run
+
+N = 50
+
+
+def _flags(fractions):
+    flags = np.zeros((len(fractions), N), dtype=np.int8)
+    for k, f in enumerate(fractions):
+        flags[k, : round(f * N)] = 1
+    return flags
+
+
+def test_contact_fraction_known_answer():
+    run = oscillatory_run(n_periods=12, n_particles=N, active=_flags([0.3] * 12))
+    res = active_fraction(run)
+    np.testing.assert_allclose(res["f_a"].values, 0.3)
+    assert float(res["f_a_inf"]) == pytest.approx(0.3, abs=1e-15)
+    assert float(res["f_a_inf_se"]) == pytest.approx(0.0, abs=1e-15)
+    assert res.attrs["definition"] == "contact"
+
+
+def test_transient_of_the_active_fraction_is_cut():
+    fractions = [0.9, 0.8, 0.7, 0.6, 0.5] + [0.2, 0.22, 0.18, 0.2, 0.24, 0.16] * 3
+    res = active_fraction(oscillatory_run(n_periods=23, n_particles=N, active=_flags(fractions)))
+    assert int(res["transient_periods"]) == 5
+    assert float(res["f_a_inf"]) == pytest.approx(0.2, abs=1e-12)
+    assert 0 < float(res["f_a_inf_se"]) < 0.01
+
+
+def test_displacement_definition_with_threshold():
+    pos = np.zeros((11, N, 3)) + 5.0
+    for k in range(1, 11):
+        pos[k] = pos[k - 1]
+        pos[k, : N // 2, 0] += 0.15 * (-1) ** k  # half move 0.15 a_1 every period
+        pos[k, N // 2 :, 1] += 0.05  # the others only 0.05 a_1
+    run = oscillatory_run(n_periods=10, n_particles=N, positions=pos, box_length=20.0)
+    res = active_fraction(run, definition="displacement", threshold=0.1)
+    np.testing.assert_allclose(res["f_a"].values, 0.5)
+    assert float(res["f_a_inf"]) == pytest.approx(0.5)
+    assert res.attrs["threshold"] == 0.1
+    low = active_fraction(run, definition="displacement", threshold=0.01)
+    assert float(low["f_a_inf"]) == pytest.approx(1.0)
+
+
+def test_missing_activity_flags_is_a_clear_error():
+    run = oscillatory_run(stroboscopic=False)
+    with pytest.raises(AnalysisError, match=r"missing variable\(s\) active"):
+        active_fraction(run)
