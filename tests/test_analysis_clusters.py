@@ -86,7 +86,11 @@ def _dense_run(seed=0, n=60, frames=6):
         i, j, _ = close_pairs(pos[f], radii, box)
         contacts += [(f, a, b) for a, b in zip(i, j, strict=True)]
     run = oscillatory_run(
-        n_periods=frames, positions=pos, n_particles=n, radius=radii, box_length=box,
+        n_periods=frames,
+        positions=pos,
+        n_particles=n,
+        radius=radii,
+        box_length=box,
         contacts=contacts,
     )
     return run, pos, radii, box

@@ -32,7 +32,7 @@ def test_random_walk_recovers_known_anisotropic_D():
     res = diffusivity(_walk_run(40, 500, seed=1), discard_periods=0)
     err = np.abs(res["D"].values - D_TRUE)
     assert np.all(err <= 2.5 * res["D_se"].values), (res["D"].values, res["D_se"].values)
-    assert np.all(res["D_ci_low"].values < D_TRUE) and np.all(D_TRUE < res["D_ci_high"].values)
+    assert np.all(res["D_ci_low"].values < D_TRUE) and np.all(res["D_ci_high"].values > D_TRUE)
     # the MSD curve itself: <Delta^2> = 2 D gamma_tot at every lag
     msd = res["msd"].sel(lag=5).values
     np.testing.assert_allclose(msd, 2 * D_TRUE * 4 * GAMMA0 * 5, rtol=0.1)
@@ -110,7 +110,7 @@ def test_run_without_stroboscopic_data_is_a_clear_error(tmp_path):
 
 
 def test_too_few_periods_for_a_fit_is_a_clear_error():
-    with pytest.raises(AnalysisError, match="at least 6 periods after the transient.*has 5"):
+    with pytest.raises(AnalysisError, match=r"at least 6 periods after the transient.*has 5"):
         diffusivity(_walk_run(5, 20, seed=4))
 
 

@@ -5,8 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sheared.analysis import AnalysisError, oscillatory_periods, oscillatory_rheology
-from sheared.analysis import steady_rheology
+from sheared.analysis import (
+    AnalysisError,
+    oscillatory_periods,
+    oscillatory_rheology,
+    steady_rheology,
+)
 from sheared.analysis.synthetic import oscillatory_run, steady_run
 
 ETA_P = {"stk": 2.0, "lub": 3.7, "ctt": 0.25, "vdw": 0.002}
@@ -145,7 +149,7 @@ def test_transient_is_detected_and_discarded():
 
 def test_too_few_periods_is_a_clear_error():
     run = oscillatory_run(n_periods=3, samples_per_period=16, stroboscopic=False)
-    with pytest.raises(AnalysisError, match="only 3 value.*at least 4"):
+    with pytest.raises(AnalysisError, match=r"only 3 value.*at least 4"):
         oscillatory_rheology(run)
 
 

@@ -39,7 +39,7 @@ def test_batch_means_block_rule():
 
 
 def test_batch_means_needs_four_values():
-    with pytest.raises(AnalysisError, match="3 value.*at least 4"):
+    with pytest.raises(AnalysisError, match=r"3 value.*at least 4"):
         batch_means(np.ones(3), what="demo")
     with pytest.raises(AnalysisError, match="non-finite"):
         batch_means(np.array([1.0, np.nan, 2.0, 3.0]))

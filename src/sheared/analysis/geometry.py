@@ -6,9 +6,10 @@ box (``y + L``) relative to the box itself, ``x_shift = gamma L mod L`` for box 
 ``r = x_j - x_i``, when ``dy`` is wrapped by ``-L`` (j's image below is nearer) ``dx`` is
 shifted by ``-x_shift``, when ``dy`` is wrapped by ``+L`` by ``+x_shift``; then x and z take the
 plain minimum image. The result is the nearest image whenever some image lies within
-``L/2`` (so always for contacts and the short-range pairs used here). At stroboscopic frames of an oscillatory run the box strain is zero, so
-``x_shift = 0`` and this is the ordinary periodic minimum image. This is the rule of the
-engine's ``sheared.kernels.lees_edwards.pair_vector``.
+``L/2`` (so always for contacts and the short-range pairs used here). At stroboscopic frames
+of an oscillatory run the box strain is zero, so ``x_shift = 0`` and this is the ordinary
+periodic minimum image. This is the rule of the engine's
+``sheared.kernels.lees_edwards.pair_vector``.
 """
 
 from __future__ import annotations
