@@ -188,3 +188,13 @@ def test_protocol_mismatch_is_an_error():
         oscillatory_rheology(steady_run())
     with pytest.raises(AnalysisError, match="needs a steady run"):
         steady_rheology(oscillatory_run(stroboscopic=False))
+
+
+def test_missing_attribute_names_the_run_file(tmp_path):
+    from sheared.analysis.synthetic import write_run
+
+    run = oscillatory_run(n_periods=5, stroboscopic=False)
+    del run.attrs["gamma0"]
+    path = write_run(run, tmp_path / "nogamma.nc")
+    with pytest.raises(AnalysisError, match=r"nogamma\.nc: cannot compute .*'gamma0'"):
+        oscillatory_rheology(path)

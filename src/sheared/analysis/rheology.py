@@ -159,8 +159,13 @@ def oscillatory_periods(run: RunLike) -> xr.Dataset:
     index = np.searchsorted(numbers, k[use])
     proj = {}
     for name, weight in (("cos", np.cos(omega * t[use])), ("sin", np.sin(omega * t[use]))):
-        sums = np.zeros((numbers.size, sxy.shape[1]))
-        np.add.at(sums, index, sxy[use] * weight[:, None])
+        sums = np.stack(
+            [
+                np.bincount(index, weights=sxy[use, c] * weight, minlength=numbers.size)
+                for c in range(sxy.shape[1])
+            ],
+            axis=1,
+        )
         # (2/T) * (T/m) * sum = (2/m) * sum, per unit peak rate gamma0*omega.
         proj[name] = _with_total(2.0 * sums / n_per[:, None] / (gamma0 * omega))
     eta_p, eta_pp = proj["cos"], proj["sin"]
@@ -371,8 +376,13 @@ def steady_rheology(
     use = k > 0
     binned = {}
     for name, values in inst.items():
-        sums = np.zeros((n_bins, values.shape[1]))
-        np.add.at(sums, k[use] - 1, values[use])
+        sums = np.stack(
+            [
+                np.bincount(k[use] - 1, weights=values[use, c], minlength=n_bins)
+                for c in range(values.shape[1])
+            ],
+            axis=1,
+        )
         binned[name] = _with_total(sums / counts[1:, None])
     cut = steady_state_mean(
         binned["eta_r"][:, -1], discard=discard_bins, what=f"{src}: eta_r strain-bin series"
