@@ -142,3 +142,23 @@ def test_no_contact_data_is_a_clear_error():
         clusters(run)
     with pytest.raises(AnalysisError, match=r"missing variable\(s\) positions"):
         clusters(run, method="positions")
+
+
+def test_run_frame_with_a_lees_edwards_shift_uses_it():
+    """Steady-shear frames sit at nonzero box strain: the frame's shift (gamma mod 1) L joins a
+    pair across the sheared face that the plain periodic image would miss."""
+    box = 10.0
+    pos = np.full((2, 3, 3), 5.0)
+    pos[1, 0] = [1.0, 9.3, 5.0]
+    pos[1, 1] = [8.0, 0.5, 5.0]  # image above at x = 8 + 3 - 10 = 1 when gamma = 2.3
+    pos[1, 2] = [5.0, 5.0, 5.0]
+    run = oscillatory_run(
+        n_periods=1, positions=pos, n_particles=3, radius=np.ones(3), box_length=box
+    )
+    run.attrs["protocol"] = "steady"
+    run["frame_strain_total"].values = np.array([0.0, 2.3])
+    cl = clusters(run, method="positions", frames=[1])
+    assert cl["label"].values[0].tolist() == [0, 0, -1]
+    run["frame_strain_total"].values = np.array([0.0, 2.0])
+    cl = clusters(run, method="positions", frames=[1])
+    assert cl["label"].values[0].tolist() == [-1, -1, -1]

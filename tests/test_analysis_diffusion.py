@@ -120,3 +120,12 @@ def test_a_step_longer_than_the_unwrapping_allows_is_an_error():
     run = oscillatory_run(n_periods=6, positions=pos, n_particles=1, box_length=10.0)
     with pytest.raises(AnalysisError, match="unwrapping is ambiguous"):
         diffusivity(run)
+
+
+def test_fft_msd_equals_the_direct_average_over_time_origins():
+    from sheared.analysis.diffusion import _msd_per_particle
+
+    rng = np.random.default_rng(9)
+    path = np.cumsum(rng.normal(size=(17, 4, 3)), axis=0) + 100.0
+    direct = np.array([np.mean((path[m:] - path[:-m]) ** 2, axis=0) for m in range(1, 17)])
+    np.testing.assert_allclose(_msd_per_particle(path), direct, rtol=1e-10, atol=1e-10)
