@@ -11,6 +11,7 @@ from pathlib import Path
 
 from sheared._version import full_version
 from sheared.config import ConfigError
+from sheared.experiments import cli as experiments_cli
 
 
 def _cmd_record_config(args: argparse.Namespace) -> int:
@@ -66,6 +67,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--config-json", required=True, help="the resolved config as JSON text")
     p.add_argument("-o", "--output", type=Path, required=True, help="netCDF file to write")
     p.set_defaults(func=_cmd_record_config)
+
+    experiments_cli.register(sub)
     return parser
 
 

@@ -20,8 +20,9 @@ and ``long_name``; relative viscosities are divided by the manifest's eta0):
 Rules (also stored in the products' attributes):
 
 * A step is a *time sweep* when its angular frequency stays within 1 % and its strain
-  amplitude within 5 % of their medians; the nominal gamma0 and omega are those medians
-  rounded to 3 significant digits (so repeats group together).
+  amplitude within 5 % of their medians; the nominal gamma0 and omega are those medians (of
+  the commanded strain, when exported) rounded to 2 significant digits if that changes them by
+  at most 0.5 %, else to 3 (so repeats group together).
 * Cycles: n_cyc(t_k) = sum_{j<=k} omega_j (t_j - t_{j-1}) / (2 pi) with t the step time and
   t_{-1} = 0, i.e. omega t / (2 pi) at constant omega. gamma_tot = 4 gamma0 n_cyc with the
   nominal gamma0 for time sweeps, sum_j 4 gamma0_j omega_j dt_j / (2 pi) otherwise.
@@ -46,18 +47,19 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from sheared.experiments import quantities
+from sheared.experiments import (
+    DEFAULT_LAST_FRACTION,
+    DEFAULT_MIN_POINTS,
+    DEFAULT_RTOL,
+    quantities,
+)
 from sheared.experiments.errors import IngestWarning, MissingColumnError
 from sheared.experiments.manifest import ExportEntry, Manifest, load_manifest
-from sheared.experiments.trios import DEFAULT_RTOL, Export, Step, angular_frequency, read_export
+from sheared.experiments.trios import Export, Step, angular_frequency, read_export
 
 OMEGA_RTOL = 0.01
 GAMMA0_RTOL = 0.05
-DEFAULT_LAST_FRACTION = 0.2
-DEFAULT_MIN_POINTS = 3
 NOMINAL_DIGITS = 3
-
-SYNTHETIC_LABEL = "synthetic demonstration data, not the seed paper's measurements"
 
 CYCLE_RULE = (
     "n_cyc(t_k) = sum_{j<=k} omega_j (t_j - t_{j-1}) / (2 pi), t = step time, t_{-1} = 0; "
@@ -66,8 +68,8 @@ CYCLE_RULE = (
 )
 TIME_SWEEP_RULE = (
     f"time sweep: angular frequency within {OMEGA_RTOL:.0%} and strain amplitude within "
-    f"{GAMMA0_RTOL:.0%} of their medians over the step; nominal values = medians rounded to "
-    f"{NOMINAL_DIGITS} significant digits"
+    f"{GAMMA0_RTOL:.0%} of their medians over the step; nominal values = medians (of the "
+    "commanded strain when exported) rounded to 2 significant digits if within 0.5 %, else 3"
 )
 
 
@@ -214,6 +216,18 @@ def round_significant(value: float, digits: int = NOMINAL_DIGITS) -> float:
     return float(round(value, digits - 1 - int(np.floor(np.log10(abs(value))))))
 
 
+def nominal_value(median: float) -> float:
+    """The set point behind a measured median: 2 significant digits if within 0.5 %, else 3.
+
+    A measured strain amplitude scatters around its set point (0.1 reads 0.09994), so plain
+    3-digit rounding would split one set point into 0.0999 and 0.1.
+    """
+    coarse = round_significant(median, NOMINAL_DIGITS - 1)
+    if np.isfinite(median) and abs(coarse - median) <= 0.005 * abs(median):
+        return coarse
+    return round_significant(median, NOMINAL_DIGITS)
+
+
 def _usable_rows(series: Series, needed: Mapping[str, np.ndarray]) -> np.ndarray:
     """Rows where every needed value is present; each gap is reported (never silent)."""
     keep = np.ones(series.step.n_points, dtype=bool)
@@ -266,8 +280,12 @@ def _oscillation_series(series: Series) -> dict[str, Any]:
         (True, False): "amplitude_sweep",
         (False, False): "other",
     }[(const_omega, const_gamma0)]
-    omega_nom = round_significant(omega_med) if const_omega else np.nan
-    gamma0_nom = round_significant(gamma0_med) if const_gamma0 else np.nan
+    command = step.values("strain_amplitude_command")
+    if command is not None and len(t) and np.isfinite(command[keep]).all():
+        # the commanded amplitude, when exported, is the set point itself
+        gamma0_med = float(np.median(command[keep]))
+    omega_nom = nominal_value(omega_med) if const_omega else np.nan
+    gamma0_nom = nominal_value(gamma0_med) if const_gamma0 else np.nan
 
     dt = np.diff(t, prepend=0.0)
     n_cyc = np.cumsum(omega * dt) / (2.0 * np.pi)
@@ -677,7 +695,7 @@ def fit_onset(
     *,
     sr_c: float = 100.0,
     eps2: float = 1.0e-5,
-    n_grid: int = 600,
+    n_grid: int = 1200,
 ) -> dict[str, Any]:
     """Fit the onset rate of the master curve and the Hamaker constant it implies.
 

@@ -45,6 +45,13 @@ _NUMBERS = [
     ("Angular frequency", "angular_frequency", "angular frequency omega", RATE, "rad/s"),
     ("Frequency", "frequency", "oscillation frequency", RATE, "Hz"),
     ("Oscillation strain", "strain_amplitude", "strain amplitude gamma0", DIMENSIONLESS, "%"),
+    (
+        "Oscillation strain (cmd)",
+        "strain_amplitude_command",
+        "commanded strain amplitude",
+        DIMENSIONLESS,
+        "%",
+    ),
     ("Oscillation stress", "stress_amplitude", "stress amplitude", STRESS, "Pa"),
     ("Storage modulus", "storage_modulus", "storage modulus G'", STRESS, "Pa"),
     ("Loss modulus", "loss_modulus", "loss modulus G''", STRESS, "Pa"),

@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from sheared.experiments import quantities
+from sheared.experiments import DEFAULT_RTOL, quantities
 from sheared.experiments.errors import (
     DuplicateStepError,
     ExportFormatError,
@@ -64,9 +64,6 @@ from sheared.experiments.units import UnitParseError, parse_unit
 
 LAYOUTS = ("trios5", "trios4", "csv")
 
-#: Default relative tolerance of the identity checks. TRIOS stores single-precision values, so
-#: the identities hold to ~1e-7 on genuine files; 1e-3 leaves room for rounded re-exports.
-DEFAULT_RTOL = 1e-3
 
 _NUMBER_RE = re.compile(
     r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)", re.IGNORECASE
