@@ -21,9 +21,12 @@ RESULTS = config["results_dir"]
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/provenance.smk"
+include: "workflow/rules/experiments.smk"
 
 
 rule all:
     input:
         f"{RESULTS}/provenance/config.nc",
+        rules.ingest_experiments.output,
+        rules.plot_experiments_fig1.output,
     default_target: True

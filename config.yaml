@@ -31,6 +31,9 @@ sweeps:
 
 experiments:
   manifest: data/experiments/manifest.yaml   # instrument exports and their sample metadata
+  last_fraction: 0.2            # master curve: average eta*_R over the last 20% of gamma_tot
+  min_points: 3                 # ... over at least this many points
+  identity_rtol: 0.001          # tolerance of the |G*|, eta*, eta', strain-rate checks on load
 
 figures:
   formats: [pdf, png]           # written for every figure

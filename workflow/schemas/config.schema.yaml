@@ -163,6 +163,28 @@ properties:
         pattern: "^[A-Za-z0-9_./-]+\\.ya?ml$"
         description: Manifest (YAML) listing each instrument export with its sample metadata.
         default: data/experiments/manifest.yaml
+      last_fraction:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+        description: >
+          Steady-state window of the master curve: the last fraction of each time sweep's
+          accumulated strain (its last cycles) over which eta*_R is averaged.
+        default: 0.2
+      min_points:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        description: Fewest points in that steady-state window (the last points otherwise).
+        default: 3
+      identity_rtol:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+        description: >
+          Relative tolerance of the identity checks on load (|G*|, eta*, eta', strain rate);
+          a violation warns, naming the file and row.
+        default: 0.001
 
   figures:
     type: object

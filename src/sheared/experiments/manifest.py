@@ -132,6 +132,19 @@ def load_manifest(path: str | os.PathLike[str], *, check_folder: bool = True) ->
     return manifest
 
 
+def resolve_manifest_path(
+    path: str | os.PathLike[str], base: str | os.PathLike[str] | None = None
+) -> str:
+    """Where a configured manifest is: as given if it exists (or is absolute), else under
+    ``base`` (the workflow's folder, where the shipped ``data/`` lives) if it exists there."""
+    given = Path(path)
+    if base is not None and not given.is_absolute() and not given.exists():
+        shipped = Path(base) / given
+        if shipped.exists():
+            return str(shipped)
+    return str(given)
+
+
 def listed_files(path: str | os.PathLike[str]) -> list[str]:
     """Paths of every export the manifest lists (inputs of the workflow rule).
 
