@@ -20,9 +20,10 @@ and ``long_name``; relative viscosities are divided by the manifest's eta0):
 Rules (also stored in the products' attributes):
 
 * A step is a *time sweep* when its angular frequency stays within 1 % and its strain
-  amplitude within 5 % of their medians; the nominal gamma0 and omega are those medians (of
-  the commanded strain, when exported) rounded to 2 significant digits if that changes them by
-  at most 0.5 %, else to 3 (so repeats group together).
+  amplitude within 5 % of their medians. The nominal omega is its median rounded to 3
+  significant digits; the nominal gamma0 is the median (of the commanded strain, when
+  exported) rounded to 2 significant digits if that changes it by at most 0.5 %, else to 3, so
+  that a measured 0.09994 and a set point of 0.1 group together.
 * Cycles: n_cyc(t_k) = sum_{j<=k} omega_j (t_j - t_{j-1}) / (2 pi) with t the step time and
   t_{-1} = 0, i.e. omega t / (2 pi) at constant omega. gamma_tot = 4 gamma0 n_cyc with the
   nominal gamma0 for time sweeps, sum_j 4 gamma0_j omega_j dt_j / (2 pi) otherwise.
@@ -68,8 +69,9 @@ CYCLE_RULE = (
 )
 TIME_SWEEP_RULE = (
     f"time sweep: angular frequency within {OMEGA_RTOL:.0%} and strain amplitude within "
-    f"{GAMMA0_RTOL:.0%} of their medians over the step; nominal values = medians (of the "
-    "commanded strain when exported) rounded to 2 significant digits if within 0.5 %, else 3"
+    f"{GAMMA0_RTOL:.0%} of their medians over the step; nominal omega = median rounded to 3 "
+    "significant digits; nominal gamma0 = median (of the commanded strain when exported) rounded "
+    "to 2 significant digits if within 0.5 %, else 3"
 )
 
 
@@ -284,7 +286,8 @@ def _oscillation_series(series: Series) -> dict[str, Any]:
     if command is not None and len(t) and np.isfinite(command[keep]).all():
         # the commanded amplitude, when exported, is the set point itself
         gamma0_med = float(np.median(command[keep]))
-    omega_nom = nominal_value(omega_med) if const_omega else np.nan
+    # omega is imposed exactly by the motor: 3 digits keep 2 pi x 10 Hz = 62.8 rad/s apart from 63
+    omega_nom = round_significant(omega_med) if const_omega else np.nan
     gamma0_nom = nominal_value(gamma0_med) if const_gamma0 else np.nan
 
     dt = np.diff(t, prepend=0.0)
