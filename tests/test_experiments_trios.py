@@ -16,10 +16,11 @@ from sheared.experiments.errors import (
     ExportFormatError,
     ExportValueError,
     IdentityWarning,
+    IngestWarning,
     PointCountError,
     UnknownUnitError,
 )
-from sheared.experiments.trios import read_export
+from sheared.experiments.trios import StepTable, read_export
 
 
 def read_quietly(path, **kw):
@@ -333,3 +334,13 @@ def test_errors_carry_their_location():
     assert isinstance(err, ValueError) and isinstance(err, ExperimentDataError)
     assert (err.path, err.line, err.column, err.problem) == ("x.txt", 12, "Storage modulus", "bad")
     assert str(err) == "x.txt:12: column 'Storage modulus': bad"
+
+
+def test_windows_1252_export_is_read_with_a_warning(tmp_path):
+    step = StepTable("Flow", ["Shear rate", "Viscosity", "Temperature"], ["1/s", "Pa.s", "°C"],
+                     [["1", "10", "21.2"]])  # fmt: skip
+    path = tmp_path / "ansi.txt"
+    path.write_bytes(trios5_text(step).encode("cp1252"))
+    with pytest.warns(IngestWarning, match=r"ansi\.txt:\d+: column '-': not UTF-8.*Windows-1252"):
+        export = read_export(path)
+    assert export.steps[0].column("temperature").unit == "°C"

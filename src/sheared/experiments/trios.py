@@ -57,6 +57,7 @@ from sheared.experiments.errors import (
     ExportFormatError,
     ExportValueError,
     IdentityWarning,
+    IngestWarning,
     PointCountError,
     UnknownUnitError,
 )
@@ -292,9 +293,23 @@ def _decode(raw: bytes, where: str) -> str:
             text = raw.decode("utf-8-sig")
         except UnicodeDecodeError as exc:
             line = raw[: exc.start].count(b"\n") + 1
-            raise ExportFormatError(
-                where, line, "-", f"not UTF-8 text (byte {raw[exc.start]:#04x})"
-            ) from exc
+            # exports saved by Windows tools are often in the ANSI code page ('°' = 0xB0)
+            try:
+                text = raw.decode("cp1252")
+            except UnicodeDecodeError:
+                raise ExportFormatError(
+                    where,
+                    line,
+                    "-",
+                    f"neither UTF-8 nor Windows-1252 text (byte {raw[exc.start]:#04x})",
+                ) from exc
+            warnings.warn(
+                IngestWarning(
+                    f"{where}:{line}: column '-': not UTF-8 (byte {raw[exc.start]:#04x}); "
+                    "read as Windows-1252"
+                ),
+                stacklevel=3,
+            )
     return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
