@@ -85,6 +85,7 @@ def test_oscillatory_layout(synthetic):
     assert sorted(set(osc["series_phi"].values)) == [0.2, 0.3, 0.4]
     for var, units in [("gamma_tot", "1"), ("eta_prime_R", "1"), ("omega", "rad s-1")]:
         assert osc[var].dims == ("point",) and osc[var].attrs["units"] == units
+    assert "'Loss modulus' / 'Angular frequency'" in osc["eta_prime_R"].attrs["derived_from"]
     # gamma_tot = 4 gamma0 n_cyc with n_cyc = omega t / (2 pi) at constant omega
     first = osc["series_id"].values == 0
     t, g0, w = osc["step_time"].values[first], osc["series_gamma0"].values[0], 5.0

@@ -393,7 +393,10 @@ def _table(
         values = np.concatenate(parts) if parts else np.array([], dtype=float)
         if name in ("series_id", "source_line"):
             values = values.astype(np.int64)
-        data[name] = ("point", values, {"units": units, "long_name": long_name})
+        attrs = {"units": units, "long_name": long_name}
+        if name in DERIVED_FROM:
+            attrs["derived_from"] = DERIVED_FROM[name]
+        data[name] = ("point", values, attrs)
     for name, (units, long_name) in series_vars.items():
         values = np.array([m[name] for m in meta])
         if not len(meta):
@@ -405,6 +408,26 @@ def _table(
     }
     return xr.Dataset(data, coords=coords)
 
+
+#: The export columns (TRIOS names) behind each derived point variable, kept in its attributes.
+DERIVED_FROM = {
+    "step_time": "'Step time' (or 'Time')",
+    "omega": "'Angular frequency' (or 2 pi 'Frequency')",
+    "gamma0": "'Oscillation strain'",
+    "strain_rate_amplitude": "'Oscillation strain' x 'Angular frequency'",
+    "eta_prime": "'Loss modulus' / 'Angular frequency'",
+    "eta_double_prime": "'Storage modulus' / 'Angular frequency'",
+    "eta_star": "hypot('Storage modulus', 'Loss modulus') / 'Angular frequency'",
+    "eta_prime_R": "'Loss modulus' / 'Angular frequency' / manifest eta0",
+    "eta_double_prime_R": "'Storage modulus' / 'Angular frequency' / manifest eta0",
+    "eta_star_R": "hypot('Storage modulus', 'Loss modulus') / 'Angular frequency' / eta0",
+    "shear_rate": "'Shear rate'",
+    "viscosity": "'Viscosity' (or 'Stress' / 'Shear rate')",
+    "eta_R": "'Viscosity' (or 'Stress' / 'Shear rate') / manifest eta0",
+    "shear_stress": "'Stress' (or 'Viscosity' x 'Shear rate')",
+    "N1": "'Normal stress difference N1' (aliases 'First normal stress difference', 'N1')",
+    "temperature": "'Temperature'",
+}
 
 _TEXT_SERIES = {
     "series_sample",
