@@ -15,6 +15,14 @@ run_defaults:                   # model and numerics shared by every run of the 
   h_inner: 0.001                # inner lubrication cutoff (gap / a_1)
   h_outer: 0.2                  # outer lubrication and van der Waals cutoff (gap / a_1)
   eps2: 1.0e-5                  # van der Waals regularisation eps^2 / a_1^2
+  integrator:                   # time integration of every run
+    scheme: implicit            # implicit (overdamped, adaptive) or verlet (explicit reference)
+    tolerance: 0.05             # implicit: displacement budget per step (fraction of a_1 and gap)
+    dt_max: 0.01                # implicit: largest step (1/gdot_ref)
+    dt: 1.0e-6                  # verlet: fixed step (1/gdot_ref), the authors' dt*gdot
+    St: 0.005                   # verlet: Stokes number
+  samples_per_period: 200       # stress samples per oscillation period
+  samples_per_strain: 100       # stress samples per unit strain (steady)
 
 sweeps:
   oscillatory:                  # gamma(t) = gamma0 sin(omega t); one run per combination

@@ -109,8 +109,16 @@ def run_config(
     """
     values = parse_run_id(rid)
     protocol = values["protocol"]
+    defaults = config["run_defaults"]
     run: dict[str, Any] = {
-        key: value for key, value in config["run_defaults"].items() if key != "integrator"
+        key: value
+        for key, value in defaults.items()
+        if key not in ("integrator", "samples_per_period", "samples_per_strain")
+    }
+    run["integrator"] = dict(defaults["integrator"])
+    run["sampling"] = {
+        "per_period": defaults["samples_per_period"],
+        "per_strain": defaults["samples_per_strain"],
     }
     run.update(protocol=protocol, phi=values["phi"], Sr=values["Sr"], seed=values["seed"])
     run["progress"] = True

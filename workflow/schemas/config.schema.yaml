@@ -76,6 +76,55 @@ properties:
         maximum: 0.01
         description: Square of the van der Waals regularisation length eps, in units of a_1^2.
         default: 1.0e-5
+      integrator:
+        type: object
+        additionalProperties: false
+        description: Time integration of every run (see the run schema for the full list).
+        default: {}
+        properties:
+          scheme:
+            type: string
+            enum: [implicit, verlet]
+            description: >
+              implicit = overdamped scheme with implicit contact springs and adaptive steps
+              (the workhorse); verlet = the small-inertia explicit reference scheme.
+            default: implicit
+          tolerance:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+            description: Displacement budget per step of the implicit scheme (fraction of a_1 and of the gap).
+            default: 0.05
+          dt_max:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+            description: Largest step of the implicit scheme, units of 1/gdot_ref.
+            default: 0.01
+          dt:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 0.1
+            description: Fixed step of the verlet scheme, units of 1/gdot_ref.
+            default: 1.0e-6
+          St:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+            description: Stokes number of the verlet scheme.
+            default: 0.005
+      samples_per_period:
+        type: integer
+        minimum: 8
+        maximum: 100000
+        description: Stress samples per oscillation period.
+        default: 200
+      samples_per_strain:
+        type: integer
+        minimum: 1
+        maximum: 100000
+        description: Stress samples per unit strain in steady shear.
+        default: 100
 
   sweeps:
     type: object
