@@ -844,6 +844,7 @@ def advance_implicit(
     slip = np.zeros_like(stretch)
     no_override = np.full(stretch.shape[0], np.inf)
     gap_pred = np.full(stretch.shape[0], np.inf)
+    gap_now = np.zeros(stretch.shape[0])
     no_velocity = np.zeros((n, 3))
     t = t_start
     dt = min(dt_proposal, dt_max)
@@ -907,6 +908,7 @@ def advance_implicit(
                 + (vel[i, 2] - vel[j, 2]) * row[A_NZ]
             )
             gap_pred[k] = row[A_GAP] - dt * closing
+            gap_now[k] = row[A_GAP]
         stretch_old[:n_pairs] = stretch[:n_pairs]
         _store_slip(act, act_k, m, pairs, radius, vel, dt, slip, 0)
         _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag)
@@ -960,7 +962,19 @@ def advance_implicit(
             xy = stretch_old[k, 1] + 0.5 * dt * slip[k, 1]
             xz = stretch_old[k, 2] + 0.5 * dt * slip[k, 2]
             xi = math.sqrt(xx * xx + xy * xy + xz * xz)
-            fn = row[A_KN] * max(-row[A_GAP], 0.0)
+            # the normal force at the end of the step: gap h_n - dt (closing_1 + closing_2) / 2
+            i = pairs[0, k]
+            j = pairs[1, k]
+            closing2 = (
+                (vel_pred[i, 0] - vel_pred[j, 0] - row[A_OFF]) * row[A_NX]
+                + (vel_pred[i, 1] - vel_pred[j, 1]) * row[A_NY]
+                + (vel_pred[i, 2] - vel_pred[j, 2]) * row[A_NZ]
+            )
+            if math.isfinite(gap_pred[k]):
+                gap_end = gap_now[k] - 0.5 * (gap_now[k] - row[A_GAP] + dt * closing2)
+            else:
+                gap_end = row[A_GAP]  # a contact new in the corrector: its gap at x*
+            fn = row[A_KN] * max(-gap_end, 0.0)
             cap = mu_c * fn / k_t
             if row[A_KT_DT] == -1.0 or xi > cap:
                 scale = cap / xi if xi > 0.0 else 0.0
@@ -973,6 +987,8 @@ def advance_implicit(
             stretch[k, 2] = xz
             if xi > diag[kf.D_MAX_STRETCH]:
                 diag[kf.D_MAX_STRETCH] = xi
+        # the overrides belong to this step only (and to this numbering of the pair list)
+        gap_pred[:n_pairs] = np.inf
         max_disp2 = 0.0
         gdot_new = shear_rate(t_new, shear)
         for i in range(n):
