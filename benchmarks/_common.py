@@ -45,3 +45,45 @@ def write_result(name: str, payload: dict[str, Any]) -> Path:
         tmp.write_text(json.dumps({"machine": machine(), **payload}, indent=2) + "\n")
     print(f"wrote {path}")
     return path
+
+
+def timed_run(config: dict) -> tuple[float, Any]:
+    """Run ``config`` in a scratch folder; return (CPU seconds, the loaded run file)."""
+    import tempfile
+    import time
+
+    import xarray as xr
+
+    from sheared.simulation import simulate
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run.nc"
+        cpu = time.process_time()
+        simulate(config, out)
+        cpu = time.process_time() - cpu
+        ds = xr.load_dataset(out)
+    return cpu, ds
+
+
+def warm_up() -> None:
+    """Compile (or load from cache) every kernel, so that no timing includes compilation."""
+    for integrator in ({"scheme": "verlet", "St": 0.05, "dt": 2e-5}, {"scheme": "implicit"}):
+        timed_run(
+            {
+                "phi": 0.3,
+                "N": 40,
+                "gamma0": 0.1,
+                "Sr": 5.0,
+                "progress": False,
+                "length": {"periods": 1},
+                "sampling": {"per_period": 8},
+                "integrator": integrator,
+            }
+        )
+
+
+def save_plot(fig, name: str) -> None:
+    """Write a benchmark figure as PDF and PNG next to the results."""
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    for ext in ("pdf", "png"):
+        fig.savefig(RESULTS / f"{name}.{ext}", dpi=150)

@@ -456,16 +456,19 @@ def _precondition(blocks, r, z):
 
 
 @nb.njit(cache=True)
-def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work):
+def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work, refactor):
     """Preconditioned CG for (R_S + R_L + dt K_C) x = b, warm-started from ``x``.
 
+    With ``refactor`` False the block preconditioner of the previous call is reused: any
+    symmetric positive definite preconditioner keeps CG exact, and within one step the
+    matrix changes too little for a fresh factorisation to pay off.
     Returns (iterations, relative residual); iterations = -1 if not converged.
     """
     r = work[0]
     z = work[1]
     p = work[2]
     q = work[3]
-    if not block_preconditioner(radius, act_k, act, m, pairs, blocks):
+    if refactor and not block_preconditioner(radius, act_k, act, m, pairs, blocks):
         return -1, np.inf
     n = b.shape[0]
     apply_resistance(x, radius, act_k, act, m, pairs, q)
@@ -698,9 +701,11 @@ def _solve_stage(
     active,
     stats,
     gap_override,
+    refactor,
 ):
     """Collect the pairs at ``pos``, then solve the force balance for a step ``dt`` with the
-    contact active set iterated to consistency. Returns (status, number of active pairs)."""
+    contact active set iterated to consistency (``refactor``: build a fresh preconditioner).
+    Returns (status, number of active pairs)."""
     box = params[kf.P_BOX]
     k_t = params[kf.P_KT]
     mu_c = params[kf.P_MU_C]
@@ -743,6 +748,7 @@ def _solve_stage(
             control[C_CG_TOL],
             int(control[C_CG_MAXITER]),
             work,
+            refactor and _sweep == 0,
         )
         if iters < 0:
             return STATUS_CG_FAILED, m
@@ -881,6 +887,7 @@ def advance_implicit(
                 active,
                 stats,
                 no_override,
+                True,
             )
             if status != kf.STATUS_OK:
                 return status, dt
@@ -942,6 +949,7 @@ def advance_implicit(
             active,
             stats,
             gap_pred,
+            False,
         )
         if status != kf.STATUS_OK:
             return status, dt
@@ -1109,6 +1117,7 @@ def sample_state(
         control[C_CG_TOL],
         int(control[C_CG_MAXITER]),
         work,
+        True,
     )
     if iters < 0:
         return iters

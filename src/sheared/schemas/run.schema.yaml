@@ -154,8 +154,10 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 0.01
-        description: Relative residual at which the conjugate-gradient solve stops.
-        default: 1.0e-8
+        description: >
+          Relative residual at which the conjugate-gradient solve stops (chosen by
+          benchmarks/work_precision.py).
+        default: 1.0e-6
       skin:
         type: number
         exclusiveMinimum: 0.0

@@ -1,0 +1,142 @@
+"""Numerical irreversibility floor: stroboscopic mean-square displacement caused by
+integration error in an absorbing (reversible) state, against the integrator setting.
+
+Without attraction (Sr = inf) at gamma0 = 0.05, far below the collision threshold
+gamma0_c ~ 0.8, a frictional suspension at phi = 0.40 falls into an absorbing state: after a
+transient, particles return to the same place every period, so any stroboscopic displacement
+is numerical. That floor must lie far below the physical displacement of the attractive case
+(Sr = 1), or the paper's irreversibility could be an artefact. N = 500, authors' seed state.
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/irreversibility_floor.py [--periods 8] [--quick]
+Writes results/benchmarks/irreversibility_floor.{nc,pdf,png}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+import xarray as xr
+from _common import RESULTS, SEEDS, machine, save_plot, timed_run, warm_up
+
+from sheared.netcdf import write_dataset
+from sheared.provenance import global_attributes
+
+SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+
+
+def msd_per_period(ds: xr.Dataset) -> np.ndarray:
+    """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames (minimum image)."""
+    pos = ds.positions.values
+    box = float(ds.attrs["box_length"])
+    step = np.diff(pos, axis=0)
+    step -= box * np.round(step / box)
+    return np.mean(np.sum(step**2, axis=2), axis=1)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--periods", type=int, default=8)
+    parser.add_argument("--transient", type=int, default=3, help="periods discarded")
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    warm_up()
+    settings = {
+        f"implicit_tol{t}": {"scheme": "implicit", "tolerance": t} for t in (0.2, 0.1, 0.05, 0.02)
+    }
+    if not args.quick:
+        settings["verlet_dt1e-6"] = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
+    cases = {"absorbing_Sr_inf": "inf", "attractive_Sr1": 1.0}
+    names = list(settings)
+    msd = np.full((len(cases), len(names), args.periods), np.nan)
+    cpu = np.full((len(cases), len(names)), np.nan)
+    for c, sr in enumerate(cases.values()):
+        for s, name in enumerate(names):
+            if sr != "inf" and name.startswith("verlet"):
+                continue  # the physical reference needs one integrator only
+            config = {
+                "protocol": "oscillatory",
+                "phi": 0.4,
+                "N": 500,
+                "gamma0": 0.05,
+                "Sr": sr,
+                "mu_c": 0.5,
+                "progress": False,
+                "length": {"periods": args.periods},
+                "initial": {"packing": "file", "file": str(SEED_FILE)},
+                "integrator": settings[name],
+                "sampling": {"per_period": 200},
+            }
+            cpu[c, s], ds = timed_run(config)
+            msd[c, s] = msd_per_period(ds)
+            print(list(cases)[c], name, cpu[c, s], msd[c, s], flush=True)
+    late = msd[:, :, args.transient :]
+    floor = np.nanmean(late, axis=2)
+    ds = xr.Dataset(
+        {
+            "msd_per_period": (
+                ("case", "setting", "period"),
+                msd,
+                {"units": "a_1^2", "long_name": "stroboscopic mean-square displacement per period"},
+            ),
+            "late_msd": (
+                ("case", "setting"),
+                floor,
+                {
+                    "units": "a_1^2",
+                    "long_name": f"mean MSD per period after {args.transient} transient periods",
+                },
+            ),
+            "cpu_seconds": (
+                ("case", "setting"),
+                cpu,
+                {"units": "s", "long_name": "CPU time of the run"},
+            ),
+        },
+        coords={
+            "case": ("case", list(cases), {"units": "1", "long_name": "case"}),
+            "setting": ("setting", names, {"units": "1", "long_name": "integrator setting"}),
+            "period": (
+                "period",
+                np.arange(1, args.periods + 1),
+                {"units": "1", "long_name": "period"},
+            ),
+        },
+        attrs=global_attributes(
+            {
+                "settings": settings,
+                "cases": cases,
+                "periods": args.periods,
+                "transient": args.transient,
+            },
+            "numerical irreversibility floor",
+            extra={"machine": json.dumps(machine())},
+        ),
+    )
+    physical = float(np.nanmin(floor[1]))
+    ratio = {n: float(floor[0, s] / physical) for s, n in enumerate(names)}
+    ds.attrs["floor_over_physical"] = json.dumps(ratio)
+    write_dataset(ds, RESULTS / "irreversibility_floor.nc")
+    print("floor / physical (Sr = 1) MSD per period:", json.dumps(ratio, indent=2))
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.6))
+    for s, name in enumerate(names):
+        ax.semilogy(ds.period, np.maximum(msd[0, s], 1e-16), "o-", ms=3, label=f"Sr = inf, {name}")
+    ax.semilogy(
+        ds.period, msd[1, names.index("implicit_tol0.05")], "k^-", label="Sr = 1 (physical)"
+    )
+    ax.set_xlabel("period")
+    ax.set_ylabel(r"stroboscopic MSD per period ($a_1^2$)")
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    save_plot(fig, "irreversibility_floor")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,261 @@
+"""Work-precision benchmark of the two integrators (issue: fast, accurate time integration).
+
+Cases (N = 500, phi = 0.40, mu_c = 0.5, from the authors' phi = 0.40 seed configuration):
+oscillatory gamma0 = 0.05 at Sr = 1 and Sr = 100 (2 periods), and steady shear at Sr = 100 over
+the same accumulated strain (0.4). For every integrator setting the same run is repeated from
+the same initial state; the error of eta' and eta'' (eta_r in steady shear) is measured against
+a converged reference (implicit, tolerance 0.005, CG residual 1e-10), and plotted against the
+CPU seconds per period (per 0.2 strain in steady shear, i.e. the strain of one period).
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/work_precision.py [--quick]
+Writes results/benchmarks/work_precision.nc and work_precision.{pdf,png}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from _common import RESULTS, SEEDS, machine
+
+from sheared.netcdf import write_dataset
+from sheared.provenance import global_attributes
+from sheared.runinfo import mean_viscosity
+from sheared.simulation import simulate
+
+SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+CASES = {
+    "osc_Sr1": {"protocol": "oscillatory", "gamma0": 0.05, "Sr": 1.0},
+    "osc_Sr100": {"protocol": "oscillatory", "gamma0": 0.05, "Sr": 100.0},
+    "steady_Sr100": {"protocol": "steady", "Sr": 100.0},
+}
+REFERENCE = {"scheme": "implicit", "tolerance": 0.005, "cg_tolerance": 1e-10}
+PUBLISHED_VERLET = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
+
+
+def settings(quick: bool) -> dict[str, dict]:
+    out = {"verlet_dt1e-6": PUBLISHED_VERLET}
+    if not quick:
+        out["verlet_dt5e-7"] = {"scheme": "verlet", "dt": 5e-7, "St": 0.005}
+    for tol in (0.2, 0.1, 0.05, 0.02):
+        for cg in (1e-5, 1e-6, 1e-8):
+            if quick and cg != 1e-6:
+                continue
+            out[f"implicit_tol{tol}_cg{cg:.0e}"] = {
+                "scheme": "implicit",
+                "tolerance": tol,
+                "cg_tolerance": cg,
+            }
+    return out
+
+
+def run_config(case: dict, integrator: dict, periods: int) -> dict:
+    config = {
+        "phi": 0.4,
+        "N": 500,
+        "mu_c": 0.5,
+        "progress": False,
+        "initial": {"packing": "file", "file": str(SEED_FILE)},
+        "record": {"stroboscopic": False},
+        "integrator": integrator,
+        **case,
+    }
+    if case["protocol"] == "oscillatory":
+        config["length"] = {"periods": periods}
+        config["sampling"] = {"per_period": 200}
+    else:
+        config["length"] = {"strain": 0.2 * periods}
+        config["sampling"] = {"per_strain": 1000}
+    return config
+
+
+def measure(config: dict, periods: int) -> dict[str, float]:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run.nc"
+        cpu = time.process_time()
+        simulate(config, out)
+        cpu = time.process_time() - cpu
+        with xr.open_dataset(out) as ds:
+            visc = mean_viscosity(ds)
+            steps = int(ds.steps.sum())
+            max_overlap = float(ds.max_overlap.max())
+    if config["protocol"] == "oscillatory":
+        values = (visc["eta'_total"], visc["eta''_total"])
+    else:
+        values = (visc["eta_r_total"], np.nan)
+    return {
+        "cpu_per_period": cpu / periods,
+        "eta1": values[0],
+        "eta2": values[1],
+        "steps": steps,
+        "max_overlap": max_overlap,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer settings (for a smoke run)")
+    parser.add_argument("--periods", type=int, default=2)
+    args = parser.parse_args()
+    # compile every kernel once so that no timing includes compilation
+    for integrator in ({"scheme": "verlet", "St": 0.05, "dt": 2e-5}, REFERENCE):
+        warm = {
+            "phi": 0.3,
+            "N": 40,
+            "gamma0": 0.1,
+            "Sr": 5.0,
+            "progress": False,
+            "length": {"periods": 1},
+            "sampling": {"per_period": 8},
+            "integrator": integrator,
+        }
+        with tempfile.TemporaryDirectory() as tmp:
+            simulate(warm, Path(tmp) / "warm.nc")
+    names = list(settings(args.quick))
+    table = {
+        key: np.full((len(CASES), len(names)), np.nan)
+        for key in ("cpu_per_period", "eta1", "eta2", "steps", "max_overlap")
+    }
+    reference = {}
+    for c, (case_name, case) in enumerate(CASES.items()):
+        reference[case_name] = measure(run_config(case, REFERENCE, args.periods), args.periods)
+        for s, name in enumerate(names):
+            result = measure(
+                run_config(case, settings(args.quick)[name], args.periods), args.periods
+            )
+            for key, value in result.items():
+                table[key][c, s] = value
+            print(case_name, name, result, flush=True)
+    ref1 = np.array([reference[c]["eta1"] for c in CASES])
+    ref2 = np.array([reference[c]["eta2"] for c in CASES])
+    rel_err1 = np.abs(table["eta1"] - ref1[:, None]) / np.abs(ref1[:, None])
+    abs_err2 = np.abs(table["eta2"] - ref2[:, None])
+    dims = ("case", "setting")
+    ds = xr.Dataset(
+        {
+            "cpu_per_period": (
+                dims,
+                table["cpu_per_period"],
+                {"units": "s", "long_name": "CPU seconds per period (or per 0.2 strain)"},
+            ),
+            "eta_prime": (
+                dims,
+                table["eta1"],
+                {"units": "1", "long_name": "eta' (eta_r in steady shear) / mu"},
+            ),
+            "eta_double_prime": (
+                dims,
+                table["eta2"],
+                {"units": "1", "long_name": "eta'' / mu (NaN in steady shear)"},
+            ),
+            "relative_error_eta_prime": (
+                dims,
+                rel_err1,
+                {"units": "1", "long_name": "|eta' - eta'_ref| / eta'_ref"},
+            ),
+            "error_eta_double_prime": (
+                dims,
+                abs_err2,
+                {"units": "1", "long_name": "|eta'' - eta''_ref| (absolute)"},
+            ),
+            "steps": (dims, table["steps"], {"units": "1", "long_name": "time steps"}),
+            "max_overlap": (
+                dims,
+                table["max_overlap"],
+                {"units": "a_1", "long_name": "largest overlap"},
+            ),
+            "reference_eta_prime": (
+                "case",
+                ref1,
+                {"units": "1", "long_name": "reference eta' (eta_r)"},
+            ),
+            "reference_cpu_per_period": (
+                "case",
+                [reference[c]["cpu_per_period"] for c in CASES],
+                {"units": "s", "long_name": "CPU seconds per period of the reference"},
+            ),
+        },
+        coords={
+            "case": ("case", list(CASES), {"units": "1", "long_name": "benchmark case"}),
+            "setting": ("setting", names, {"units": "1", "long_name": "integrator setting"}),
+        },
+        attrs=global_attributes(
+            {
+                "cases": CASES,
+                "settings": settings(args.quick),
+                "reference": REFERENCE,
+                "periods": args.periods,
+            },
+            "work-precision benchmark of the integrators",
+            extra={"machine": json.dumps(machine())},
+        ),
+    )
+    summary = summarise(ds)
+    ds.attrs["summary"] = json.dumps(summary)
+    write_dataset(ds, RESULTS / "work_precision.nc")
+    plot(ds)
+    print(json.dumps(summary, indent=2))
+
+
+def summarise(ds: xr.Dataset) -> dict:
+    """Cheapest implicit setting within 1% of the reference and the speed-up over Verlet."""
+    out = {}
+    names = list(ds.setting.values)
+    for case in ds.case.values:
+        row = ds.sel(case=case)
+        verlet_cpu = float(row.cpu_per_period.sel(setting="verlet_dt1e-6"))
+        ok = [
+            n
+            for n in names
+            if n.startswith("implicit")
+            and float(row.relative_error_eta_prime.sel(setting=n)) <= 0.01
+        ]
+        best = min(ok, key=lambda n: float(row.cpu_per_period.sel(setting=n))) if ok else None
+        out[str(case)] = {
+            "verlet_published_cpu_per_period": verlet_cpu,
+            "verlet_published_rel_error": float(
+                row.relative_error_eta_prime.sel(setting="verlet_dt1e-6")
+            ),
+            "cheapest_implicit_within_1pct": best,
+            "its_cpu_per_period": float(row.cpu_per_period.sel(setting=best)) if best else None,
+            "its_rel_error": float(row.relative_error_eta_prime.sel(setting=best))
+            if best
+            else None,
+            "speedup_vs_verlet": verlet_cpu / float(row.cpu_per_period.sel(setting=best))
+            if best
+            else None,
+        }
+    return out
+
+
+def plot(ds: xr.Dataset) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(ds.case), figsize=(4.2 * len(ds.case), 3.6), sharey=True)
+    for ax, case in zip(np.atleast_1d(axes), ds.case.values, strict=True):
+        row = ds.sel(case=case)
+        for name in ds.setting.values:
+            cpu = float(row.cpu_per_period.sel(setting=name))
+            err = max(float(row.relative_error_eta_prime.sel(setting=name)), 1e-7)
+            marker = "s" if str(name).startswith("verlet") else "o"
+            ax.loglog(cpu, err, marker, label=str(name))
+        ax.axhline(0.01, color="grey", ls="--", lw=0.8)
+        ax.set_title(str(case))
+        ax.set_xlabel("CPU time per period (s)")
+    np.atleast_1d(axes)[0].set_ylabel(r"$|\delta\eta'|/\eta'$ vs converged reference")
+    np.atleast_1d(axes)[-1].legend(fontsize=5, loc="best")
+    fig.tight_layout()
+    for ext in ("pdf", "png"):
+        fig.savefig(RESULTS / f"work_precision.{ext}", dpi=150)
+
+
+if __name__ == "__main__":
+    main()
