@@ -23,6 +23,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/provenance.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/experiments.smk"
+include: "workflow/rules/benchmarks.smk"
 
 
 rule all:
