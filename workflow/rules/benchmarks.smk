@@ -1,4 +1,6 @@
 # Integrator benchmarks (not part of `all`): `snakemake --cores 1 benchmarks`.
+import os
+
 # Each runs on one thread: timings compare integrators measured in the same job.
 
 
@@ -12,7 +14,7 @@ rule benchmark_engine:
     benchmark:
         f"{RESULTS}/benchmarks/rules/benchmark_engine.tsv"
     params:
-        outdir=f"{RESULTS}/benchmarks",
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     threads: 1
     resources:
         mem_mb=2000,
@@ -38,7 +40,7 @@ rule benchmark_integrator:
     benchmark:
         f"{RESULTS}/benchmarks/rules/benchmark_{{name}}.tsv"
     params:
-        outdir=f"{RESULTS}/benchmarks",
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     threads: 1
     resources:
         mem_mb=4000,
@@ -60,7 +62,7 @@ rule benchmark_steady_physics:
     benchmark:
         f"{RESULTS}/benchmarks/rules/benchmark_steady_physics.tsv"
     params:
-        outdir=f"{RESULTS}/benchmarks",
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
     threads: 1
     resources:
         mem_mb=2000,
