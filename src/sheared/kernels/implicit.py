@@ -31,12 +31,8 @@ import numpy as np
 from sheared.kernels import forces as kf
 from sheared.kernels.lees_edwards import pair_vector, wrap_into_box
 from sheared.kernels.verlet import (
-    L_N_BUILDS,
-    L_STRAIN_SINCE_BUILD,
-    S_R_LIST,
-    S_SKIN,
     lees_edwards_shift,
-    rebuild_pairs,
+    refresh_pair_list,
     shear_rate,
 )
 
@@ -841,8 +837,6 @@ def advance_implicit(
     tol = control[C_TOL]
     dt_max = control[C_DT_MAX]
     dt_min = control[C_DT_MIN]
-    r_list = shear[S_R_LIST]
-    skin = shear[S_SKIN]
     n_pairs = n_pairs_box[0]
     pos_pred = np.empty((n, 3))
     vel_pred = np.empty((n, 6))
@@ -1015,29 +1009,26 @@ def advance_implicit(
         shift_new, u_shift_new = lees_edwards_shift(t_new, box, shear)
         # the warm-start velocity of a sphere crossing a sheared face jumps with it
         wrap_into_box(pos, vel, no_velocity, box, shift_new, u_shift_new)
-        list_state[L_STRAIN_SINCE_BUILD] += 0.5 * (abs(gdot) + abs(gdot_new)) * dt
-        if 2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list > 0.9 * skin:
-            built = rebuild_pairs(
-                pos,
-                box,
-                shift_new,
-                r_list,
-                pairs,
-                n_pairs_box[0],
-                stretch,
-                touching,
-                scratch_i,
-                scratch_j,
-                scratch_stretch,
-                scratch_touching,
-            )
-            if built < 0:
-                return kf.STATUS_NEIGHBOUR_OVERFLOW, dt
-            n_pairs_box[0] = built
-            n_pairs = built
-            list_state[L_STRAIN_SINCE_BUILD] = 0.0
-            list_state[L_N_BUILDS] += 1
-            disp[:] = 0.0
+        if not refresh_pair_list(
+            pos,
+            box,
+            shift_new,
+            shear,
+            max_disp2,
+            0.5 * (abs(gdot) + abs(gdot_new)) * dt,
+            pairs,
+            n_pairs_box,
+            stretch,
+            touching,
+            disp,
+            list_state,
+            scratch_i,
+            scratch_j,
+            scratch_stretch,
+            scratch_touching,
+        ):
+            return kf.STATUS_NEIGHBOUR_OVERFLOW, dt
+        n_pairs = n_pairs_box[0]
         stats[I_STEPS] += 1
         if dt < stats[I_DT_MIN]:
             stats[I_DT_MIN] = dt

@@ -108,6 +108,62 @@ def rebuild_pairs(
 
 
 @nb.njit(cache=True)
+def refresh_pair_list(
+    pos,
+    box,
+    shift,
+    shear,
+    max_disp2,
+    strain_step,
+    pairs,
+    n_pairs_box,
+    stretch,
+    touching,
+    disp,
+    list_state,
+    scratch_i,
+    scratch_j,
+    scratch_stretch,
+    scratch_touching,
+):
+    """Rebuild the pair list when the skin may have been used up; returns False on overflow.
+
+    ``disp`` holds each particle's non-affine displacement since the last build, its largest
+    square ``max_disp2``; ``strain_step`` is the strain of the step just taken. A pair outside
+    the list can come within range only after 2 max|disp| + (strain since build) r_list
+    exceeds the skin (0.9: margin for the O(dt^2) error of the affine estimate).
+    """
+    list_state[L_STRAIN_SINCE_BUILD] += strain_step
+    r_list = shear[S_R_LIST]
+    if (
+        2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list
+        <= 0.9 * shear[S_SKIN]
+    ):
+        return True
+    m = rebuild_pairs(
+        pos,
+        box,
+        shift,
+        r_list,
+        pairs,
+        n_pairs_box[0],
+        stretch,
+        touching,
+        scratch_i,
+        scratch_j,
+        scratch_stretch,
+        scratch_touching,
+    )
+    if m < 0:
+        return False
+    n_pairs_box[0] = m
+    list_state[L_STRAIN_SINCE_BUILD] = 0.0
+    list_state[L_N_BUILDS] += 1
+    disp[:] = 0.0
+    return True
+
+
+@nb.njit(cache=True)
 def advance(
     n_steps,
     t_start,
@@ -154,8 +210,6 @@ def advance(
     n = pos.shape[0]
     box = params[0]
     half = 0.5 * box
-    r_list = shear[S_R_LIST]
-    skin = shear[S_SKIN]
     for step in range(n_steps):
         t_old = t_start + step * dt
         t = t_start + (step + 1) * dt
@@ -176,33 +230,26 @@ def advance(
                 max_disp2 = d2
         shift, u_shift = lees_edwards_shift(t, box, shear)
         wrap_into_box(pos, vel, vel_pred, box, shift, u_shift)
-        list_state[L_STRAIN_SINCE_BUILD] += abs(gdot_mid) * dt
-        # 0.9: margin for the O(dt^2) error of the affine-displacement estimate.
-        if 2.0 * math.sqrt(max_disp2) + list_state[L_STRAIN_SINCE_BUILD] * r_list > 0.9 * skin:
-            m = rebuild_pairs(
-                pos,
-                box,
-                shift,
-                r_list,
-                pairs,
-                n_pairs_box[0],
-                stretch,
-                touching,
-                scratch_i,
-                scratch_j,
-                scratch_stretch,
-                scratch_touching,
-            )
-            if m < 0:
-                fail_step[0] = step
-                return STATUS_NEIGHBOUR_OVERFLOW
-            n_pairs_box[0] = m
-            list_state[L_STRAIN_SINCE_BUILD] = 0.0
-            list_state[L_N_BUILDS] += 1
-            for i in range(n):
-                disp[i, 0] = 0.0
-                disp[i, 1] = 0.0
-                disp[i, 2] = 0.0
+        if not refresh_pair_list(
+            pos,
+            box,
+            shift,
+            shear,
+            max_disp2,
+            abs(gdot_mid) * dt,
+            pairs,
+            n_pairs_box,
+            stretch,
+            touching,
+            disp,
+            list_state,
+            scratch_i,
+            scratch_j,
+            scratch_stretch,
+            scratch_touching,
+        ):
+            fail_step[0] = step
+            return STATUS_NEIGHBOUR_OVERFLOW
         gdot = shear_rate(t, shear)
         status = compute_forces(
             pos,
