@@ -1,11 +1,12 @@
 """Work-precision benchmark of the two integrators (issue: fast, accurate time integration).
 
-Cases (N = 500, phi = 0.40, mu_c = 0.5, from the authors' phi = 0.40 seed configuration):
-oscillatory gamma0 = 0.05 at Sr = 1 and Sr = 100 (2 periods), and steady shear at Sr = 100 over
-the same accumulated strain (0.4). For every integrator setting the same run is repeated from
-the same initial state; the error of eta' and eta'' (eta_r in steady shear) is measured against
-a converged reference (implicit, tolerance 0.005, CG residual 1e-10), and plotted against the
-CPU seconds per period (per 0.2 strain in steady shear, i.e. the strain of one period).
+Cases (N = 500, phi = 0.40, mu_c = 0.5): oscillatory gamma0 = 0.05 at Sr = 1 and Sr = 100
+(2 periods), and steady shear at Sr = 100 over the same accumulated strain (0.4). All start from
+one pre-sheared state (the authors' phi = 0.40 seed configuration after 10 periods at Sr = 1,
+so that contacts and clusters are present), and every integrator setting repeats the same run.
+The error of eta' and eta'' (eta_r in steady shear) is measured against a converged reference
+(implicit, tolerance 0.005, CG residual 1e-10), and plotted against the CPU
+seconds per period (per 0.2 strain in steady shear, i.e. the strain of one period).
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/work_precision.py [--quick]
 Writes results/benchmarks/work_precision.nc and work_precision.{pdf,png}.
@@ -41,7 +42,7 @@ PUBLISHED_VERLET = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
 def settings(quick: bool) -> dict[str, dict]:
     out = {"verlet_dt1e-6": PUBLISHED_VERLET}
     if not quick:
-        out["verlet_dt5e-7"] = {"scheme": "verlet", "dt": 5e-7, "St": 0.005}
+        out["verlet_dt7e-7"] = {"scheme": "verlet", "dt": 7e-7, "St": 0.005}
     for tol in (0.2, 0.1, 0.05, 0.02):
         for cg in (1e-5, 1e-6, 1e-8):
             if quick and cg != 1e-6:
@@ -54,13 +55,30 @@ def settings(quick: bool) -> dict[str, dict]:
     return out
 
 
-def run_config(case: dict, integrator: dict, periods: int) -> dict:
+def presheared_state(path: Path) -> Path:
+    """The seed configuration after 10 periods at Sr = 1 (implicit), as a seed file."""
+    from sheared.packing import Packing, write_seed_file
+
+    config = run_config(CASES["osc_Sr1"], {"scheme": "implicit", "tolerance": 0.05}, 10, SEED_FILE)
+    with tempfile.TemporaryDirectory() as tmp:
+        simulate(config, Path(tmp) / "pre.nc")
+        with xr.open_dataset(Path(tmp) / "pre.nc") as ds:
+            packing = Packing(
+                positions=ds.final_position.values,
+                radii=ds.radius.values,
+                box_length=float(ds.attrs["box_length"]),
+            )
+    write_seed_file(packing, path)
+    return path
+
+
+def run_config(case: dict, integrator: dict, periods: int, start: Path) -> dict:
     config = {
         "phi": 0.4,
         "N": 500,
         "mu_c": 0.5,
         "progress": False,
-        "initial": {"packing": "file", "file": str(SEED_FILE)},
+        "initial": {"packing": "file", "file": str(start)},
         "record": {"stroboscopic": False},
         "integrator": integrator,
         **case,
@@ -116,6 +134,7 @@ def main() -> None:
         }
         with tempfile.TemporaryDirectory() as tmp:
             simulate(warm, Path(tmp) / "warm.nc")
+    start = presheared_state(RESULTS / "work_precision_start.dat")
     names = list(settings(args.quick))
     table = {
         key: np.full((len(CASES), len(names)), np.nan)
@@ -123,10 +142,12 @@ def main() -> None:
     }
     reference = {}
     for c, (case_name, case) in enumerate(CASES.items()):
-        reference[case_name] = measure(run_config(case, REFERENCE, args.periods), args.periods)
+        reference[case_name] = measure(
+            run_config(case, REFERENCE, args.periods, start), args.periods
+        )
         for s, name in enumerate(names):
             result = measure(
-                run_config(case, settings(args.quick)[name], args.periods), args.periods
+                run_config(case, settings(args.quick)[name], args.periods, start), args.periods
             )
             for key, value in result.items():
                 table[key][c, s] = value
