@@ -125,3 +125,14 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="killed"):
         write_dataset(ds, tmp_path / "out.nc")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_written_file_has_the_usual_permissions(tmp_path):
+    import os
+    import stat
+
+    ds = xr.Dataset({"y": ("t", np.zeros(2), {"long_name": "y", "units": "1"})})
+    path = write_dataset(ds, tmp_path / "out.nc")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~umask

@@ -1,0 +1,201 @@
+"""Which linear solver for the implicit integrator: measured on a sheared N = 500 state.
+
+The 6N x 6N system (Stokes drag + lubrication + implicit contact springs) of one implicit step
+is assembled explicitly from the compiled operator (columns = responses to unit velocities)
+for a pre-sheared phi = 0.40 state with contacts, then solved by
+* SciPy SuperLU (factorisation + solve),
+* SciPy conjugate gradients with a Jacobi preconditioner (cold start),
+* the compiled matrix-free CG with 6x6 block-Jacobi preconditioning used by the integrator,
+  cold and warm-started from the previous step's velocities,
+to the same relative residual. Run benchmarks/work_precision.py first (it writes the state).
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/linear_solvers.py [--dt 0.003]
+Writes results/benchmarks/linear_solvers.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from _common import RESULTS, SEEDS, write_result
+
+from sheared.kernels import forces as kf
+from sheared.kernels import implicit as ki
+from sheared.simulation import (
+    Schedule,
+    Setup,
+    State,
+    Stepper,
+    code_parameters,
+    initial_packing,
+    load_run_config,
+)
+
+
+def best_of(fn, repeat=5):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return min(times), out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--dt", type=float, default=2 * np.pi * 0.05 / 200)
+    parser.add_argument("--tol", type=float, default=1e-6)
+    args = parser.parse_args()
+    start = RESULTS / "work_precision_start.dat"
+    if not start.exists():
+        start = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+    run = load_run_config(
+        {
+            "phi": 0.4,
+            "N": 500,
+            "gamma0": 0.05,
+            "Sr": 1.0,
+            "mu_c": 0.5,
+            "integrator": {"scheme": "implicit"},
+            "progress": False,
+            "initial": {"packing": "file", "file": str(start)},
+        }
+    )
+    params = code_parameters(run)
+    setup = Setup(initial_packing(run), params, run)
+    state = State(initial_packing(run), setup.capacity)
+    stepper = Stepper(setup, state, Schedule(run, params))
+    stepper.initialise()
+    # one step first, so that the warm start is a genuine previous solution
+    stepper.advance(1, kf.new_diagnostics())
+    diag = kf.new_diagnostics()
+    m = ki.collect_pairs(
+        state.pos,
+        setup.radius,
+        setup.species,
+        setup.lub_table,
+        state.pairs,
+        int(state.n_pairs[0]),
+        state.stretch,
+        state.touching,
+        *ki.lees_edwards_shift(0.0, setup.box, setup.shear),
+        setup.params,
+        setup.flags,
+        stepper.act_k,
+        stepper.act,
+        diag,
+        state.active,
+        np.full(state.stretch.shape[0], np.inf),
+    )
+    ki._set_spring_terms(
+        stepper.act,
+        stepper.act_k,
+        m,
+        args.dt,
+        setup.params[kf.P_KT],
+        (setup.flags & kf.USE_FRICTION) != 0,
+        state.stretch,
+    )
+    rhs = np.zeros_like(state.vel6)
+    ki.build_rhs(
+        state.pos, setup.radius, setup.box, 1.0, stepper.act_k, stepper.act, m, state.pairs, rhs
+    )
+    n6 = rhs.size
+    # assemble the matrix column by column from the operator
+    dense = np.zeros((n6, n6))
+    unit = np.zeros_like(state.vel6)
+    out = np.zeros_like(state.vel6)
+    for col in range(n6):
+        unit.flat[col] = 1.0
+        ki.apply_resistance(unit, setup.radius, stepper.act_k, stepper.act, m, state.pairs, out)
+        dense[:, col] = out.ravel()
+        unit.flat[col] = 0.0
+    asym = np.abs(dense - dense.T).max() / np.abs(dense).max()
+    matrix = sp.csc_matrix(dense)
+    b = rhs.ravel()
+    exact = spla.spsolve(matrix, b)
+    lam = np.linalg.eigvalsh(dense)
+
+    def superlu():
+        return spla.splu(matrix).solve(b)
+
+    t_lu, x_lu = best_of(superlu)
+    diag_inv = 1.0 / matrix.diagonal()
+    jacobi = spla.LinearOperator(matrix.shape, matvec=lambda v: diag_inv * v)
+    iters = []
+
+    def scipy_cg():
+        count = [0]
+        x, _info = spla.cg(
+            matrix.tocsr(),
+            b,
+            rtol=args.tol,
+            M=jacobi,
+            callback=lambda _x: count.__setitem__(0, count[0] + 1),
+        )
+        iters.append(count[0])
+        return x
+
+    t_cg, x_cg = best_of(scipy_cg)
+    work = np.zeros((4, *state.vel6.shape))
+    blocks = np.zeros((state.vel6.shape[0], 6, 6))
+    warm_start = state.vel6.copy()
+
+    def ours(warm):
+        x = warm_start.copy() if warm else np.zeros_like(state.vel6)
+        it, _ = ki.solve_velocities(
+            setup.radius,
+            stepper.act_k,
+            stepper.act,
+            m,
+            state.pairs,
+            rhs,
+            x,
+            blocks,
+            args.tol,
+            100000,
+            work,
+            True,
+        )
+        return x.ravel(), it
+
+    ours(True)
+    t_cold, (x_cold, it_cold) = best_of(lambda: ours(False))
+    t_warm, (x_warm, it_warm) = best_of(lambda: ours(True))
+
+    def err(x):
+        return float(np.linalg.norm(x - exact) / np.linalg.norm(exact))
+
+    result = {
+        "unknowns": n6,
+        "nonzeros": int(matrix.nnz),
+        "active_pairs": int(m),
+        "contacts": int(diag[kf.D_N_CONTACTS]),
+        "dt": args.dt,
+        "tolerance": args.tol,
+        "relative_asymmetry": float(asym),
+        "condition_number": float(lam.max() / lam.min()),
+        "smallest_eigenvalue": float(lam.min()),
+        "superlu_ms": 1e3 * t_lu,
+        "superlu_error": err(x_lu),
+        "scipy_cg_jacobi_ms": 1e3 * t_cg,
+        "scipy_cg_iterations": iters[-1],
+        "scipy_cg_error": err(x_cg),
+        "compiled_block_cg_cold_ms": 1e3 * t_cold,
+        "compiled_cold_iterations": int(it_cold),
+        "compiled_cold_error": err(x_cold),
+        "compiled_block_cg_warm_ms": 1e3 * t_warm,
+        "compiled_warm_iterations": int(it_warm),
+        "compiled_warm_error": err(x_warm),
+        "note": "pypardiso / CHOLMOD wheels not measured here (not installed)",
+    }
+    print(result)
+    write_result("linear_solvers", result)
+
+
+if __name__ == "__main__":
+    main()
