@@ -17,7 +17,9 @@ run_defaults:                   # model and numerics shared by every run of the 
   eps2: 1.0e-5                  # van der Waals regularisation eps^2 / a_1^2
   integrator:                   # time integration of every run
     scheme: implicit            # implicit (overdamped, adaptive) or verlet (explicit reference)
-    tolerance: 0.05             # implicit: displacement budget per step (fraction of a_1 and gap)
+    tolerance: 0.1              # implicit: displacement budget per step (fraction of a_1 and gap);
+                                #   0.1 / 1e-5 is the cheapest setting within 1% (work_precision)
+    cg_tolerance: 1.0e-5        # implicit: relative residual of the CG solves
     dt_max: 0.01                # implicit: largest step (1/gdot_ref)
     dt: 1.0e-6                  # verlet: fixed step (1/gdot_ref), the authors' dt*gdot
     St: 0.005                   # verlet: Stokes number

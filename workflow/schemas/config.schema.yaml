@@ -94,7 +94,13 @@ properties:
             exclusiveMinimum: 0.0
             maximum: 1.0
             description: Displacement budget per step of the implicit scheme (fraction of a_1 and of the gap).
-            default: 0.05
+            default: 0.1
+          cg_tolerance:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 0.01
+            description: Relative residual of the conjugate-gradient solves of the implicit scheme.
+            default: 1.0e-5
           dt_max:
             type: number
             exclusiveMinimum: 0.0

@@ -148,8 +148,9 @@ properties:
         maximum: 1.0
         description: >
           Displacement budget of the implicit scheme per step: non-affine displacement
-          <= tolerance * a_1 and gap closure <= tolerance * max(h, h_inner).
-        default: 0.05
+          <= tolerance * a_1 and gap closure <= tolerance * max(h, h_inner). The default is the
+          cheapest setting within 1% of the converged eta' in benchmarks/work_precision.py.
+        default: 0.1
       cg_tolerance:
         type: number
         exclusiveMinimum: 0.0
@@ -157,7 +158,7 @@ properties:
         description: >
           Relative residual at which the conjugate-gradient solve stops (chosen by
           benchmarks/work_precision.py).
-        default: 1.0e-6
+        default: 1.0e-5
       skin:
         type: number
         exclusiveMinimum: 0.0
