@@ -274,6 +274,7 @@ def plot(ds: xr.Dataset) -> None:
         ax.set_xlabel("CPU time per period (s)")
     np.atleast_1d(axes)[0].set_ylabel(r"$|\delta\eta'|/\eta'$ vs converged reference")
     np.atleast_1d(axes)[-1].legend(fontsize=5, loc="best")
+    for ax in np.atleast_1d(axes):
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     fig.tight_layout()
     for ext in ("pdf", "png"):
