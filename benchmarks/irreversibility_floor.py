@@ -4,8 +4,11 @@ integration error in an absorbing (reversible) state, against the integrator set
 Without attraction (Sr = inf) at gamma0 = 0.05, far below the collision threshold
 gamma0_c ~ 0.8, a frictional suspension at phi = 0.40 falls into an absorbing state: after a
 transient, particles return to the same place every period, so any stroboscopic displacement
-is numerical. That floor must lie far below the physical displacement of the attractive case
-(Sr = 1), or the paper's irreversibility could be an artefact. N = 500, authors' seed state.
+is numerical. That floor must lie far below physical irreversible displacements, or the paper's
+irreversibility could be an artefact. Two physical references run alongside: the attractive
+case (Sr = 1, same gamma0), and the collision-driven irreversible state at gamma0 = 1 (above the
+critical amplitude), whose displacements set the scale of a genuine diffusivity. N = 500,
+authors' seed state.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/irreversibility_floor.py [--periods 8] [--quick]
 Writes results/benchmarks/irreversibility_floor.{nc,pdf,png}.
@@ -47,19 +50,23 @@ def main() -> None:
     }
     if not args.quick:
         settings["verlet_dt1e-6"] = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
-    cases = {"absorbing_Sr_inf": "inf", "attractive_Sr1": 1.0}
+    cases = {
+        "absorbing_Sr_inf": ("inf", 0.05),
+        "attractive_Sr1": (1.0, 0.05),
+        "collisional_gamma0_1": ("inf", 1.0),
+    }
     names = list(settings)
     msd = np.full((len(cases), len(names), args.periods), np.nan)
     cpu = np.full((len(cases), len(names)), np.nan)
-    for c, sr in enumerate(cases.values()):
+    for c, (sr, gamma0) in enumerate(cases.values()):
         for s, name in enumerate(names):
-            if sr != "inf" and name.startswith("verlet"):
-                continue  # the physical reference needs one integrator only
+            if c > 0 and name != "implicit_tol0.1":
+                continue  # the physical references need one integrator only
             config = {
                 "protocol": "oscillatory",
                 "phi": 0.4,
                 "N": 500,
-                "gamma0": 0.05,
+                "gamma0": gamma0,
                 "Sr": sr,
                 "mu_c": 0.5,
                 "progress": False,
@@ -88,6 +95,11 @@ def main() -> None:
                     "long_name": f"mean MSD per period after {args.transient} transient periods",
                 },
             ),
+            "gamma0": (
+                "case",
+                [g for _, g in cases.values()],
+                {"units": "1", "long_name": "strain amplitude"},
+            ),
             "cpu_seconds": (
                 ("case", "setting"),
                 cpu,
@@ -106,7 +118,7 @@ def main() -> None:
         attrs=global_attributes(
             {
                 "settings": settings,
-                "cases": cases,
+                "cases": {k: list(v) for k, v in cases.items()},
                 "periods": args.periods,
                 "transient": args.transient,
             },
@@ -114,8 +126,13 @@ def main() -> None:
             extra={"machine": json.dumps(machine())},
         ),
     )
-    physical = float(np.nanmin(floor[1]))
-    ratio = {n: float(floor[0, s] / physical) for s, n in enumerate(names)}
+    reference = names.index("implicit_tol0.1")
+    ratio = {
+        f"{n} / {case}": float(floor[0, s] / floor[c, reference])
+        for s, n in enumerate(names)
+        for c, case in enumerate(cases)
+        if c > 0
+    }
     ds.attrs["floor_over_physical"] = json.dumps(ratio)
     write_dataset(ds, RESULTS / "irreversibility_floor.nc")
     print("floor / physical (Sr = 1) MSD per period:", json.dumps(ratio, indent=2))
@@ -127,7 +144,13 @@ def main() -> None:
 
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for s, name in enumerate(names):
-        ax.semilogy(ds.period, np.maximum(msd[0, s], 1e-16), "o-", ms=3, label=f"Sr = inf, {name}")
+        ax.semilogy(
+            ds.period,
+            np.maximum(msd[0, s], 1e-16),
+            "o-",
+            ms=3,
+            label=f"absorbing (Sr = inf, gamma0 = 0.05), {name}",
+        )
     ax.semilogy(
         ds.period, msd[1, names.index("implicit_tol0.05")], "k^-", label="Sr = 1 (physical)"
     )
