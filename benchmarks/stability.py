@@ -31,12 +31,12 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
     warm_up()
-    stiffness = [1e3, 1e4, 1e5, 1e6]
+    stiffness = [1e1, 1e2, 1e4, 1e6]
     sr = [0.1, 10.0, 1000.0]
     gamma0 = [0.02, 0.2, 1.0]
     schemes = {
-        "implicit": [0.02, 0.1, 0.5],  # tolerance
-        "verlet": [1e-6, 4e-6],  # dt
+        "implicit": [0.02, 0.1, 0.5, 1.0],  # tolerance
+        "verlet": [1e-6, 4e-6, 1e-5],  # dt
     }
     if args.quick:
         stiffness, sr, gamma0 = [1e4, 1e6], [0.1, 1000.0], [0.02, 0.2]
