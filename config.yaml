@@ -43,6 +43,12 @@ experiments:
   min_points: 3                 # ... over at least this many points
   identity_rtol: 0.001          # tolerance of the |G*|, eta*, eta', strain-rate checks on load
 
+analysis:                       # aggregation over runs and the fits of Figs. 2-5
+  microstructure_phi: [0.4, 0.5]  # OS runs at these phi feed Fig. 4; only they record positions/contacts
+  budget_phi: 0.4               # Fig. 3: stress budget of the OS and SS runs at this phi
+  n_boot: 1000                  # bootstrap resamples of the two-regime fits (Sr_c, experimental onset)
+  seed: 0                       # seed of that bootstrap
+
 figures:
   formats: [pdf, png]           # written for every figure
   dpi: 200                      # PNG resolution

@@ -14,6 +14,8 @@ from sheared.analysis import cli as analysis_cli
 from sheared.config import ConfigError
 from sheared.errors import PackingError, SimulationError
 from sheared.experiments import cli as experiments_cli
+from sheared.figures import cli as figures_cli
+from sheared.report import cli as report_cli
 
 
 def _cmd_record_config(args: argparse.Namespace) -> int:
@@ -135,6 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     experiments_cli.register(sub)
     analysis_cli.register(sub)
+    figures_cli.register(sub)
+    report_cli.register(sub)
     return parser
 
 

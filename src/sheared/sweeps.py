@@ -13,6 +13,7 @@ Numbers are written with ``repr`` (the shortest text that reads back to the same
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from collections.abc import Mapping
 from typing import Any
@@ -126,7 +127,9 @@ def run_config(
         sweep = config["sweeps"]["oscillatory"]
         run["gamma0"] = values["gamma0"]
         run["length"] = {"periods": sweep["periods"]}
-        run["record"] = {"stroboscopic": True}
+        # Positions and contacts only for the runs whose consumers (Fig. 4, the microstructure
+        # claims) read them; a rheology-only run stores the stress series alone.
+        run["record"] = {"stroboscopic": records_microstructure(config, rid)}
     else:
         sweep = config["sweeps"]["steady"]
         run["length"] = {"strain": sweep["strain"]}
@@ -134,3 +137,81 @@ def run_config(
     if packing_file is not None:
         run["initial"] = {"packing": "file", "file": str(packing_file)}
     return run
+
+
+# --------------------------------------------------------------------------------------------
+# Which runs each consumer needs (so that a target schedules only its own runs)
+
+
+def _same(a: float, b: float) -> bool:
+    # Run ids round-trip floats exactly; the tolerance only guards hand-written configs.
+    return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0)
+
+
+def _analysis(config: Mapping[str, Any]) -> Mapping[str, Any]:
+    return config.get("analysis") or {}
+
+
+def records_microstructure(config: Mapping[str, Any], rid: str) -> bool:
+    """Whether run ``rid`` feeds the microstructure table (Fig. 4) and so records stroboscopic
+    positions, contacts and activity flags.
+
+    An oscillatory run does when its phi is in ``analysis.microstructure_phi`` (every
+    oscillatory run when that key is absent, as before the key existed); a steady run never.
+    """
+    values = parse_run_id(rid)
+    if values["protocol"] != "oscillatory":
+        return False
+    selected = _analysis(config).get("microstructure_phi")
+    if selected is None:
+        return True
+    return any(_same(values["phi"], phi) for phi in selected)
+
+
+def microstructure_run_ids(config: Mapping[str, Any]) -> list[str]:
+    """The oscillatory runs of the microstructure table (Fig. 4, D, f_a, clusters)."""
+    return [rid for rid in run_ids(config, "oscillatory") if records_microstructure(config, rid)]
+
+
+def budget_run_ids(config: Mapping[str, Any]) -> list[str]:
+    """The oscillatory and steady runs at ``analysis.budget_phi`` (Fig. 3)."""
+    phi = _analysis(config).get("budget_phi", 0.4)
+    return [rid for rid in run_ids(config) if _same(parse_run_id(rid)["phi"], phi)]
+
+
+def snapshot_run_id(config: Mapping[str, Any], phi: float = 0.4) -> str:
+    """The run of the Fig. 4d snapshot: among the microstructure runs, the one with phi closest
+    to ``phi`` (the paper shows 40 %), then the smallest Sr (most clusters), the first gamma0
+    and seed listed."""
+    ids = microstructure_run_ids(config)
+    if not ids:
+        raise ValueError("no oscillatory run records microstructure (analysis.microstructure_phi)")
+
+    def key(rid: str) -> tuple[float, float]:
+        values = parse_run_id(rid)
+        sr = math.inf if values["Sr"] == "inf" else float(values["Sr"])
+        return (abs(values["phi"] - phi), sr)
+
+    # min() keeps the first of equal keys, i.e. the first gamma0 and seed in sweep order.
+    return min(ids, key=key)
+
+
+def check_selection(config: Mapping[str, Any]) -> list[str]:
+    """Problems with the run selections of ``analysis`` (empty list: none).
+
+    Each ``analysis.microstructure_phi`` must be an oscillatory sweep phi and
+    ``analysis.budget_phi`` a phi of one of the sweeps, else a figure would have no runs.
+    """
+    problems = []
+    analysis = _analysis(config)
+    osc_phi = config["sweeps"]["oscillatory"]["phi"]
+    for phi in analysis.get("microstructure_phi") or []:
+        if not any(_same(phi, p) for p in osc_phi):
+            problems.append(
+                f"analysis.microstructure_phi: {phi!r} is not in sweeps.oscillatory.phi {osc_phi}"
+            )
+    if "budget_phi" in analysis and not budget_run_ids(config):
+        problems.append(
+            f"analysis.budget_phi: no oscillatory or steady run at phi = {analysis['budget_phi']!r}"
+        )
+    return problems

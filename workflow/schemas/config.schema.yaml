@@ -235,6 +235,42 @@ properties:
           a violation warns, naming the file and row.
         default: 0.001
 
+  analysis:
+    type: object
+    additionalProperties: false
+    description: Aggregation of the runs and the fits behind Figs. 2-5 and the claims table.
+    default: {}
+    properties:
+      microstructure_phi:
+        type: array
+        description: >
+          Volume fractions of the oscillatory runs that feed Fig. 4 and the microstructure
+          claims (diffusivity, active fraction, clusters, snapshot). Only these runs record
+          stroboscopic positions and contacts; each must be listed in sweeps.oscillatory.phi.
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 0.55}
+        default: [0.4, 0.5]
+      budget_phi:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.55
+        description: >
+          Volume fraction of the stress-budget cases of Fig. 3 (every oscillatory and steady run
+          at it; the paper shows phi = 0.4). Must be in one of the sweeps.
+        default: 0.4
+      n_boot:
+        type: integer
+        minimum: 20
+        maximum: 100000
+        description: Bootstrap resamples of the two-regime fits (Sr_c, experimental onset).
+        default: 1000
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        description: Seed of the bootstrap resampling of the fits.
+        default: 0
+
   figures:
     type: object
     additionalProperties: false

@@ -478,6 +478,10 @@ def critical_rate(
     return fit
 
 
+#: Run attributes copied into the per-run product as ``run_<name>``.
+RUN_IDENTITY = ("protocol", "phi", "N", "Sr", "gamma0", "omega", "period", "seed", "box_length")
+
+
 def analyse_run(
     run: RunLike,
     *,
@@ -497,6 +501,8 @@ def analyse_run(
     """
     ds = open_run(run)
     notes: dict[str, str] = {}
+    # The run's identity travels with the product, so tables can be built from products alone.
+    identity = {f"run_{k}": ds.attrs[k] for k in RUN_IDENTITY if k in ds.attrs}
     if protocol(ds) == "steady":
         out = steady_rheology(ds, bin_strain=bin_strain, discard_bins=discard_periods)
         return finish(
@@ -507,6 +513,7 @@ def analyse_run(
             ),
             ds,
             title="per-run analysis (steady shear)",
+            **identity,
         )
     blocks = [
         _prefix(
@@ -556,6 +563,7 @@ def analyse_run(
         ds,
         title="per-run analysis (oscillatory shear)",
         displacement_threshold=float(displacement_threshold),
+        **identity,
         **notes,
     )
 

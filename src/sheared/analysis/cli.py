@@ -12,6 +12,7 @@ import json
 import sys
 from pathlib import Path
 
+from sheared.analysis import workflow_cli
 from sheared.analysis._common import SOURCE_RUNS_ATTR, AnalysisError
 
 
@@ -71,4 +72,6 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--n-boot", type=int, default=200, help="bootstrap resamples for D")
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     p.set_defaults(func=_cmd_analyse)
+    # The aggregation stages of the workflow (aggregate, fit, hamaker, phase-diagram).
+    workflow_cli.register(subparsers)
     return p

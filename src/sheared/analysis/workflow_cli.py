@@ -1,0 +1,232 @@
+"""Subcommands of the workflow's aggregation stages (thin: the logic is in the package).
+
+* ``sheared aggregate viscosity|microstructure|budget PRODUCTS... -o OUT``: tables over runs
+  from the per-run products of ``sheared analyse`` (:mod:`sheared.analysis.tables`);
+* ``sheared fit rheology|microstructure``: Sr_c, alpha, the steady slope; D/D^inf, beta, P(n)
+  (:mod:`sheared.analysis.pipeline`);
+* ``sheared hamaker``: the Hamaker constant from the experimental master curve and Sr_c;
+* ``sheared phase-diagram``: Fig. 5's critical amplitudes, regimes and reversible window.
+
+Every output is netCDF with the provenance attributes of
+:func:`sheared.provenance.global_attributes`; its ``config_json`` holds the command's settings
+and input files, ``source_runs`` the run files behind it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from sheared.analysis._common import SOURCE_RUNS_ATTR, AnalysisError
+from sheared.analysis.pipeline import (
+    GAMMA0_GRID,
+    OMEGA_TAU_A_GRID,
+    PHI_GRID,
+    REFERENCE_OMEGA_RAD_S,
+    REFERENCE_PHI,
+)
+
+
+def _write(product, output: Path, settings: Mapping[str, Any], inputs: Sequence[Path]) -> None:
+    """Write ``product`` with the standard provenance (settings and inputs as its config)."""
+    from sheared.netcdf import write_dataset
+    from sheared.provenance import global_attributes
+
+    config = {"settings": dict(settings), "inputs": [str(p) for p in inputs]}
+    title = str(product.attrs.get("title", "sheared product"))
+    standard = set(global_attributes({}, "", action=""))
+    rules = {
+        k: v
+        for k, v in product.attrs.items()
+        if k not in ("title", SOURCE_RUNS_ATTR) and k not in standard
+    }
+    product.attrs = global_attributes(
+        config,
+        title,
+        extra={SOURCE_RUNS_ATTR: product.attrs.get(SOURCE_RUNS_ATTR, "[]"), **rules},
+    )
+    write_dataset(product, output)
+    print(f"wrote {output}")
+
+
+def _load(path: Path):
+    import xarray as xr
+
+    if not path.is_file():
+        raise AnalysisError(f"{path}: input not found")
+    ds = xr.load_dataset(path)
+    ds.encoding["source"] = str(path)
+    return ds
+
+
+def _cmd_aggregate(args: argparse.Namespace) -> int:
+    from sheared.analysis import tables
+
+    products = [tables.open_product(p) for p in args.products]
+    if args.kind == "viscosity":
+        osc = [p for p in products if tables.run_identity(p)["protocol"] == "oscillatory"]
+        steady = [p for p in products if tables.run_identity(p)["protocol"] == "steady"]
+        _write(tables.oscillatory_viscosity_table(osc), args.oscillatory_out, {}, args.products)
+        _write(tables.steady_viscosity_table(steady), args.steady_out, {}, args.products)
+    elif args.kind == "microstructure":
+        _write(tables.microstructure_table(products), args.output, {}, args.products)
+    else:
+        _write(tables.budget_table(products), args.output, {}, args.products)
+    return 0
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from sheared.analysis import pipeline
+
+    if args.kind == "rheology":
+        product = pipeline.rheology_fits(
+            _load(args.oscillatory), _load(args.steady), n_boot=args.n_boot, seed=args.seed
+        )
+        inputs = [args.oscillatory, args.steady]
+        settings = {"n_boot": args.n_boot, "seed": args.seed}
+    else:
+        product = pipeline.microstructure_fits(_load(args.microstructure), _load(args.rheology))
+        inputs, settings = [args.microstructure, args.rheology], {}
+    _write(product, args.output, settings, inputs)
+    for name in ("Sr_c", "Sr_c_used", "beta", "pn_exponent", "dnorm_slope"):
+        if name in product:
+            print(f"{name} = {float(product[name]):.4g}")
+    for key, value in product.attrs.items():
+        if key.endswith(("_note", "_notes")):
+            print(f"{key}: {value}")
+    return 0
+
+
+def _cmd_hamaker(args: argparse.Namespace) -> int:
+    from sheared.analysis.pipeline import hamaker_product
+
+    product = hamaker_product(
+        _load(args.master_curve), _load(args.rheology), n_boot=args.n_boot, seed=args.seed
+    )
+    _write(
+        product,
+        args.output,
+        {"n_boot": args.n_boot, "seed": args.seed},
+        [args.master_curve, args.rheology],
+    )
+    print(
+        f"A = {float(product['hamaker_constant']):.3g} +- "
+        f"{float(product['hamaker_constant_se']):.2g} J (onset "
+        f"{float(product['onset_rate']):.3g} 1/s, Sr_c {float(product['Sr_c']):.3g})"
+    )
+    return 0
+
+
+def _cmd_phase_diagram(args: argparse.Namespace) -> int:
+    from sheared.analysis.pipeline import phase_diagram_product
+
+    settings = {
+        "phi": args.phi,
+        "omega_tau_a": args.omega_tau_a,
+        "gamma0": args.gamma0,
+        "omega_reference": args.omega_reference,
+        "phi_reference": args.phi_reference,
+    }
+    grids = {
+        k: (float(v[0]), float(v[1]), int(v[2]))
+        for k, v in settings.items()
+        if k in ("phi", "omega_tau_a", "gamma0")
+    }
+    product = phase_diagram_product(
+        _load(args.hamaker),
+        **grids,
+        omega_reference=args.omega_reference,
+        phi_reference=args.phi_reference,
+    )
+    _write(product, args.output, settings, [args.hamaker])
+    print(
+        f"gamma0_omega^c({args.omega_reference:g} rad/s) = "
+        f"{float(product['gamma0_omega_c_reference']):.3g}; gamma0_phi^c({args.phi_reference:g})"
+        f" = {float(product['gamma0_phi_c_reference']):.3g}"
+    )
+    return 0
+
+
+def _guard(func):
+    """Bad input ends the command with status 2 and the reason on stderr."""
+
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return func(args)
+        except AnalysisError as exc:
+            print(f"sheared {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+
+    return run
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``aggregate``, ``fit``, ``hamaker`` and ``phase-diagram`` to the subparsers."""
+    p = sub.add_parser("aggregate", help="tables over runs from per-run analysis products")
+    kinds = p.add_subparsers(dest="kind", metavar="TABLE", required=True)
+    q = kinds.add_parser("viscosity", help="oscillatory and steady viscosity tables")
+    q.add_argument("products", type=Path, nargs="*", help="products of 'sheared analyse'")
+    q.add_argument("--oscillatory-out", type=Path, required=True, help="oscillatory table")
+    q.add_argument("--steady-out", type=Path, required=True, help="steady table")
+    q = kinds.add_parser("microstructure", help="D, f_a and pooled clusters (Fig. 4)")
+    q.add_argument("products", type=Path, nargs="+", help="products of 'sheared analyse'")
+    q.add_argument("-o", "--output", type=Path, required=True)
+    q = kinds.add_parser("budget", help="stress budget of the given runs (Fig. 3)")
+    q.add_argument("products", type=Path, nargs="+", help="products of 'sheared analyse'")
+    q.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_aggregate))
+
+    p = sub.add_parser("fit", help="fits over the tables (Sr_c, alpha; D/D^inf, beta, P(n))")
+    kinds = p.add_subparsers(dest="kind", metavar="FITS", required=True)
+    q = kinds.add_parser("rheology", help="Sr_c, alpha per phi, steady-shear slope")
+    q.add_argument("--oscillatory", type=Path, required=True, help="oscillatory table")
+    q.add_argument("--steady", type=Path, required=True, help="steady table")
+    q.add_argument("--n-boot", type=int, default=1000, help="bootstrap resamples of Sr_c")
+    q.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    q.add_argument("-o", "--output", type=Path, required=True)
+    q = kinds.add_parser("microstructure", help="D/D^inf, beta, P(n) exponent")
+    q.add_argument("--microstructure", type=Path, required=True, help="microstructure table")
+    q.add_argument("--rheology", type=Path, required=True, help="rheology fits (for Sr_c)")
+    q.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_fit))
+
+    p = sub.add_parser("hamaker", help="Hamaker constant from the experimental onset and Sr_c")
+    p.add_argument("--master-curve", type=Path, required=True, help="ingested master_curve.nc")
+    p.add_argument("--rheology", type=Path, required=True, help="rheology fits (Sr_c)")
+    p.add_argument("--n-boot", type=int, default=1000, help="bootstrap resamples of the onset")
+    p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    p.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_hamaker))
+
+    p = sub.add_parser("phase-diagram", help="critical amplitudes, regimes, reversible window")
+    p.add_argument("--hamaker", type=Path, required=True, help="product of 'sheared hamaker'")
+    for name, default, text in (
+        ("phi", PHI_GRID, "phi grid MIN MAX N (linear)"),
+        ("omega-tau-a", OMEGA_TAU_A_GRID, "omega tau_a grid MIN MAX N (logarithmic)"),
+        ("gamma0", GAMMA0_GRID, "gamma0 grid MIN MAX N (logarithmic)"),
+    ):
+        p.add_argument(
+            f"--{name}",
+            type=float,
+            nargs=3,
+            default=list(default),
+            metavar=("MIN", "MAX", "N"),
+            help=f"{text} (default: %(default)s)",
+        )
+    p.add_argument(
+        "--omega-reference",
+        type=float,
+        default=REFERENCE_OMEGA_RAD_S,
+        help="omega (rad/s) of the reference gamma0_omega^c (default: %(default)s)",
+    )
+    p.add_argument(
+        "--phi-reference",
+        type=float,
+        default=REFERENCE_PHI,
+        help="phi of the reference gamma0_phi^c (default: %(default)s)",
+    )
+    p.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_phase_diagram))

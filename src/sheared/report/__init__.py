@@ -1,0 +1,1 @@
+"""The reproduction report: the claims table and ``paper/numbers.tex`` (:mod:`.numbers`)."""

@@ -1,0 +1,93 @@
+"""``sheared numbers``: the claims table and ``paper/numbers.tex`` from the workflow's products.
+
+Registered on the main parser by :func:`register`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the ``numbers`` subcommand to the ``sheared`` subparsers."""
+    p = sub.add_parser(
+        "numbers",
+        help="claims table (published vs reproduced, status) and numbers.tex macros",
+    )
+    for name, text in (
+        ("rheology", "rheology fits (sheared fit rheology)"),
+        ("microstructure", "microstructure fits (sheared fit microstructure)"),
+        ("hamaker", "Hamaker product (sheared hamaker)"),
+        ("phase-diagram", "phase-diagram product (sheared phase-diagram)"),
+        ("budget", "stress budget (sheared aggregate budget)"),
+    ):
+        p.add_argument(f"--{name}", type=Path, required=True, metavar="NC", help=text)
+    p.add_argument(
+        "--figures", type=Path, nargs="*", default=[], help="figure files the report shows"
+    )
+    p.add_argument(
+        "--config-json", default="{}", help="the resolved workflow config (for hash and summary)"
+    )
+    p.add_argument("-o", "--output", type=Path, required=True, help="numbers.tex to write")
+    p.add_argument("--claims-csv", type=Path, help="also write the claims table as CSV")
+    p.set_defaults(func=_cmd_numbers)
+    return p
+
+
+def _summary(config: dict) -> dict[str, object]:
+    """What the numbers were computed from, for the report's text."""
+    from sheared.sweeps import run_ids
+
+    if not config.get("sweeps"):
+        return {}
+    defaults = config.get("run_defaults", {})
+    return {
+        "N": defaults.get("N", "n/a"),
+        "Integrator": defaults.get("integrator", {}).get("scheme", "n/a"),
+        "Periods": config["sweeps"]["oscillatory"].get("periods", "n/a"),
+        "NumOscillatory": len(run_ids(config, "oscillatory")),
+        "NumSteady": len(run_ids(config, "steady")),
+    }
+
+
+def _cmd_numbers(args: argparse.Namespace) -> int:
+    import xarray as xr
+
+    from sheared.netcdf import atomic_path
+    from sheared.provenance import config_sha256
+    from sheared.report.numbers import (
+        claims_text_table,
+        evaluate_claims,
+        extract_results,
+        numbers_tex,
+        write_claims_csv,
+    )
+
+    try:
+        config = json.loads(args.config_json)
+    except json.JSONDecodeError as exc:
+        print(f"sheared numbers: error: --config-json: {exc}", file=sys.stderr)
+        return 2
+    paths = [args.rheology, args.microstructure, args.hamaker, args.phase_diagram, args.budget]
+    missing = [str(p) for p in paths if not p.is_file()]
+    if missing:
+        print(f"sheared numbers: error: missing input {missing}", file=sys.stderr)
+        return 2
+    products = [xr.load_dataset(p) for p in paths]
+    results = extract_results(*products)
+    claims = evaluate_claims(results)
+    text = numbers_tex(
+        claims, results, config_sha256=config_sha256(config), run_summary=_summary(config)
+    )
+    inputs = "".join(f"% input: {p}\n" for p in [*paths, *args.figures])
+    with atomic_path(args.output) as tmp:
+        tmp.write_text(text.replace("\n", "\n" + inputs, 1) if inputs else text)
+    print(f"wrote {args.output}")
+    if args.claims_csv:
+        write_claims_csv(claims, args.claims_csv)
+        print(f"wrote {args.claims_csv}")
+    print(claims_text_table(claims))
+    return 0

@@ -1,0 +1,2 @@
+run_defaults:
+  N: 50
