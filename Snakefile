@@ -2,7 +2,8 @@
 # Rules stay thin: each calls the `sheared` command line, which holds the logic.
 from pathlib import Path
 
-from sheared.config import load_yaml, validate
+from sheared.config import ConfigError, load_yaml, validate
+from sheared.sweeps import check_selection
 
 
 configfile: "config.yaml"
@@ -16,6 +17,9 @@ config.update(
         source="workflow config",
     )
 )
+# A figure whose run selection is empty would fail late; say so now.
+if problems := check_selection(config):
+    raise ConfigError("workflow config: " + "; ".join(problems))
 RESULTS = config["results_dir"]
 
 
@@ -23,11 +27,18 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/provenance.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/experiments.smk"
+include: "workflow/rules/analysis.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
 
 
+# Rule chain: packing -> simulate -> analyse_run -> aggregate_viscosity / aggregate_microstructure
+# / stress_budget -> fit_rheology -> fit_microstructure, hamaker (+ ingest_experiments) ->
+# phase_diagram -> fig1 ... fig5 -> numbers -> paper (the last needs LaTeX, so not in all).
 rule all:
     input:
         f"{RESULTS}/provenance/config.nc",
         rules.ingest_experiments.output,
-        rules.plot_experiments_fig1.output,
+        rules.figures.input,
+        rules.numbers.output,
     default_target: True

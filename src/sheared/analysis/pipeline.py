@@ -165,12 +165,24 @@ def rheology_fits(
         for p in phis
     }
     fit, sr_c_note = _attempt(two_regime_fit, None, series, n_boot=n_boot, seed=seed, x_name="Sr")
+    boot_failed = False
+    if fit is None and "bootstrap" in sr_c_note:
+        # With few distinct Sr most resamples lose the points a break needs; the point estimate
+        # still exists, only its uncertainty is unknown (NaN, so no claim can rest on it).
+        fit, _ = _attempt(two_regime_fit, None, series, n_boot=0, x_name="Sr")
+        boot_failed = fit is not None
     fitted = fit is not None
     if fitted:
         sr_c = float(fit["x_c"])
-        log_se = float(fit["log10_x_c_se"])
-        ci = (float(fit["x_c_ci_low"]), float(fit["x_c_ci_high"]))
+        log_se = np.nan if boot_failed else float(fit["log10_x_c_se"])
+        ci = (
+            (np.nan, np.nan)
+            if boot_failed
+            else (float(fit["x_c_ci_low"]), float(fit["x_c_ci_high"]))
+        )
         used, used_se, origin = sr_c, sr_c * LN10 * log_se, "fitted"
+        if boot_failed:
+            origin = "fitted (point estimate; its bootstrap failed, uncertainty unknown)"
         onset_p = fit["exponent"].values
         onset_c = fit["plateau"].values
     else:

@@ -18,7 +18,14 @@ import os
 import numpy as np
 import xarray as xr
 
-from sheared.figures.style import mark_synthetic, note, phi_colour, phi_marker, use_style
+from sheared.figures.style import (
+    mark_synthetic,
+    note,
+    phi_colour,
+    phi_marker,
+    plain_log_ticks,
+    use_style,
+)
 
 INPUTS = {
     "oscillatory": "oscillatory viscosity table (sheared aggregate viscosity)",
@@ -37,7 +44,7 @@ def _load(path: str | os.PathLike[str]) -> xr.Dataset:
 def _slope_label(ax, x: np.ndarray, y: np.ndarray, slope: float, colour: str) -> None:
     """Print the slope next to the middle of a fit line."""
     k = x.size // 2
-    ax.text(x[k], y[k] * 1.12, f"{slope:+.2f}", color=colour, fontsize=6.5, ha="center")
+    ax.text(x[k], y[k] * 1.12, f"{slope:.2g}", color=colour, fontsize=6.5, ha="center")
 
 
 def build(
@@ -121,18 +128,21 @@ def build(
                     ys = plateau * (xs / x_c) ** slope
                     ax.plot(xs, ys, "--", color=colour, lw=0.7, alpha=0.8)
                     _slope_label(ax, xs, ys * 0.75, slope, colour)
-            mark_synthetic(ax, str(ham.attrs.get("data_label", "")), y=0.02, width=48)
+            # Top left: above the experimental points, left of the inset.
+            label = str(ham.attrs.get("data_label", ""))
+            mark_synthetic(ax, f"experiments: {label}" if label else "", y=0.98, width=34, va="top")
         else:
             note(ax, "experiments not placed on Sr: no Hamaker constant (onset not fitted)", y=0.1)
 
         ax.axvline(sr_c, color="0.4", ls=":", lw=0.8)
         ax.text(
             sr_c,
-            0.99,
-            f" Sr$_c$ = {sr_c:.3g}" + ("" if fitted else " (paper value; no fit)"),
+            0.45,
+            f"Sr$_c$ = {sr_c:.3g}" + ("" if fitted else " (paper value; no fit)"),
             transform=ax.get_xaxis_transform(),
-            va="top",
-            ha="left",
+            va="center",
+            ha="right",
+            rotation=90,
             fontsize=6.5,
             color="0.3",
         )
@@ -141,8 +151,12 @@ def build(
         ax.set_xlabel(r"Sr $= 6\eta_0\epsilon^2 a\gamma_0\omega/A$")
         ax.set_ylabel(r"$|\eta^*_R|$ (relative to $\eta_0$)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        # Headroom above the data (a factor 4 on the log axis) for the steady-shear inset.
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi * 4.0)
+        plain_log_ticks(ax)
 
-        inset = ax.inset_axes((0.60, 0.58, 0.36, 0.36))
+        inset = ax.inset_axes((0.56, 0.72, 0.41, 0.25))
         ss_phi = sorted(set(ss["phi"].values.tolist()))
         eta_r = ss["eta_r"].sel(contribution="total").values
         eta_r_se = ss["eta_r_se"].sel(contribution="total").values
@@ -168,4 +182,5 @@ def build(
             top = float(np.nanmax(eta_r + np.nan_to_num(eta_r_se)))
             inset.set_ylim(0.0, 1.3 * top)
         inset.set_title("steady shear", fontsize=6, pad=2)
+        plain_log_ticks(inset)
     return fig

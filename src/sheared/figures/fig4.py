@@ -20,7 +20,7 @@ import numpy as np
 import xarray as xr
 from scipy.special import zeta
 
-from sheared.figures.style import note, use_style
+from sheared.figures.style import note, plain_log_ticks, use_style
 
 INPUTS = {
     "microstructure": "microstructure table (sheared aggregate microstructure)",
@@ -50,10 +50,11 @@ def _sr_c_line(ax, fits: xr.Dataset) -> None:
     ax.text(
         sr_c,
         0.98,
-        f" Sr$_c$ = {sr_c:.3g}" + ("" if origin == "fitted" else " (assumed)"),
+        f"Sr$_c$ = {sr_c:.3g}" + (" (assumed) " if "assumed" in origin else " "),
         transform=ax.get_xaxis_transform(),
         fontsize=6,
         va="top",
+        ha="right",
         color="0.3",
     )
 
@@ -71,30 +72,24 @@ def _snapshot(ax, run: str | os.PathLike[str]) -> None:
     box = float(snap["box_length"])
     with xr.open_dataset(run) as ds:
         phi, sr = float(ds.attrs["phi"]), float(ds.attrs["Sr"])
-    # Marker area in points^2 roughly matching the sphere size on this small 3-D axes.
-    size = (radius / box * 260.0) ** 2
+    # Marker area (points^2) about a sphere's size on this small 3-D axes; inactive particles
+    # drawn smaller and faint so that the clusters inside the box stay visible.
+    size = (radius / box * 150.0) ** 2
     palette = mpl.colormaps["tab10"].colors
     inactive = ~active & (label < 0)
     loose = active & (label < 0)
     clustered = label >= 0
-    ax.scatter(*pos[inactive].T, s=size[inactive], c="0.75", alpha=0.35, lw=0, label="inactive")
-    ax.scatter(
-        *pos[loose].T,
-        s=size[loose],
-        c="white",
-        edgecolors="0.2",
-        lw=0.4,
-        label="active, no cluster",
-    )
+    ax.scatter(*pos[inactive].T, s=0.5 * size[inactive], c="0.6", alpha=0.25, lw=0)
+    ax.scatter(*pos[loose].T, s=0.7 * size[loose], c="white", edgecolors="0.3", lw=0.3, alpha=0.6)
     colours = [palette[int(k) % len(palette)] for k in label[clustered]]
-    ax.scatter(
-        *pos[clustered].T,
-        s=size[clustered],
-        c=colours,
-        edgecolors="black",
-        lw=0.3,
-        label="in a cluster",
-    )
+    ax.scatter(*pos[clustered].T, s=size[clustered], c=colours, edgecolors="black", lw=0.3)
+    from matplotlib.lines import Line2D
+
+    handles = [
+        Line2D([], [], ls="", marker="o", mfc="C0", mec="black", label="in a cluster (colour)"),
+        Line2D([], [], ls="", marker="o", mfc="white", mec="0.3", label="active, no cluster"),
+        Line2D([], [], ls="", marker="o", mfc="0.6", mec="none", alpha=0.5, label="inactive"),
+    ]
     for lim in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
         lim(0.0, box)
     ax.set_box_aspect((1, 1, 1))
@@ -108,7 +103,7 @@ def _snapshot(ax, run: str | os.PathLike[str]) -> None:
         f"{n_clusters} cluster(s)",
         fontsize=7,
     )
-    ax.legend(loc="lower left", fontsize=5.5, bbox_to_anchor=(-0.05, -0.12), markerscale=0.7)
+    ax.legend(handles=handles, loc="upper left", fontsize=5.5, bbox_to_anchor=(-0.1, 1.02))
 
 
 def build(
@@ -155,6 +150,7 @@ def build(
         ax_a.set_xlabel("Sr")
         ax_a.set_ylabel(r"$D_x / D_x^\infty$")
         ax_a.set_title("(a) diffusivity", fontsize=7)
+        plain_log_ticks(ax_a)
         ax_a.legend(loc="lower left")
 
         fa = micro["f_a_inf"].values
@@ -170,24 +166,31 @@ def build(
             label=f"$\\phi$ = {phi_text}",
         )
         ax_b.set_xscale("log")
-        ax_b.set_ylim(bottom=0.0, top=max(0.05, 1.25 * float(np.nanmax(fa + fa_se))))
+        # Headroom above the data for the log-log inset.
+        ax_b.set_ylim(bottom=0.0, top=max(0.05, 1.7 * float(np.nanmax(fa + fa_se))))
         _sr_c_line(ax_b, fit)
         ax_b.set_xlabel("Sr")
         ax_b.set_ylabel(r"$\langle f_a^\infty \rangle$ (contact definition)")
-        ax_b.set_title("(b) active fraction", fontsize=7)
-        inset = ax_b.inset_axes((0.52, 0.5, 0.44, 0.4))
+        ax_b.set_title(f"(b) active fraction, $\\phi$ = {phi_text}", fontsize=7)
+        plain_log_ticks(ax_b)
+        inset = ax_b.inset_axes((0.5, 0.62, 0.46, 0.30))
         pos = fa > 0
         if pos.any():
             inset.plot(sr[pos], fa[pos], "s", color="k", mfc="white", ms=2.5)
             inset.set_yscale("log")
             if int(fit["beta_fitted"]):
                 _fit_line(inset, fit, "beta", sr[pos], r"$f_a$")
-                inset.legend(fontsize=5, loc="lower left", handlelength=1.5)
         else:
             note(inset, "all f_a = 0", width=20)
         inset.set_xscale("log")
         inset.tick_params(labelsize=5)
-        inset.set_title("log-log", fontsize=5.5, pad=1)
+        beta_text = (
+            f"; $\\beta$ = {float(fit['beta']):.2f} ± {float(fit['beta_se']):.2f}"
+            if int(fit["beta_fitted"])
+            else ""
+        )
+        inset.set_title(f"log-log{beta_text}", fontsize=5.5, pad=1)
+        plain_log_ticks(inset)
 
         p = fit["P"].values
         n = fit["n"].values
@@ -215,6 +218,7 @@ def build(
         ax_c.set_xlabel("cluster size n")
         ax_c.set_ylabel("P(n)")
         ax_c.set_title("(c) cluster sizes, pooled", fontsize=7)
+        plain_log_ticks(ax_c)
 
         _snapshot(ax_d, snapshot)
     return fig

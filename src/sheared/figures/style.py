@@ -93,7 +93,9 @@ def use_style() -> Iterator[None]:
         yield
 
 
-def mark_synthetic(ax, label: str, *, x: float = 0.02, y: float = 0.02, width: int = 40) -> None:
+def mark_synthetic(
+    ax, label: str, *, x: float = 0.02, y: float = 0.02, width: int = 40, va: str = "bottom"
+) -> None:
     """Write the synthetic-data ``label`` inside ``ax`` (nothing if ``label`` is empty).
 
     The text has the gid ``data-label`` so tests can find it in the figure.
@@ -106,7 +108,7 @@ def mark_synthetic(ax, label: str, *, x: float = 0.02, y: float = 0.02, width: i
         "\n".join(textwrap.wrap(label, width)),
         transform=ax.transAxes,
         ha="left",
-        va="bottom",
+        va=va,
         gid="data-label",
         zorder=10,
         **LABEL_STYLE,
@@ -126,6 +128,27 @@ def note(ax, text: str, *, x: float = 0.5, y: float = 0.5, width: int = 45) -> N
         color="0.35",
         gid="note",
     )
+
+
+def plain_log_ticks(ax, axis: str = "both") -> None:
+    """Label log-scaled axes with plain numbers (0.1, 1, 10, 2, 3...) instead of ``a x 10^b``."""
+    from matplotlib.ticker import FuncFormatter, LogLocator
+
+    def fmt(value: float, _pos: int) -> str:
+        return f"{value:g}" if 1e-3 <= abs(value) < 1e4 or value == 0 else f"{value:.0e}"
+
+    axes = [ax.xaxis, ax.yaxis] if axis == "both" else [getattr(ax, f"{axis}axis")]
+    for a in axes:
+        if a.get_scale() != "log":
+            continue
+        a.set_major_formatter(FuncFormatter(fmt))
+        lo, hi = a.get_view_interval()
+        if lo > 0 and hi / lo < 30:
+            # Less than ~1.5 decades: label the 2 and 5 minor ticks too, so values can be read.
+            a.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+            a.set_minor_formatter(FuncFormatter(fmt))
+        else:
+            a.set_minor_formatter(FuncFormatter(lambda v, p: ""))
 
 
 def figure_metadata(

@@ -80,11 +80,14 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
     results = extract_results(*products)
     claims = evaluate_claims(results)
     text = numbers_tex(
-        claims, results, config_sha256=config_sha256(config), run_summary=_summary(config)
+        claims,
+        results,
+        config_sha256=config_sha256(config),
+        run_summary=_summary(config),
+        inputs=[*paths, *args.figures],
     )
-    inputs = "".join(f"% input: {p}\n" for p in [*paths, *args.figures])
     with atomic_path(args.output) as tmp:
-        tmp.write_text(text.replace("\n", "\n" + inputs, 1) if inputs else text)
+        tmp.write_text(text, encoding="utf-8")
     print(f"wrote {args.output}")
     if args.claims_csv:
         write_claims_csv(claims, args.claims_csv)

@@ -1,0 +1,165 @@
+# Figures 1-5: PDF and PNG in results/figures/, drawn by `sheared figure figN`. The figure's
+# own module and the shared style are inputs, so editing a figure script redraws that figure
+# (and what depends on it) but never reruns a simulation or an analysis.
+from importlib.util import find_spec
+
+from sheared.provenance import config_sha256
+from sheared.sweeps import snapshot_run_id
+
+FIGURES_DIR = f"{RESULTS}/figures"
+FIGURE_FORMATS = config["figures"]["formats"]
+# Figure metadata names the workflow config (the hash recorded in provenance/config.nc).
+CONFIG_SHA256 = config_sha256(config)
+
+
+def figure_outputs(name):
+    return expand(f"{FIGURES_DIR}/{name}.{{ext}}", ext=FIGURE_FORMATS)
+
+
+def figure_sources(*modules):
+    """Source files of the modules that draw a figure (the installed package's own files)."""
+    return [find_spec(m).origin for m in ("sheared.figures.style", *modules)]
+
+
+FIGURE_PARAMS = dict(
+    stem=lambda wildcards, output: str(Path(output[0]).with_suffix("")),
+    formats=" ".join(FIGURE_FORMATS),
+    dpi=config["figures"]["dpi"],
+    sha=CONFIG_SHA256,
+)
+
+
+rule fig1:
+    input:
+        oscillatory=rules.ingest_experiments.output.oscillatory,
+        steady=rules.ingest_experiments.output.steady,
+        code=figure_sources("sheared.figures.fig1", "sheared.experiments.figures"),
+    output:
+        figure_outputs("fig1"),
+    params:
+        **FIGURE_PARAMS,
+    log:
+        f"{RESULTS}/logs/fig1.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/fig1.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared figure fig1 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " --config-sha256 {params.sha} > {log:q} 2>&1"
+
+
+rule fig2:
+    input:
+        oscillatory=rules.aggregate_viscosity.output.oscillatory,
+        steady=rules.aggregate_viscosity.output.steady,
+        rheology=rules.fit_rheology.output[0],
+        hamaker=rules.hamaker.output[0],
+        master_curve=rules.ingest_experiments.output.master_curve,
+        code=figure_sources("sheared.figures.fig2"),
+    output:
+        figure_outputs("fig2"),
+    params:
+        **FIGURE_PARAMS,
+    log:
+        f"{RESULTS}/logs/fig2.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/fig2.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared figure fig2 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
+        " --rheology {input.rheology:q} --hamaker {input.hamaker:q}"
+        " --master-curve {input.master_curve:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " --config-sha256 {params.sha} > {log:q} 2>&1"
+
+
+rule fig3:
+    input:
+        budget=rules.stress_budget.output[0],
+        code=figure_sources("sheared.figures.fig3"),
+    output:
+        figure_outputs("fig3"),
+    params:
+        **FIGURE_PARAMS,
+    log:
+        f"{RESULTS}/logs/fig3.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/fig3.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared figure fig3 --budget {input.budget:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " --config-sha256 {params.sha} > {log:q} 2>&1"
+
+
+rule fig4:
+    input:
+        microstructure=rules.aggregate_microstructure.output[0],
+        fits=rules.fit_microstructure.output[0],
+        # Fig. 4d draws positions and contacts of one run, read from its run file.
+        snapshot=f"{RESULTS}/runs/{snapshot_run_id(config)}.nc",
+        code=figure_sources("sheared.figures.fig4"),
+    output:
+        figure_outputs("fig4"),
+    params:
+        **FIGURE_PARAMS,
+    log:
+        f"{RESULTS}/logs/fig4.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/fig4.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared figure fig4 --microstructure {input.microstructure:q} --fits {input.fits:q}"
+        " --snapshot {input.snapshot:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " --config-sha256 {params.sha} > {log:q} 2>&1"
+
+
+rule fig5:
+    input:
+        phase_diagram=rules.phase_diagram.output[0],
+        code=figure_sources("sheared.figures.fig5"),
+    output:
+        figure_outputs("fig5"),
+    params:
+        **FIGURE_PARAMS,
+    log:
+        f"{RESULTS}/logs/fig5.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/fig5.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared figure fig5 --phase-diagram {input.phase_diagram:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " --config-sha256 {params.sha} > {log:q} 2>&1"
+
+
+rule figures:
+    input:
+        [figure_outputs(f"fig{k}") for k in range(1, 6)],

@@ -1,0 +1,63 @@
+# The numbers of the report: the claims table (published vs reproduced, with statuses decided
+# by sheared.report.numbers) and paper/numbers.tex, then the LaTeX report itself.
+
+NUMBERS_TEX = "paper/numbers.tex"
+PAPER_SOURCE = str(Path(workflow.basedir) / "paper" / "reproduction.tex")
+
+
+rule numbers:
+    input:
+        rheology=rules.fit_rheology.output[0],
+        microstructure=rules.fit_microstructure.output[0],
+        hamaker=rules.hamaker.output[0],
+        phase_diagram=rules.phase_diagram.output[0],
+        budget=rules.stress_budget.output[0],
+        figures=rules.figures.input,
+        # the claims' rules and tolerances: editing them re-decides the statuses
+        code=find_spec("sheared.report.numbers").origin,
+    output:
+        tex=NUMBERS_TEX,
+        claims=f"{RESULTS}/report/claims.csv",
+    params:
+        config=config_json(),
+    log:
+        f"{RESULTS}/logs/numbers.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/numbers.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared numbers --rheology {input.rheology:q} --microstructure {input.microstructure:q}"
+        " --hamaker {input.hamaker:q} --phase-diagram {input.phase_diagram:q}"
+        " --budget {input.budget:q} --figures {input.figures:q}"
+        " --config-json {params.config:q} -o {output.tex:q} --claims-csv {output.claims:q}"
+        " > {log:q} 2>&1"
+
+
+# Needs a TeX installation (latexmk); not part of the default target.
+rule paper:
+    input:
+        source=PAPER_SOURCE,
+        numbers=rules.numbers.output.tex,
+        figures=rules.figures.input,
+    output:
+        "paper/reproduction.pdf",
+    params:
+        figures_dir=FIGURES_DIR,
+    log:
+        f"{RESULTS}/logs/paper.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/paper.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "TEXINPUTS=paper/:{params.figures_dir}/: latexmk -pdf -interaction=nonstopmode"
+        " -outdir=paper {input.source:q} > {log:q} 2>&1"
