@@ -8,8 +8,17 @@ from sheared.sweeps import snapshot_run_id
 
 FIGURES_DIR = f"{RESULTS}/figures"
 FIGURE_FORMATS = config["figures"]["formats"]
-# Figure metadata names the workflow config (the hash recorded in provenance/config.nc).
-CONFIG_SHA256 = config_sha256(config)
+# The config sections a figure depends on, if not the whole config. Fig. 1 shows only the
+# experiments, so editing a sweep must not redraw it (its hash would change otherwise).
+FIGURE_CONFIG_SECTIONS = {"fig1": ("results_dir", "experiments", "figures")}
+
+
+def figure_config_sha256(name):
+    """sha256 recorded in the figure's metadata: of the whole workflow config (the hash in
+    provenance/config.nc), or of the sections listed in FIGURE_CONFIG_SECTIONS."""
+    sections = FIGURE_CONFIG_SECTIONS.get(name)
+    return config_sha256(config if sections is None else {k: config[k] for k in sections})
+
 
 
 def figure_outputs(name):
@@ -25,7 +34,6 @@ FIGURE_PARAMS = dict(
     stem=lambda wildcards, output: str(Path(output[0]).with_suffix("")),
     formats=" ".join(FIGURE_FORMATS),
     dpi=config["figures"]["dpi"],
-    sha=CONFIG_SHA256,
 )
 
 
@@ -38,6 +46,7 @@ rule fig1:
         figure_outputs("fig1"),
     params:
         **FIGURE_PARAMS,
+        sha=figure_config_sha256("fig1"),
     log:
         f"{RESULTS}/logs/fig1.log",
     benchmark:
@@ -66,6 +75,7 @@ rule fig2:
         figure_outputs("fig2"),
     params:
         **FIGURE_PARAMS,
+        sha=figure_config_sha256("fig2"),
     log:
         f"{RESULTS}/logs/fig2.log",
     benchmark:
@@ -92,6 +102,7 @@ rule fig3:
         figure_outputs("fig3"),
     params:
         **FIGURE_PARAMS,
+        sha=figure_config_sha256("fig3"),
     log:
         f"{RESULTS}/logs/fig3.log",
     benchmark:
@@ -119,6 +130,7 @@ rule fig4:
         figure_outputs("fig4"),
     params:
         **FIGURE_PARAMS,
+        sha=figure_config_sha256("fig4"),
     log:
         f"{RESULTS}/logs/fig4.log",
     benchmark:
@@ -144,6 +156,7 @@ rule fig5:
         figure_outputs("fig5"),
     params:
         **FIGURE_PARAMS,
+        sha=figure_config_sha256("fig5"),
     log:
         f"{RESULTS}/logs/fig5.log",
     benchmark:
