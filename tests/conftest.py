@@ -14,3 +14,11 @@ FIXTURES = Path(__file__).resolve().parent / "fixtures"
 def repo_root() -> Path:
     """The repository checkout holding this test suite."""
     return REPO_ROOT
+
+
+@pytest.fixture(scope="session")
+def products(tmp_path_factory):
+    """A synthetic sweep with every product of the workflow (tests/pipeline_helpers.py)."""
+    from pipeline_helpers import build_products
+
+    return build_products(tmp_path_factory.mktemp("products"))

@@ -8,7 +8,19 @@ from hypothesis import strategies as st
 
 from sheared.config import load_yaml, validate
 from sheared.simulation import load_run_config
-from sheared.sweeps import packing_id, packing_parameters, parse_run_id, run_config, run_id, run_ids
+from sheared.sweeps import (
+    budget_run_ids,
+    check_selection,
+    microstructure_run_ids,
+    packing_id,
+    packing_parameters,
+    parse_run_id,
+    records_microstructure,
+    run_config,
+    run_id,
+    run_ids,
+    snapshot_run_id,
+)
 
 finite = st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False)
 
@@ -47,6 +59,39 @@ def test_every_sweep_point_gives_a_valid_run_config(workflow_config):
     for rid in ids:
         run = load_run_config(run_config(workflow_config, rid, packing_file="p.dat"))
         assert run["initial"]["file"] == "p.dat"
-        assert run["record"]["stroboscopic"] == (run["protocol"] == "oscillatory")
+        assert run["record"]["stroboscopic"] == records_microstructure(workflow_config, rid)
         params = packing_parameters(workflow_config, packing_id(workflow_config, rid))
         assert params["phi"] == run["phi"] and params["seed"] == run["seed"]
+
+
+def test_microstructure_selection_decides_stroboscopic_recording(workflow_config):
+    config = {**workflow_config, "analysis": {**workflow_config["analysis"]}}
+    config["analysis"]["microstructure_phi"] = [0.5]
+    ids = run_ids(config, "oscillatory")
+    chosen = microstructure_run_ids(config)
+    assert chosen and all(parse_run_id(r)["phi"] == 0.5 for r in chosen)
+    for rid in run_ids(config):
+        assert run_config(config, rid)["record"]["stroboscopic"] == (rid in chosen)
+    assert set(ids) - set(chosen)  # the phi = 0.4 runs store stresses only
+    # without the key (older configs) every oscillatory run records, as before
+    legacy = {k: v for k, v in config.items() if k != "analysis"}
+    assert microstructure_run_ids(legacy) == ids
+
+
+def test_budget_and_snapshot_runs(workflow_config):
+    budget = budget_run_ids(workflow_config)
+    assert budget and all(parse_run_id(r)["phi"] == 0.4 for r in budget)
+    assert {parse_run_id(r)["protocol"] for r in budget} == {"oscillatory", "steady"}
+    snap = parse_run_id(snapshot_run_id(workflow_config))
+    assert snap["phi"] == 0.4 and snap["Sr"] == min(workflow_config["sweeps"]["oscillatory"]["Sr"])
+
+
+def test_selections_outside_the_sweeps_are_reported(workflow_config):
+    config = {**workflow_config, "analysis": {**workflow_config["analysis"]}}
+    assert check_selection(config) == []
+    config["analysis"]["microstructure_phi"] = [0.3]
+    config["analysis"]["budget_phi"] = 0.45
+    problems = check_selection(config)
+    assert len(problems) == 2
+    assert "0.3 is not in sweeps.oscillatory.phi" in problems[0]
+    assert "no oscillatory or steady run at phi = 0.45" in problems[1]

@@ -73,6 +73,7 @@ def build(*, budget: str | os.PathLike[str]):
         ]
         ax.set_xticks(x, labels, fontsize=6.5)
         ax.axhline(0.0, color="black", lw=0.5)
+        ax.set_xlabel("case: shear protocol (OS oscillatory, SS steady) and Sr")
         ax.set_ylabel(r"relative viscosity part ($\eta'$ in OS, $\eta_r$ in SS)")
         phis = sorted(set(ds["phi"].values[cases].tolist()))
         share = np.abs(ds["share"].sel(contribution="vdw").values[cases])

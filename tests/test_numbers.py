@@ -1,0 +1,230 @@
+"""The claims table: statuses from known inputs, the numbers.tex format, the CLI."""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import replace
+
+import pytest
+
+from sheared.report.numbers import (
+    NOT_REPRODUCED,
+    NOT_TESTABLE,
+    REPRODUCED,
+    Claim,
+    Results,
+    compare,
+    evaluate_claims,
+    format_uncertainty,
+    format_value,
+    number_name,
+    numbers_tex,
+    tex_escape,
+    threshold,
+    write_claims_csv,
+)
+
+
+def paper_like(**changes) -> Results:
+    """Results as the paper reports them, with measured (non-synthetic) experiments."""
+    base = Results(
+        sr_c=100.0,
+        sr_c_log10_se=0.1,
+        sr_c_used=100.0,
+        sr_c_fitted=True,
+        alpha={0.4: (0.3, 0.02), 0.5: (0.15, 0.02)},
+        ss_slope={0.4: (0.005, 0.01)},
+        vdw_share=0.001,
+        vdw_share_se=0.0005,
+        ctt_share_os=0.01,
+        ctt_share_os_se=0.005,
+        budget_phi=0.4,
+        dnorm_slope=-0.8,
+        dnorm_slope_se=0.1,
+        beta=-0.41,
+        beta_se=0.03,
+        pn_exponent=-3.3,
+        pn_exponent_se=0.1,
+        pn_n_tail=500,
+        hamaker=4.07e-19,
+        hamaker_se=0.3e-19,
+        onset_rate=94.0,
+        onset_rate_se=5.0,
+        tau_a=1.06,
+        experiment_synthetic=False,
+        gamma0_omega_c=18.8,
+        gamma0_omega_c_se=1.0,
+        gamma0_phi_c=0.82,
+        window_volume=7.8,
+    )
+    return replace(base, **changes)
+
+
+def statuses(results: Results) -> dict[str, str]:
+    return {c.key: c.status for c in evaluate_claims(results)}
+
+
+def test_the_paper_itself_reproduces_except_the_calibration_input():
+    got = statuses(paper_like())
+    assert got.pop("GammaPhiC") == NOT_TESTABLE
+    assert set(got.values()) == {REPRODUCED}, got
+    assert len(evaluate_claims(paper_like())) == 11
+
+
+def test_synthetic_experiments_make_a_and_gamma0_omega_not_testable():
+    got = statuses(paper_like(experiment_synthetic=True))
+    assert got["Hamaker"] == NOT_TESTABLE and got["GammaOmegaC"] == NOT_TESTABLE
+    assert got["SrC"] == REPRODUCED  # simulation claims are unaffected
+
+
+@pytest.mark.parametrize(
+    ("changes", "key", "expected"),
+    [
+        ({"sr_c": 1.0}, "SrC", NOT_REPRODUCED),
+        ({"sr_c_fitted": False, "sr_c": math.nan}, "SrC", NOT_TESTABLE),
+        ({"sr_c_log10_se": math.nan}, "SrC", NOT_TESTABLE),
+        ({"sr_c_log10_se": 0.8}, "SrC", NOT_TESTABLE),  # too imprecise
+        ({"sr_c_fitted": False}, "Hamaker", NOT_TESTABLE),
+        ({"hamaker": 4e-17}, "Hamaker", NOT_REPRODUCED),
+        ({"beta": -0.9}, "Beta", NOT_REPRODUCED),
+        ({"beta": math.nan, "beta_se": math.nan}, "Beta", NOT_TESTABLE),
+        ({"pn_exponent": -2.0}, "PnExponent", NOT_REPRODUCED),
+        ({"vdw_share": 0.2, "vdw_share_se": 0.01}, "VdwInvisible", NOT_REPRODUCED),
+        ({"ctt_share_os": 0.3}, "OsContactVanishing", NOT_REPRODUCED),
+        ({"ss_slope": {0.4: (-0.3, 0.01)}}, "SsRateIndependent", NOT_REPRODUCED),
+        ({"ss_slope": {}}, "SsRateIndependent", NOT_TESTABLE),
+        ({"alpha": {0.4: (0.1, 0.01), 0.5: (0.3, 0.01)}}, "AlphaPositiveMaxForty", NOT_REPRODUCED),
+        ({"alpha": {0.4: (0.3, 0.02), 0.5: (-0.2, 0.02)}}, "AlphaPositiveMaxForty", NOT_REPRODUCED),
+        ({"alpha": {0.4: (0.3, 0.2), 0.5: (0.2, 0.2)}}, "AlphaPositiveMaxForty", NOT_TESTABLE),
+        ({"alpha": {0.4: (0.3, 0.02)}}, "AlphaPositiveMaxForty", NOT_TESTABLE),
+        ({"dnorm_slope": 0.0, "dnorm_slope_se": 0.01}, "DivergeBelowSrC", NOT_REPRODUCED),
+        ({"beta": -0.15, "beta_se": 0.1}, "DivergeBelowSrC", NOT_TESTABLE),
+        ({"gamma0_omega_c": 25.0}, "GammaOmegaC", NOT_REPRODUCED),
+    ],
+)
+def test_a_changed_result_changes_its_status(changes, key, expected):
+    claim = next(c for c in evaluate_claims(paper_like(**changes)) if c.key == key)
+    assert claim.status == expected, claim.reason
+    assert claim.reason
+
+
+def test_compare_rule():
+    assert compare(1.05, 0.01, 1.0, 0.1)[0] == REPRODUCED
+    assert compare(1.25, 0.01, 1.0, 0.1)[0] == NOT_REPRODUCED
+    assert compare(1.25, 0.1, 1.0, 0.1)[0] == REPRODUCED  # within tol + 2 se
+    assert compare(1.25, 0.2, 1.0, 0.1)[0] == NOT_TESTABLE  # se > tol
+    assert compare(math.nan, 0.1, 1.0, 0.1)[0] == NOT_TESTABLE
+
+
+def test_threshold_rule():
+    assert threshold(-0.5, 0.1, -0.1, "below")[0] == REPRODUCED
+    assert threshold(0.2, 0.1, -0.1, "below")[0] == NOT_REPRODUCED
+    assert threshold(-0.15, 0.1, -0.1, "below")[0] == NOT_TESTABLE
+    assert threshold(0.3, 0.1, 0.0, "above")[0] == REPRODUCED
+    assert threshold(-0.3, 0.1, 0.0, "above")[0] == NOT_REPRODUCED
+    with pytest.raises(ValueError):
+        threshold(0.0, 0.1, 0.0, "sideways")
+
+
+def test_claim_rejects_unknown_status_and_bad_key():
+    with pytest.raises(ValueError, match="unknown status"):
+        Claim("Ok", "c", "p", 1.0, 0.1, "r", "maybe", "rule", "reason")
+    with pytest.raises(ValueError, match="letters only"):
+        Claim("Sr_c", "c", "p", 1.0, 0.1, "r", REPRODUCED, "rule", "reason")
+
+
+def test_number_formatting():
+    assert format_value(0.3456, 0.021) == "0.346"
+    assert format_uncertainty(0.2, 0.3) == "0.20"
+    assert format_value(4.07e-19, 0.3e-19) == "4.07e-19"
+    assert format_uncertainty(0.3e-19, 4.07e-19) == "0.3e-19"
+    assert format_value(math.nan) == "n/a"
+    assert number_name(40) == "Forty" and number_name(42.5) == "FortyTwoPointFive"
+    assert number_name(5) == "Five"
+
+
+def test_tex_escape():
+    assert tex_escape("5% of a_1 & ~x^2 {y} #1 <= 1 +- 2") == (
+        r"5\% of a\_1 \& \textasciitilde{}x\textasciicircum{}2 \{y\} \#1 \textless{}= 1 "
+        r"$\pm$ 2"
+    )
+
+
+MACRO = re.compile(r"^\\newcommand\{\\([A-Za-z]+)\}\{(.*)\}$", re.DOTALL)
+
+
+def _macros(text: str) -> dict[str, str]:
+    body = [line for line in text.split("\n") if line and not line.startswith("%")]
+    # the claims table spans lines joined by "%\n"; rejoin them
+    joined = "\n".join(body).replace("%\n", "")
+    out = {}
+    for line in joined.split("\n"):
+        match = MACRO.match(line)
+        assert match, f"not a \\newcommand line: {line!r}"
+        name, value = match.groups()
+        assert name not in out, f"macro {name} defined twice"
+        depth = 0
+        for ch, prev in zip(value, " " + value, strict=False):
+            if prev == "\\":
+                continue
+            depth += {"{": 1, "}": -1}.get(ch, 0)
+            assert depth >= 0, f"unbalanced braces in {name}"
+        assert depth == 0, f"unbalanced braces in {name}"
+        out[name] = value
+    return out
+
+
+def test_numbers_tex_format():
+    results = paper_like()
+    claims = evaluate_claims(results)
+    text = numbers_tex(
+        claims, results, config_sha256="0" * 64, run_summary={"N": 500}, inputs=["a.nc"]
+    )
+    assert text.startswith("% Generated by `sheared numbers`")
+    assert "% input: a.nc\n" in text
+    macros = _macros(text)
+    for c in claims:
+        for suffix in ("Text", "Published", "Value", "Uncertainty", "Status", "Rule", "Reason"):
+            assert f"Claim{c.key}{suffix}" in macros
+        assert macros[f"Claim{c.key}Status"] == c.status
+    assert macros["NumSrC"] == "100" and macros["NumSrCErr"] == "23"  # 100 ln10 0.1
+    assert macros["NumAlphaPhiForty"] == "0.300" and macros["NumAlphaPhiFiftyErr"] == "0.020"
+    assert macros["RunN"] == "500" and macros["ConfigSha"] == "0" * 64
+    assert macros["NumClaims"] == "11" and macros["NumClaimsNotTestable"] == "1"
+    assert macros["ClaimsTable"].startswith(r"\begin{tabular}")
+    assert "nan" not in text.lower().replace("n/a", "")
+
+
+def test_claims_csv_round_trip(tmp_path):
+    claims = evaluate_claims(paper_like())
+    path = write_claims_csv(claims, tmp_path / "claims.csv")
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["key"] for r in rows] == [c.key for c in claims]
+    assert {r["status"] for r in rows} <= {REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE}
+
+
+def test_numbers_cli_on_the_synthetic_sweep(products, tmp_path, capsys):
+    from sheared.cli import main
+
+    out = tmp_path / "paper" / "numbers.tex"
+    argv = ["numbers", "-o", str(out), "--claims-csv", str(tmp_path / "claims.csv")]
+    for key, name in (
+        ("rheology", "rheology"),
+        ("microstructure", "micro_fits"),
+        ("hamaker", "hamaker"),
+        ("phase-diagram", "phase_diagram"),
+        ("budget", "budget"),
+    ):
+        argv += [f"--{key}", str(products[name])]
+    assert main(argv) == 0
+    macros = _macros(out.read_text())
+    # the shipped experiments are synthetic: the claims resting on them are not testable
+    assert macros["ClaimHamakerStatus"] == NOT_TESTABLE
+    assert "synthetic" in macros["ClaimHamakerReason"]
+    # the synthetic sweep's f_a follows Sr^-0.4 below Sr_c by construction
+    assert macros["ClaimBetaStatus"] == REPRODUCED
+    printed = capsys.readouterr().out
+    assert "not testable" in printed and "claim" in printed
