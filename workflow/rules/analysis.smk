@@ -3,15 +3,6 @@
 # only those (Fig. 3 needs the runs at analysis.budget_phi, Fig. 4 the microstructure runs).
 from sheared.sweeps import budget_run_ids, microstructure_run_ids, run_ids
 
-ANALYSIS_DIR = f"{RESULTS}/analysis"
-TABLES_DIR = f"{RESULTS}/tables"
-FITS_DIR = f"{RESULTS}/fits"
-
-
-def analyses(ids):
-    """Per-run analysis products of the run ids."""
-    return [f"{ANALYSIS_DIR}/runs/{rid}.nc" for rid in ids]
-
 
 rule analyse_run:
     input:

@@ -2,7 +2,9 @@
 # inside shell commands.
 
 
-from sheared.provenance import canonical_json
+from importlib.util import find_spec
+
+from sheared.provenance import canonical_json, config_sha256
 
 
 def config_json(section=None):
@@ -17,3 +19,39 @@ def config_json_of(value):
 
 # Conda environment of every rule (used only with --sdm conda).
 SHEARED_ENV = "../envs/sheared.yaml"
+
+
+# Products of the analysis stages (workflow/rules/analysis.smk).
+ANALYSIS_DIR = f"{RESULTS}/analysis"
+TABLES_DIR = f"{RESULTS}/tables"
+FITS_DIR = f"{RESULTS}/fits"
+
+
+def analyses(ids):
+    """Per-run analysis products of the run ids."""
+    return [f"{ANALYSIS_DIR}/runs/{rid}.nc" for rid in ids]
+
+
+# Figures (workflow/rules/figures.smk).
+FIGURES_DIR = f"{RESULTS}/figures"
+FIGURE_FORMATS = config["figures"]["formats"]
+# The config sections a figure depends on, if not the whole config. Fig. 1 shows only the
+# experiments, so editing a sweep must not redraw it (its hash would change otherwise).
+FIGURE_CONFIG_SECTIONS = {"fig1": ("results_dir", "experiments", "figures")}
+
+
+def figure_config_sha256(name):
+    """sha256 recorded in the figure's metadata: of the whole workflow config (the hash in
+    provenance/config.nc), or of the sections listed in FIGURE_CONFIG_SECTIONS."""
+    sections = FIGURE_CONFIG_SECTIONS.get(name)
+    return config_sha256(config if sections is None else {k: config[k] for k in sections})
+
+
+def figure_outputs(name):
+    """The figure's files, one per configured format."""
+    return expand(f"{FIGURES_DIR}/{name}.{{ext}}", ext=FIGURE_FORMATS)
+
+
+def figure_sources(*modules):
+    """Source files of the modules that draw a figure (the installed package's own files)."""
+    return [find_spec(m).origin for m in ("sheared.figures.style", *modules)]

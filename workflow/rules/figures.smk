@@ -1,35 +1,9 @@
 # Figures 1-5: PDF and PNG in results/figures/, drawn by `sheared figure figN`. The figure's
 # own module and the shared style are inputs, so editing a figure script redraws that figure
 # (and what depends on it) but never reruns a simulation or an analysis.
-from importlib.util import find_spec
-
-from sheared.provenance import config_sha256
 from sheared.sweeps import snapshot_run_id
 
-FIGURES_DIR = f"{RESULTS}/figures"
-FIGURE_FORMATS = config["figures"]["formats"]
-# The config sections a figure depends on, if not the whole config. Fig. 1 shows only the
-# experiments, so editing a sweep must not redraw it (its hash would change otherwise).
-FIGURE_CONFIG_SECTIONS = {"fig1": ("results_dir", "experiments", "figures")}
-
-
-def figure_config_sha256(name):
-    """sha256 recorded in the figure's metadata: of the whole workflow config (the hash in
-    provenance/config.nc), or of the sections listed in FIGURE_CONFIG_SECTIONS."""
-    sections = FIGURE_CONFIG_SECTIONS.get(name)
-    return config_sha256(config if sections is None else {k: config[k] for k in sections})
-
-
-
-def figure_outputs(name):
-    return expand(f"{FIGURES_DIR}/{name}.{{ext}}", ext=FIGURE_FORMATS)
-
-
-def figure_sources(*modules):
-    """Source files of the modules that draw a figure (the installed package's own files)."""
-    return [find_spec(m).origin for m in ("sheared.figures.style", *modules)]
-
-
+# Shared by the five rules (each adds its config hash and its name for the metadata).
 FIGURE_PARAMS = dict(
     stem=lambda wildcards, output: str(Path(output[0]).with_suffix("")),
     formats=" ".join(FIGURE_FORMATS),
@@ -47,6 +21,7 @@ rule fig1:
     params:
         **FIGURE_PARAMS,
         sha=figure_config_sha256("fig1"),
+        rule_name="fig1",
     log:
         f"{RESULTS}/logs/fig1.log",
     benchmark:
@@ -59,7 +34,7 @@ rule fig1:
         SHEARED_ENV
     shell:
         "sheared figure fig1 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
@@ -76,6 +51,7 @@ rule fig2:
     params:
         **FIGURE_PARAMS,
         sha=figure_config_sha256("fig2"),
+        rule_name="fig2",
     log:
         f"{RESULTS}/logs/fig2.log",
     benchmark:
@@ -90,7 +66,7 @@ rule fig2:
         "sheared figure fig2 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
         " --rheology {input.rheology:q} --hamaker {input.hamaker:q}"
         " --master-curve {input.master_curve:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
@@ -103,6 +79,7 @@ rule fig3:
     params:
         **FIGURE_PARAMS,
         sha=figure_config_sha256("fig3"),
+        rule_name="fig3",
     log:
         f"{RESULTS}/logs/fig3.log",
     benchmark:
@@ -115,7 +92,7 @@ rule fig3:
         SHEARED_ENV
     shell:
         "sheared figure fig3 --budget {input.budget:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
@@ -131,6 +108,7 @@ rule fig4:
     params:
         **FIGURE_PARAMS,
         sha=figure_config_sha256("fig4"),
+        rule_name="fig4",
     log:
         f"{RESULTS}/logs/fig4.log",
     benchmark:
@@ -144,7 +122,7 @@ rule fig4:
     shell:
         "sheared figure fig4 --microstructure {input.microstructure:q} --fits {input.fits:q}"
         " --snapshot {input.snapshot:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
@@ -157,6 +135,7 @@ rule fig5:
     params:
         **FIGURE_PARAMS,
         sha=figure_config_sha256("fig5"),
+        rule_name="fig5",
     log:
         f"{RESULTS}/logs/fig5.log",
     benchmark:
@@ -169,7 +148,7 @@ rule fig5:
         SHEARED_ENV
     shell:
         "sheared figure fig5 --phase-diagram {input.phase_diagram:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {rule}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 

@@ -47,7 +47,7 @@ rule paper:
     output:
         "paper/reproduction.pdf",
     params:
-        figures_dir=FIGURES_DIR,
+        figures_dir=lambda wildcards, input: str(Path(input.figures[0]).parent),
     log:
         f"{RESULTS}/logs/paper.log",
     benchmark:
