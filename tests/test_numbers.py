@@ -139,7 +139,7 @@ def test_number_formatting():
     assert format_value(0.3456, 0.021) == "0.346"
     assert format_uncertainty(0.2, 0.3) == "0.20"
     assert format_value(4.07e-19, 0.3e-19) == "4.07e-19"
-    assert format_uncertainty(0.3e-19, 4.07e-19) == "0.3e-19"
+    assert format_uncertainty(0.3e-19, 4.07e-19) == "0.30e-19"
     assert format_value(math.nan) == "n/a"
     assert number_name(40) == "Forty" and number_name(42.5) == "FortyTwoPointFive"
     assert number_name(5) == "Five"

@@ -541,7 +541,7 @@ def hamaker_product(
     out = product.assign(extra)
     out["hamaker_ok"] = _flag(onset is not None, what="the Hamaker constant")
     out["Sr_c_fitted"] = variable(
-        int(rheology["Sr_c_fitted"]), (), units="1", long_name="1 if Sr_c was fitted"
+        np.int8(int(rheology["Sr_c_fitted"])), (), units="1", long_name="1 if Sr_c was fitted"
     )
     out["experiment_synthetic"] = variable(
         np.int8(synthetic in ("true", "partly")),

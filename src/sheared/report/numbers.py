@@ -291,8 +291,11 @@ def format_uncertainty(se: float, x: float = math.nan) -> str:
     if _missing(se):
         return "n/a"
     if not _missing(x) and x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
+        # The value's exponent and two significant digits of the error's mantissa.
         exp = math.floor(math.log10(abs(x)))
-        return f"{se / 10.0**exp:.2g}e{exp}"
+        mant = se / 10.0**exp
+        digits = max(0, min(3, 1 - math.floor(math.log10(mant)))) if mant > 0 else 1
+        return f"{mant:.{digits}f}e{exp}"
     if se > 0:
         # Two significant digits, trailing zeros kept (0.20, not 0.2), like format_value.
         decimals = max(0, 1 - math.floor(math.log10(se)))
