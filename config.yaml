@@ -30,12 +30,13 @@ sweeps:
   oscillatory:                  # gamma(t) = gamma0 sin(omega t); one run per combination
     phi: [0.4, 0.5]             # volume fractions
     gamma0: [0.05]              # strain amplitudes
-    Sr: [1.0, 10.0, 100.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A (varied through A)
+    Sr: [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A
+                                #   (varied through A); >= 3 points each side of Sr_c for its fit
     periods: 20                 # oscillation periods per run
     seeds: [1]                  # packing seeds
   steady:                       # constant shear rate
     phi: [0.4]                  # volume fractions
-    Sr: [1.0, 100.0]            # Sr = 12 pi mu eps^2 a gdot / A
+    Sr: [1.0, 10.0, 100.0]      # Sr = 12 pi mu eps^2 a gdot / A
     strain: 5.0                 # total strain per run
     seeds: [1]                  # packing seeds
 

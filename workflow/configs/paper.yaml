@@ -1,0 +1,24 @@
+# Paper-fidelity sweep, meant for a cluster (see README, "Running on a cluster"):
+#   snakemake --workflow-profile profiles/slurm --configfile workflow/configs/paper.yaml
+# The seed paper's sampling: N = 500 bidisperse spheres (size ratio 1.4, equal volumes),
+# phi = 0.40 and 0.50, gamma0 = 0.05 to 0.2, Sr over three decades and more, several seeds,
+# and enough periods to reach the steady (absorbing or diffusive) state.
+run_defaults:
+  N: 500                        # spheres per run, as in the paper
+  integrator:
+    scheme: implicit            # overdamped scheme (the workhorse)
+    tolerance: 0.05             # tighter than the default for long, contact-rich runs
+  samples_per_period: 200       # stress samples per period
+
+sweeps:
+  oscillatory:
+    phi: [0.4, 0.5]             # the paper's two volume fractions
+    gamma0: [0.05, 0.1, 0.2]    # the paper's range of amplitudes
+    Sr: [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]
+    periods: 1000               # thousands of strain units for the stroboscopic statistics
+    seeds: [1, 2, 3]            # independent packings
+  steady:
+    phi: [0.4, 0.5]             # steady-shear reference
+    Sr: [0.1, 1.0, 10.0, 100.0, 1000.0]
+    strain: 50.0                # well past the start-up transient
+    seeds: [1, 2, 3]
