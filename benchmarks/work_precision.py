@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine
+from _common import RESULTS, SEEDS, machine, warm_up
 
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
@@ -120,20 +120,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer settings (for a smoke run)")
     parser.add_argument("--periods", type=int, default=2)
     args = parser.parse_args()
-    # compile every kernel once so that no timing includes compilation
-    for integrator in ({"scheme": "verlet", "St": 0.05, "dt": 2e-5}, REFERENCE):
-        warm = {
-            "phi": 0.3,
-            "N": 40,
-            "gamma0": 0.1,
-            "Sr": 5.0,
-            "progress": False,
-            "length": {"periods": 1},
-            "sampling": {"per_period": 8},
-            "integrator": integrator,
-        }
-        with tempfile.TemporaryDirectory() as tmp:
-            simulate(warm, Path(tmp) / "warm.nc")
+    warm_up()
     start = presheared_state(RESULTS / "work_precision_start.dat")
     names = list(settings(args.quick))
     table = {
