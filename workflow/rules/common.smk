@@ -48,8 +48,14 @@ def figure_config_sha256(name):
 
 
 def figure_outputs(name):
-    """The figure's files, one per configured format."""
-    return expand(f"{FIGURES_DIR}/{name}.{{ext}}", ext=FIGURE_FORMATS)
+    """The figure's files, one per configured format, each in the Snakemake report with the
+    caption workflow/report/<name>.rst."""
+    paths = expand(f"{FIGURES_DIR}/{name}.{{ext}}", ext=FIGURE_FORMATS)
+    return [_in_report(path, name) for path in paths]
+
+
+def _in_report(path, name):
+    return report(path, caption=f"../report/{name}.rst", category="Figures", subcategory=name)
 
 
 def figure_sources(*modules):
