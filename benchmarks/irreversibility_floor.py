@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 from _common import RESULTS, SEEDS, machine, save_plot, timed_run, warm_up
 
+from sheared.analysis.diffusion import stroboscopic_displacements
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
@@ -30,12 +31,9 @@ SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
 
 
 def msd_per_period(ds: xr.Dataset) -> np.ndarray:
-    """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames (minimum image)."""
-    pos = ds.positions.values
-    box = float(ds.attrs["box_length"])
-    step = np.diff(pos, axis=0)
-    step -= box * np.round(step / box)
-    return np.mean(np.sum(step**2, axis=2), axis=1)
+    """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames, per period."""
+    steps = stroboscopic_displacements(ds)["steps"].values
+    return np.mean(np.sum(steps**2, axis=2), axis=1)
 
 
 def main() -> None:

@@ -244,10 +244,18 @@ class Stepper:
         self.schedule = schedule
         n = state.pos.shape[0]
         cap = setup.capacity
-        self.scratch_i = np.zeros(cap, dtype=np.int64)
-        self.scratch_j = np.zeros(cap, dtype=np.int64)
-        self.scratch_stretch = np.zeros((cap, 3))
-        self.scratch_touching = np.zeros(cap, dtype=np.int8)
+        scratch = {
+            "scratch_i": np.zeros(cap, dtype=np.int64),
+            "scratch_j": np.zeros(cap, dtype=np.int64),
+            "scratch_stretch": np.zeros((cap, 3)),
+            "scratch_touching": np.zeros(cap, dtype=np.int8),
+        }
+        # The kernels take the pair-list state as one tuple; the arrays stay those of ``state``
+        # (checkpoints restore them in place, so the tuple stays valid).
+        self.plist = tuple(
+            scratch[name] if name in scratch else getattr(state, name)
+            for name in kv.PAIR_LIST_FIELDS
+        )
         self.force = np.zeros((n, 3))
         self.torque = np.zeros((n, 3))
         self.stress = np.zeros((4, 6))
@@ -258,9 +266,13 @@ class Stepper:
         else:
             self.act_k = np.zeros(cap, dtype=np.int64)
             self.act = np.zeros((cap, ki.N_ACOL))
-            self.blocks = np.zeros((n, 6, 6))
-            self.work = np.zeros((4, n, 6))
-            self.rhs = np.zeros((n, 6))
+            self.solver = (
+                self.act_k,
+                self.act,
+                np.zeros((n, 6, 6)),
+                np.zeros((4, n, 6)),
+                np.zeros((n, 6)),
+            )
             self.stats = np.zeros(ki.N_ISTAT)
 
     def initialise(self) -> None:
@@ -340,16 +352,7 @@ class Stepper:
             su.params,
             su.flags,
             su.shear,
-            st.pairs,
-            st.n_pairs,
-            st.stretch,
-            st.touching,
-            st.disp,
-            st.list_state,
-            self.scratch_i,
-            self.scratch_j,
-            self.scratch_stretch,
-            self.scratch_touching,
+            self.plist,
             self.vel_pred,
             self.spin_pred,
             self.force,
@@ -385,21 +388,8 @@ class Stepper:
             su.flags,
             su.shear,
             su.control,
-            st.pairs,
-            st.n_pairs,
-            st.stretch,
-            st.touching,
-            st.disp,
-            st.list_state,
-            self.scratch_i,
-            self.scratch_j,
-            self.scratch_stretch,
-            self.scratch_touching,
-            self.act_k,
-            self.act,
-            self.blocks,
-            self.work,
-            self.rhs,
+            self.plist,
+            self.solver,
             diag,
             st.active,
             stats,
@@ -423,15 +413,8 @@ class Stepper:
             su.flags,
             su.shear,
             su.control,
-            st.pairs,
-            st.n_pairs,
-            st.stretch,
-            st.touching,
-            self.act_k,
-            self.act,
-            self.blocks,
-            self.work,
-            self.rhs,
+            self.plist,
+            self.solver,
             diag,
             st.active,
             self.stress,

@@ -684,15 +684,8 @@ def _solve_stage(
     flags,
     shear,
     control,
-    pairs,
-    n_pairs,
-    stretch,
-    touching,
-    act_k,
-    act,
-    blocks,
-    work,
-    rhs,
+    plist,
+    solver,
     diag,
     active,
     stats,
@@ -702,6 +695,9 @@ def _solve_stage(
     """Collect the pairs at ``pos``, then solve the force balance for a step ``dt`` with the
     contact active set iterated to consistency (``refactor``: build a fresh preconditioner).
     Returns (status, number of active pairs)."""
+    pairs, stretch, touching = plist[0], plist[2], plist[3]
+    n_pairs = plist[1][0]
+    act_k, act, blocks, work, rhs = solver
     box = params[kf.P_BOX]
     k_t = params[kf.P_KT]
     mu_c = params[kf.P_MU_C]
@@ -796,21 +792,8 @@ def advance_implicit(
     flags,
     shear,
     control,
-    pairs,
-    n_pairs_box,
-    stretch,
-    touching,
-    disp,
-    list_state,
-    scratch_i,
-    scratch_j,
-    scratch_stretch,
-    scratch_touching,
-    act_k,
-    act,
-    blocks,
-    work,
-    rhs,
+    plist,
+    solver,
     diag,
     active,
     stats,
@@ -823,10 +806,14 @@ def advance_implicit(
     the O(dt^2)-per-step gap drift of a forward-Euler update of rotating close pairs, which
     would open contacts spuriously, becomes O(dt^3).
 
+    ``plist`` is the pair-list state (see :data:`sheared.kernels.verlet.PAIR_LIST_FIELDS`),
+    ``solver`` the workspace (act_k, act, blocks, work, rhs) of :func:`_solve_stage`.
     ``vel`` (N, 6) holds (u, w): on entry the warm start, on exit the corrector velocities.
     Returns (status, next proposed dt). ``stats`` accumulates steps, CG iterations, re-solves,
     active-set changes and the range of steps used.
     """
+    pairs, n_pairs_box, stretch, disp = plist[0], plist[1], plist[2], plist[4]
+    act_k, act = solver[0], solver[1]
     n = pos.shape[0]
     box = params[kf.P_BOX]
     half = 0.5 * box
@@ -868,15 +855,8 @@ def advance_implicit(
                 flags,
                 shear,
                 control,
-                pairs,
-                n_pairs,
-                stretch,
-                touching,
-                act_k,
-                act,
-                blocks,
-                work,
-                rhs,
+                plist,
+                solver,
                 diag,
                 active,
                 stats,
@@ -930,15 +910,8 @@ def advance_implicit(
             flags,
             shear,
             control,
-            pairs,
-            n_pairs,
-            stretch,
-            touching,
-            act_k,
-            act,
-            blocks,
-            work,
-            rhs,
+            plist,
+            solver,
             diag,
             active,
             stats,
@@ -1016,16 +989,7 @@ def advance_implicit(
             shear,
             max_disp2,
             0.5 * (abs(gdot) + abs(gdot_new)) * dt,
-            pairs,
-            n_pairs_box,
-            stretch,
-            touching,
-            disp,
-            list_state,
-            scratch_i,
-            scratch_j,
-            scratch_stretch,
-            scratch_touching,
+            plist,
         ):
             return kf.STATUS_NEIGHBOUR_OVERFLOW, dt
         n_pairs = n_pairs_box[0]
@@ -1056,15 +1020,8 @@ def sample_state(
     flags,
     shear,
     control,
-    pairs,
-    n_pairs_box,
-    stretch,
-    touching,
-    act_k,
-    act,
-    blocks,
-    work,
-    rhs,
+    plist,
+    solver,
     diag,
     active,
     stress,
@@ -1072,6 +1029,8 @@ def sample_state(
     """Solve the instantaneous force balance at time ``t`` (springs explicit, dt = 0) and add
     the pair stresslets (not divided by the volume) to ``stress``. Returns the CG iterations
     (negative on failure)."""
+    pairs, n_pairs_box, stretch, touching = plist[0], plist[1], plist[2], plist[3]
+    act_k, act, blocks, work, rhs = solver
     box = params[kf.P_BOX]
     shift, u_shift = lees_edwards_shift(t, box, shear)
     gdot = shear_rate(t, shear)

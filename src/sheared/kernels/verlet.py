@@ -37,6 +37,20 @@ S_RATE = 3
 S_R_LIST = 4
 S_SKIN = 5
 
+#: The arrays of the pair-list state, in the order of the ``plist`` tuple the kernels take.
+PAIR_LIST_FIELDS = (
+    "pairs",
+    "n_pairs",
+    "stretch",
+    "touching",
+    "disp",
+    "list_state",
+    "scratch_i",
+    "scratch_j",
+    "scratch_stretch",
+    "scratch_touching",
+)
+
 # Indices of the neighbour-list bookkeeping vector (float64).
 L_STRAIN_SINCE_BUILD = 0
 L_N_BUILDS = 1
@@ -115,24 +129,30 @@ def refresh_pair_list(
     shear,
     max_disp2,
     strain_step,
-    pairs,
-    n_pairs_box,
-    stretch,
-    touching,
-    disp,
-    list_state,
-    scratch_i,
-    scratch_j,
-    scratch_stretch,
-    scratch_touching,
+    plist,
 ):
     """Rebuild the pair list when the skin may have been used up; returns False on overflow.
+
+    ``plist`` is the pair-list state: (pairs, n_pairs_box, stretch, touching, disp, list_state,
+    scratch_i, scratch_j, scratch_stretch, scratch_touching), see :data:`PAIR_LIST_FIELDS`.
 
     ``disp`` holds each particle's non-affine displacement since the last build, its largest
     square ``max_disp2``; ``strain_step`` is the strain of the step just taken. A pair outside
     the list can come within range only after 2 max|disp| + (strain since build) r_list
     exceeds the skin (0.9: margin for the O(dt^2) error of the affine estimate).
     """
+    (
+        pairs,
+        n_pairs_box,
+        stretch,
+        touching,
+        disp,
+        list_state,
+        scratch_i,
+        scratch_j,
+        scratch_stretch,
+        scratch_touching,
+    ) = plist
     list_state[L_STRAIN_SINCE_BUILD] += strain_step
     r_list = shear[S_R_LIST]
     if (
@@ -181,16 +201,7 @@ def advance(
     params,
     flags,
     shear,
-    pairs,
-    n_pairs_box,
-    stretch,
-    touching,
-    disp,
-    list_state,
-    scratch_i,
-    scratch_j,
-    scratch_stretch,
-    scratch_touching,
+    plist,
     vel_pred,
     spin_pred,
     force,
@@ -202,7 +213,8 @@ def advance(
 ):
     """Advance ``n_steps`` steps of length ``dt`` from time ``t_start``.
 
-    The stresslet sums of the last step are accumulated into ``stress``. ``disp`` holds each
+    ``plist`` is the pair-list state (:data:`PAIR_LIST_FIELDS`). The stresslet sums of the
+    last step are accumulated into ``stress``. ``disp`` holds each
     particle's non-affine displacement since the last list build; the list is rebuilt when
     2 max|disp| + (strain since build) * r_list could exceed the skin. Returns a status code;
     on failure ``fail_step[0]`` is the step (0-based within this call).
@@ -210,6 +222,7 @@ def advance(
     n = pos.shape[0]
     box = params[0]
     half = 0.5 * box
+    pairs, n_pairs_box, stretch, touching, disp = plist[0], plist[1], plist[2], plist[3], plist[4]
     for step in range(n_steps):
         t_old = t_start + step * dt
         t = t_start + (step + 1) * dt
@@ -237,16 +250,7 @@ def advance(
             shear,
             max_disp2,
             abs(gdot_mid) * dt,
-            pairs,
-            n_pairs_box,
-            stretch,
-            touching,
-            disp,
-            list_state,
-            scratch_i,
-            scratch_j,
-            scratch_stretch,
-            scratch_touching,
+            plist,
         ):
             fail_step[0] = step
             return STATUS_NEIGHBOUR_OVERFLOW
