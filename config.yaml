@@ -17,13 +17,15 @@ run_defaults:                   # model and numerics shared by every run of the 
   eps2: 1.0e-5                  # van der Waals regularisation eps^2 / a_1^2
   integrator:                   # time integration of every run
     scheme: implicit            # implicit (overdamped, adaptive) or verlet (explicit reference)
-    tolerance: 0.1              # implicit: displacement budget per step (fraction of a_1 and gap);
-                                #   0.1 / 1e-5 is the cheapest setting within 1% (work_precision)
+    tolerance: 0.5              # implicit: displacement budget per step (fraction of a_1 and gap);
+                                #   with 50 samples and CG 1e-5: 0.13 s per period, 0.06% in eta',
+                                #   irreversibility floor 1e-9 a^2 per period (docs/integrators.md)
     cg_tolerance: 1.0e-5        # implicit: relative residual of the CG solves
     dt_max: 0.01                # implicit: largest step (1/gdot_ref)
     dt: 1.0e-6                  # verlet: fixed step (1/gdot_ref), the authors' dt*gdot
     St: 0.005                   # verlet: Stokes number
-  samples_per_period: 200       # stress samples per oscillation period
+  samples_per_period: 50        # stress samples per oscillation period (the implicit steps land
+                                #   on each one; 200 lowers the irreversibility floor to 1e-10)
   samples_per_strain: 100       # stress samples per unit strain (steady)
 
 sweeps:

@@ -65,6 +65,15 @@ def timed_run(config: dict) -> tuple[float, Any]:
     return cpu, ds
 
 
+def package_defaults(scheme: str = "implicit") -> tuple[dict[str, Any], dict[str, Any]]:
+    """(integrator block, sampling block) a run gets by default with ``scheme``, as filled in
+    by the run schema, so that benchmarks follow the shipped defaults without restating them."""
+    from sheared.simulation import load_run_config
+
+    config = load_run_config({"phi": 0.4, "N": 500, "integrator": {"scheme": scheme}})
+    return dict(config["integrator"]), dict(config["sampling"])
+
+
 def warm_up() -> None:
     """Compile (or load from cache) every kernel, so that no timing includes compilation."""
     for integrator in ({"scheme": "verlet", "St": 0.05, "dt": 2e-5}, {"scheme": "implicit"}):

@@ -21,7 +21,7 @@ import json
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine, save_plot, timed_run, warm_up
+from _common import RESULTS, SEEDS, machine, package_defaults, save_plot, timed_run, warm_up
 
 from sheared.analysis.diffusion import stroboscopic_displacements
 from sheared.netcdf import write_dataset
@@ -43,11 +43,33 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
     warm_up()
+    # Sweeps of the tolerance, the sampling density (the steps land on every sample) and the CG
+    # residual, each around the shipped default; the physical references run at the default.
+    default, sampling = package_defaults("implicit")
+    default_samples = sampling["per_period"]
+
+    def name_of(samples: int, tol: float, cg: float) -> str:
+        return f"implicit_s{samples}_tol{tol:g}_cg{cg:.0e}"
+
+    grid = {(default_samples, t, default["cg_tolerance"]) for t in (1.0, 0.5, 0.2, 0.1, 0.05)}
+    grid |= {(n, default["tolerance"], default["cg_tolerance"]) for n in (25, 50, 200)}
+    grid |= {(default_samples, default["tolerance"], cg) for cg in (1e-4, 1e-5, 1e-6)}
+    grid.add((200, 0.1, 1e-5))  # the default before the sampling density was benchmarked
     settings = {
-        f"implicit_tol{t}": {"scheme": "implicit", "tolerance": t} for t in (0.2, 0.1, 0.05, 0.02)
+        name_of(n, t, cg): {
+            "integrator": {**default, "tolerance": t, "cg_tolerance": cg},
+            "samples": n,
+        }
+        for n, t, cg in sorted(grid, key=lambda g: (-g[0], -g[1], -g[2]))
     }
-    if not args.quick:
-        settings["verlet_dt1e-6"] = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
+    default_name = name_of(default_samples, default["tolerance"], default["cg_tolerance"])
+    if args.quick:
+        settings = {default_name: settings[default_name]}
+    else:
+        settings["verlet_dt1e-6"] = {
+            "integrator": {"scheme": "verlet", "dt": 1e-6, "St": 0.005},
+            "samples": 200,
+        }
     cases = {
         "absorbing_Sr_inf": ("inf", 0.05),
         "attractive_Sr1": (1.0, 0.05),
@@ -58,7 +80,7 @@ def main() -> None:
     cpu = np.full((len(cases), len(names)), np.nan)
     for c, (sr, gamma0) in enumerate(cases.values()):
         for s, name in enumerate(names):
-            if c > 0 and name != "implicit_tol0.1":
+            if c > 0 and name != default_name:
                 continue  # the physical references need one integrator only
             config = {
                 "protocol": "oscillatory",
@@ -70,8 +92,8 @@ def main() -> None:
                 "progress": False,
                 "length": {"periods": args.periods},
                 "initial": {"packing": "file", "file": str(SEED_FILE)},
-                "integrator": settings[name],
-                "sampling": {"per_period": 200},
+                "integrator": settings[name]["integrator"],
+                "sampling": {"per_period": settings[name]["samples"]},
             }
             cpu[c, s], ds = timed_run(config)
             msd[c, s] = msd_per_period(ds)
@@ -116,6 +138,7 @@ def main() -> None:
         attrs=global_attributes(
             {
                 "settings": settings,
+                "default_setting": default_name,
                 "cases": {k: list(v) for k, v in cases.items()},
                 "periods": args.periods,
                 "transient": args.transient,
@@ -124,7 +147,7 @@ def main() -> None:
             extra={"machine": json.dumps(machine())},
         ),
     )
-    reference = names.index("implicit_tol0.1")
+    reference = names.index(default_name)
     ratio = {
         f"{n} / {case}": float(floor[0, s] / floor[c, reference])
         for s, n in enumerate(names)
@@ -149,8 +172,9 @@ def main() -> None:
             ms=3,
             label=f"absorbing (Sr = inf, gamma0 = 0.05), {name}",
         )
+    ax.semilogy(ds.period, msd[1, reference], "k^-", label=f"Sr = 1 (physical), {default_name}")
     ax.semilogy(
-        ds.period, msd[1, names.index("implicit_tol0.05")], "k^-", label="Sr = 1 (physical)"
+        ds.period, msd[2, reference], "kv-", label=f"gamma0 = 1 (collisional), {default_name}"
     )
     ax.set_xlabel("period")
     ax.set_ylabel(r"stroboscopic MSD per period ($a_1^2$)")

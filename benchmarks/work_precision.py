@@ -7,6 +7,11 @@ so that contacts and clusters are present), and every integrator setting repeats
 The error of eta' and eta'' (eta_r in steady shear) is measured against a converged reference
 (implicit, tolerance 0.005, CG residual 1e-10), and plotted against the CPU
 seconds per period (per 0.2 strain in steady shear, i.e. the strain of one period).
+An implicit setting is a tolerance, a CG residual and a sampling density (stress samples per
+period): the adaptive steps land on every sampling instant, so the density bounds the step.
+The reference samples 200 times per period, so a coarser setting's error includes the error
+of its coarser Fourier projection. The errors of the lub and ctt parts (relative to the total)
+are recorded too, because the stress budget of Fig. 3 depends on the split.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/work_precision.py [--quick]
 Writes results/benchmarks/work_precision.nc and work_precision.{pdf,png}.
@@ -37,21 +42,36 @@ CASES = {
 }
 REFERENCE = {"scheme": "implicit", "tolerance": 0.005, "cg_tolerance": 1e-10}
 PUBLISHED_VERLET = {"scheme": "verlet", "dt": 1e-6, "St": 0.005}
+REFERENCE_SAMPLES = 200
 
 
 def settings(quick: bool) -> dict[str, dict]:
-    out = {"verlet_dt1e-6": PUBLISHED_VERLET}
+    """Integrator settings: the integrator block plus the stress samples per period.
+
+    The sampling density is part of an implicit setting because the steps land on every
+    sampling instant: at 200 samples per period the step, not the tolerance, limits the cost.
+    Verlet's cost does not depend on it (its step is fixed), so it keeps the 200 of the
+    reference.
+    """
+    out = {"verlet_dt1e-6": {"integrator": PUBLISHED_VERLET, "samples": 200}}
     if not quick:
-        out["verlet_dt7e-7"] = {"scheme": "verlet", "dt": 7e-7, "St": 0.005}
-    for tol in (0.2, 0.1, 0.05, 0.02):
-        for cg in (1e-5, 1e-6, 1e-8):
-            if quick and cg != 1e-6:
-                continue
-            out[f"implicit_tol{tol}_cg{cg:.0e}"] = {
-                "scheme": "implicit",
-                "tolerance": tol,
-                "cg_tolerance": cg,
-            }
+        out["verlet_dt7e-7"] = {
+            "integrator": {"scheme": "verlet", "dt": 7e-7, "St": 0.005},
+            "samples": 200,
+        }
+    for samples in (200, 50, 25, 20):
+        for tol in (1.0, 0.5, 0.2, 0.1, 0.05):
+            for cg in (1e-4, 1e-5, 1e-6):
+                if quick and (cg != 1e-5 or tol not in (0.5, 0.1)):
+                    continue
+                out[f"implicit_s{samples}_tol{tol}_cg{cg:.0e}"] = {
+                    "integrator": {
+                        "scheme": "implicit",
+                        "tolerance": tol,
+                        "cg_tolerance": cg,
+                    },
+                    "samples": samples,
+                }
     return out
 
 
@@ -59,7 +79,9 @@ def presheared_state(path: Path) -> Path:
     """The seed configuration after 10 periods at Sr = 1 (implicit), as a seed file."""
     from sheared.packing import Packing, write_seed_file
 
-    config = run_config(CASES["osc_Sr1"], {"scheme": "implicit", "tolerance": 0.05}, 10, SEED_FILE)
+    config = run_config(
+        CASES["osc_Sr1"], {"scheme": "implicit", "tolerance": 0.05}, 10, SEED_FILE, 200
+    )
     with tempfile.TemporaryDirectory() as tmp:
         simulate(config, Path(tmp) / "pre.nc")
         with xr.open_dataset(Path(tmp) / "pre.nc") as ds:
@@ -72,7 +94,10 @@ def presheared_state(path: Path) -> Path:
     return path
 
 
-def run_config(case: dict, integrator: dict, periods: int, start: Path) -> dict:
+def run_config(
+    case: dict, integrator: dict, periods: int, start: Path, samples_per_period: int
+) -> dict:
+    """Run config of one benchmark run; steady shear samples as densely per 0.2 strain."""
     config = {
         "phi": 0.4,
         "N": 500,
@@ -85,10 +110,10 @@ def run_config(case: dict, integrator: dict, periods: int, start: Path) -> dict:
     }
     if case["protocol"] == "oscillatory":
         config["length"] = {"periods": periods}
-        config["sampling"] = {"per_period": 200}
+        config["sampling"] = {"per_period": samples_per_period}
     else:
         config["length"] = {"strain": 0.2 * periods}
-        config["sampling"] = {"per_strain": 1000}
+        config["sampling"] = {"per_strain": 5 * samples_per_period}
     return config
 
 
@@ -102,14 +127,13 @@ def measure(config: dict, periods: int) -> dict[str, float]:
             visc = mean_viscosity(ds)
             steps = int(ds.steps.sum())
             max_overlap = float(ds.max_overlap.max())
-    if config["protocol"] == "oscillatory":
-        values = (visc["eta'_total"], visc["eta''_total"])
-    else:
-        values = (visc["eta_r_total"], np.nan)
+    key = "eta'" if config["protocol"] == "oscillatory" else "eta_r"
     return {
         "cpu_per_period": cpu / periods,
-        "eta1": values[0],
-        "eta2": values[1],
+        "eta1": visc[f"{key}_total"],
+        "eta2": visc.get("eta''_total", np.nan),
+        "eta1_lub": visc[f"{key}_lub"],
+        "eta1_ctt": visc[f"{key}_ctt"],
         "steps": steps,
         "max_overlap": max_overlap,
     }
@@ -125,17 +149,26 @@ def main() -> None:
     names = list(settings(args.quick))
     table = {
         key: np.full((len(CASES), len(names)), np.nan)
-        for key in ("cpu_per_period", "eta1", "eta2", "steps", "max_overlap")
+        for key in (
+            "cpu_per_period",
+            "eta1",
+            "eta2",
+            "eta1_lub",
+            "eta1_ctt",
+            "steps",
+            "max_overlap",
+        )
     }
     reference = {}
     for c, (case_name, case) in enumerate(CASES.items()):
         reference[case_name] = measure(
-            run_config(case, REFERENCE, args.periods, start), args.periods
+            run_config(case, REFERENCE, args.periods, start, REFERENCE_SAMPLES), args.periods
         )
-        for s, name in enumerate(names):
-            result = measure(
-                run_config(case, settings(args.quick)[name], args.periods, start), args.periods
+        for s, (name, setting) in enumerate(settings(args.quick).items()):
+            config = run_config(
+                case, setting["integrator"], args.periods, start, setting["samples"]
             )
+            result = measure(config, args.periods)
             for key, value in result.items():
                 table[key][c, s] = value
             print(case_name, name, result, flush=True)
@@ -143,6 +176,14 @@ def main() -> None:
     ref2 = np.array([reference[c]["eta2"] for c in CASES])
     rel_err1 = np.abs(table["eta1"] - ref1[:, None]) / np.abs(ref1[:, None])
     abs_err2 = np.abs(table["eta2"] - ref2[:, None])
+    # the split matters for the stress budget (Fig. 3): errors of the parts, relative to the total
+    part_err = {
+        part: np.abs(
+            table[f"eta1_{part}"] - np.array([reference[c][f"eta1_{part}"] for c in CASES])[:, None]
+        )
+        / np.abs(ref1[:, None])
+        for part in ("lub", "ctt")
+    }
     dims = ("case", "setting")
     ds = xr.Dataset(
         {
@@ -165,6 +206,22 @@ def main() -> None:
                 dims,
                 rel_err1,
                 {"units": "1", "long_name": "|eta' - eta'_ref| / eta'_ref"},
+            ),
+            **{
+                f"relative_error_{part}": (
+                    dims,
+                    part_err[part],
+                    {
+                        "units": "1",
+                        "long_name": f"|{part} part of eta' - reference| / reference eta' (total)",
+                    },
+                )
+                for part in ("lub", "ctt")
+            },
+            "samples_per_period": (
+                "setting",
+                [settings(args.quick)[n]["samples"] for n in names],
+                {"units": "1", "long_name": "stress samples per period (per 0.2 strain)"},
             ),
             "error_eta_double_prime": (
                 dims,
@@ -234,6 +291,11 @@ def summarise(ds: xr.Dataset) -> dict:
             "its_rel_error": float(row.relative_error_eta_prime.sel(setting=best))
             if best
             else None,
+            "its_samples_per_period": int(ds.samples_per_period.sel(setting=best))
+            if best
+            else None,
+            "its_rel_error_lub": float(row.relative_error_lub.sel(setting=best)) if best else None,
+            "its_rel_error_ctt": float(row.relative_error_ctt.sel(setting=best)) if best else None,
             "speedup_vs_verlet": verlet_cpu / float(row.cpu_per_period.sel(setting=best))
             if best
             else None,
@@ -251,16 +313,23 @@ def plot(ds: xr.Dataset) -> None:
     fig, axes = plt.subplots(1, len(ds.case), figsize=(4.2 * len(ds.case), 3.6), sharey=True)
     for ax, case in zip(np.atleast_1d(axes), ds.case.values, strict=True):
         row = ds.sel(case=case)
+        groups: dict[str, list[tuple[float, float]]] = {}
         for name in ds.setting.values:
             cpu = float(row.cpu_per_period.sel(setting=name))
             err = max(float(row.relative_error_eta_prime.sel(setting=name)), 1e-7)
-            marker = "s" if str(name).startswith("verlet") else "o"
-            ax.loglog(cpu, err, marker, label=str(name))
+            if str(name).startswith("verlet"):
+                label = str(name).replace("_", " ")
+            else:
+                label = f"implicit, {int(ds.samples_per_period.sel(setting=name))} samples"
+            groups.setdefault(label, []).append((cpu, err))
+        for label, points in groups.items():
+            cpu, err = np.array(points).T
+            ax.loglog(cpu, err, "s" if label.startswith("verlet") else "o", ms=4, label=label)
         ax.axhline(0.01, color="grey", ls="--", lw=0.8)
         ax.set_title(str(case))
         ax.set_xlabel("CPU time per period (s)")
     np.atleast_1d(axes)[0].set_ylabel(r"$|\delta\eta'|/\eta'$ vs converged reference")
-    np.atleast_1d(axes)[-1].legend(fontsize=5, loc="best")
+    np.atleast_1d(axes)[-1].legend(fontsize=6, loc="best")
     for ax in np.atleast_1d(axes):
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     fig.tight_layout()

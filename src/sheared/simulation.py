@@ -444,6 +444,16 @@ def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) 
             f"neighbour list overflow at step {step} (t = {t:.9g} / gdot_ref): more pairs than "
             "limits.max_neighbours x N / 2; the configuration has probably blown up"
         )
+    if status == ki.STATUS_STEP_TOO_SMALL:
+        return (
+            f"the displacement budget needs a step below integrator.dt_min at step {step} "
+            f"(t = {t:.9g} / gdot_ref): raise integrator.tolerance or lower dt_min"
+        )
+    if status == ki.STATUS_CG_FAILED:
+        return (
+            f"conjugate gradients did not converge in 20 N iterations at step {step} "
+            f"(t = {t:.9g} / gdot_ref)"
+        )
     return f"integrator status {status} at step {step} (t = {t:.9g})"
 
 

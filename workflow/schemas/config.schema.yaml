@@ -94,7 +94,7 @@ properties:
             exclusiveMinimum: 0.0
             maximum: 1.0
             description: Displacement budget per step of the implicit scheme (fraction of a_1 and of the gap).
-            default: 0.1
+            default: 0.5
           cg_tolerance:
             type: number
             exclusiveMinimum: 0.0
@@ -124,7 +124,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period.
-        default: 200
+        default: 50
       samples_per_strain:
         type: integer
         minimum: 1

@@ -644,7 +644,7 @@ def _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_fri
 
 @nb.njit(cache=True)
 def _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner):
-    """Largest dt keeping non-affine displacements <= tol a_1 and gap closure <= tol gap."""
+    """Largest dt keeping non-affine displacements <= tol a_1 and gap changes <= tol gap."""
     n = pos.shape[0]
     half = 0.5 * box
     worst = 0.0
@@ -664,6 +664,9 @@ def _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner):
             + (vel[i, 1] - vel[j, 1]) * row[A_NY]
             + (vel[i, 2] - vel[j, 2]) * row[A_NZ]
         )
+        # opening pairs count too: the budget is then the same on the way back, which keeps
+        # the step schedule of an oscillation mirror-symmetric (see advance_implicit)
+        closing = abs(closing)
         if closing > 0.0:
             limit = tol * max(row[A_GAP], h_inner) / closing
             if limit < dt:
@@ -834,13 +837,18 @@ def advance_implicit(
     gap_now = np.zeros(stretch.shape[0])
     no_velocity = np.zeros((n, 3))
     t = t_start
-    dt = min(dt_proposal, dt_max)
+    # Equal steps across the interval, their number set by the budget at its start. In an
+    # oscillation the schedule then repeats every period and mirrors itself between the
+    # half-cycles, so the O(dt^2) errors of the forward and backward strokes cancel at the
+    # stroboscopic instants; a freely growing step breaks that symmetry and raises the
+    # numerical irreversibility floor ~100-fold (benchmarks/irreversibility_floor.py).
+    dt_target = max(min(dt_proposal, dt_max), dt_min)
     allowed = dt_max
     while t < t_end:
         remaining = t_end - t
-        last = dt >= remaining * (1.0 - 1e-12)
-        if last:
-            dt = remaining
+        n_left = max(1, math.ceil(remaining / dt_target * (1.0 - 1e-12)))
+        dt = remaining / n_left
+        last = n_left == 1
         gdot = shear_rate(t, shear)
         for _attempt in range(30):
             status, m = _solve_stage(
@@ -866,13 +874,18 @@ def advance_implicit(
             if status != kf.STATUS_OK:
                 return status, dt
             allowed = _allowed_step(act, act_k, m, pairs, vel, pos, box, gdot, tol, h_inner)
-            if dt <= 1.5 * allowed or dt <= dt_min:
+            if dt <= 1.5 * allowed:
                 break
-            # too long for the displacement budget: shorten and solve again (the implicit
-            # spring terms depend on dt, so the velocities must be recomputed)
+            if dt <= dt_min * (1.0 + 1e-12):
+                return STATUS_STEP_TOO_SMALL, dt
+            # too long for the displacement budget: split what is left of the interval into
+            # shorter equal steps and solve again (the implicit spring terms depend on dt, so
+            # the velocities must be recomputed)
             stats[I_RESOLVES] += 1
-            dt = max(allowed, dt_min)
-            last = False
+            dt_target = max(allowed, dt_min)
+            n_left = max(1, math.ceil(remaining / dt_target * (1.0 - 1e-12)))
+            dt = remaining / n_left
+            last = n_left == 1
         t_new = t_end if last else t + dt
         # predictor. The corrector sees each close pair at the gap of first-order kinematics,
         # h_n - dt (du1 . n): the Euler predictor x* = x_n + dt u1 would also open every
@@ -999,13 +1012,10 @@ def advance_implicit(
         if dt > stats[I_DT_MAX]:
             stats[I_DT_MAX] = dt
         t = t_new
-        if not last:
-            stats[I_LAST_DT] = dt
-            # grow gently after an accepted step
-            dt = min(1.25 * dt, dt_max, max(allowed, dt_min))
-        if dt < dt_min:
-            return STATUS_STEP_TOO_SMALL, dt
-    return kf.STATUS_OK, dt
+        stats[I_LAST_DT] = dt
+        dt_target = dt
+    # the next interval starts from the budget of the last first stage
+    return kf.STATUS_OK, max(min(allowed, dt_max), dt_min)
 
 
 @nb.njit(cache=True)

@@ -134,7 +134,10 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 1.0
-        description: Largest step of the implicit scheme, units of 1/gdot_ref.
+        description: >
+          Largest step of the implicit scheme, units of 1/gdot_ref (strain per step at the
+          peak rate). 0.05 lags the load of a pressed contact by a factor 6 at the first sample
+          (tests/test_integrators.py); 0.01 follows the reference.
         default: 0.01
       dt_min:
         type: number
@@ -150,7 +153,7 @@ properties:
           Displacement budget of the implicit scheme per step: non-affine displacement
           <= tolerance * a_1 and gap closure <= tolerance * max(h, h_inner). The default is the
           cheapest setting within 1% of the converged eta' in benchmarks/work_precision.py.
-        default: 0.1
+        default: 0.5
       cg_tolerance:
         type: number
         exclusiveMinimum: 0.0
@@ -194,7 +197,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period (equally spaced, the last at t = kT).
-        default: 200
+        default: 50
       per_strain:
         type: integer
         minimum: 1
