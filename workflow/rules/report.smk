@@ -38,7 +38,10 @@ rule numbers:
         " > {log:q} 2>&1"
 
 
-# Needs a TeX installation (latexmk); not part of the default target.
+# Needs latexmk and a TeX installation (Debian packages: sheared.report.latex.DEBIAN_PACKAGES;
+# `sheared paper` names them if latexmk is missing), so it is not part of the default target.
+# latexmk runs in a scratch directory: no auxiliary file lands in paper/, and the PDF appears
+# only when the build succeeded. The log holds latexmk's output and the TeX log.
 rule paper:
     input:
         source=PAPER_SOURCE,
@@ -47,6 +50,7 @@ rule paper:
     output:
         "paper/reproduction.pdf",
     params:
+        numbers_dir=lambda wildcards, input: str(Path(input.numbers).parent),
         figures_dir=lambda wildcards, input: str(Path(input.figures[0]).parent),
     log:
         f"{RESULTS}/logs/paper.log",
@@ -59,5 +63,5 @@ rule paper:
     conda:
         SHEARED_ENV
     shell:
-        "TEXINPUTS=paper/:{params.figures_dir}/: latexmk -pdf -interaction=nonstopmode"
-        " -outdir=paper {input.source:q} > {log:q} 2>&1"
+        "sheared paper {input.source:q} -o {output:q} --search-dir {params.numbers_dir:q}"
+        " --search-dir {params.figures_dir:q} --log {log:q}"

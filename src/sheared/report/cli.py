@@ -1,4 +1,5 @@
-"""``sheared numbers``: the claims table and ``paper/numbers.tex`` from the workflow's products.
+"""``sheared numbers``: the claims table and ``paper/numbers.tex`` from the workflow's products;
+``sheared paper``: the LaTeX report from them (:mod:`sheared.report.latex`).
 
 Registered on the main parser by :func:`register`.
 """
@@ -34,6 +35,24 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", type=Path, required=True, help="numbers.tex to write")
     p.add_argument("--claims-csv", type=Path, help="also write the claims table as CSV")
     p.set_defaults(func=_cmd_numbers)
+
+    q = sub.add_parser(
+        "paper",
+        help="build the LaTeX report (latexmk in a scratch directory; the PDF moved into place)",
+    )
+    q.add_argument("source", type=Path, help="the report's LaTeX source (paper/reproduction.tex)")
+    q.add_argument("-o", "--output", type=Path, required=True, help="PDF to write")
+    q.add_argument(
+        "--search-dir",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="directory searched first for \\input files and figures (numbers.tex, the "
+        "figures); repeatable",
+    )
+    q.add_argument("--log", type=Path, help="write latexmk's output and the TeX log here")
+    q.set_defaults(func=_cmd_paper)
     return p
 
 
@@ -41,15 +60,15 @@ def _summary(config: dict) -> dict[str, object]:
     """What the numbers were computed from, for the report's text."""
     from sheared.sweeps import run_ids
 
-    if not config.get("sweeps"):
-        return {}
-    defaults = config.get("run_defaults", {})
+    # Every key always: the report uses each as a macro (n/a when the config does not say).
+    sweeps = config.get("sweeps") or {}
+    defaults = config.get("run_defaults") or {}
     return {
         "N": defaults.get("N", "n/a"),
-        "Integrator": defaults.get("integrator", {}).get("scheme", "n/a"),
-        "Periods": config["sweeps"]["oscillatory"].get("periods", "n/a"),
-        "NumOscillatory": len(run_ids(config, "oscillatory")),
-        "NumSteady": len(run_ids(config, "steady")),
+        "Integrator": (defaults.get("integrator") or {}).get("scheme", "n/a"),
+        "Periods": (sweeps.get("oscillatory") or {}).get("periods", "n/a"),
+        "NumOscillatory": len(run_ids(config, "oscillatory")) if sweeps else "n/a",
+        "NumSteady": len(run_ids(config, "steady")) if sweeps else "n/a",
     }
 
 
@@ -93,4 +112,26 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
         write_claims_csv(claims, args.claims_csv)
         print(f"wrote {args.claims_csv}")
     print(claims_text_table(claims))
+    return 0
+
+
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from sheared.report.latex import LatexError, build_pdf
+
+    if args.log is not None:
+        args.log.unlink(missing_ok=True)  # no stale log from an earlier build
+    try:
+        result = build_pdf(args.source, args.output, search_dirs=args.search_dir, log=args.log)
+    except LatexError as exc:
+        message = f"sheared paper: error: {exc}"
+        print(message, file=sys.stderr)
+        if args.log is not None:
+            args.log.parent.mkdir(parents=True, exist_ok=True)
+            with open(args.log, "a", encoding="utf-8") as fh:
+                fh.write(message + "\n")
+        return 1
+    pages = f" ({result.pages} pages)" if result.pages is not None else ""
+    print(f"wrote {result.pdf}{pages}")
+    for warning in result.warnings:
+        print(f"sheared paper: warning: {warning}", file=sys.stderr)
     return 0
