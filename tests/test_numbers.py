@@ -22,6 +22,8 @@ from sheared.report.numbers import (
     number_name,
     numbers_tex,
     tex_escape,
+    tex_number,
+    tex_text,
     threshold,
     write_claims_csv,
 )
@@ -146,10 +148,16 @@ def test_number_formatting():
 
 
 def test_tex_escape():
-    assert tex_escape("5% of a_1 & ~x^2 {y} #1 <= 1 +- 2") == (
-        r"5\% of a\_1 \& \textasciitilde{}x\textasciicircum{}2 \{y\} \#1 \textless{}= 1 "
-        r"$\pm$ 2"
+    assert tex_escape("5% of a_1 & ~x^2 {y} #1 <= 1 +- 2 -> <x>") == (
+        r"5\% of a\_1 \& $\sim$x\textasciicircum{}2 \{y\} \#1 $\le$ 1 $\pm$ 2 $\to$ "
+        r"\textless{}x\textgreater{}"
     )
+    assert tex_text("A ~ 4e-19 J, 1.3e-16 +- 1.0e-16") == (
+        r"A $\sim$ $4\times10^{-19}$ J, $1.3\times10^{-16}$ $\pm$ $1.0\times10^{-16}$"
+    )
+    assert tex_number("1.3e-16") == r"\ensuremath{1.3\times10^{-16}}"
+    assert tex_number("-0.08") == r"\ensuremath{-0.08}" and tex_number("0.30") == "0.30"
+    assert tex_number("n/a") == r"\mbox{n/a}"
 
 
 MACRO = re.compile(r"^\\newcommand\{\\([A-Za-z]+)\}\{(.*)\}$", re.DOTALL)

@@ -27,6 +27,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -577,17 +578,51 @@ _TEX_SPECIAL = {
     "_": r"\_",
     "{": r"\{",
     "}": r"\}",
-    "~": r"\textasciitilde{}",
+    # "~" in the claims' text always means "about" or "scales as"
+    "~": r"$\sim$",
     "^": r"\textasciicircum{}",
     "<": r"\textless{}",
     ">": r"\textgreater{}",
+    "+-": r"$\pm$",
+    "<=": r"$\le$",
+    ">=": r"$\ge$",
+    "->": r"$\to$",
 }
+_TEX_TOKEN = re.compile(r"\+-|<=|>=|->|[\\&%$#_{}~^<>]")
 
 
 def tex_escape(text: str) -> str:
-    """Text safe inside a LaTeX macro body (special characters escaped; ``+-`` as ``\\pm``)."""
-    out = "".join(_TEX_SPECIAL.get(ch, ch) for ch in str(text))
-    return out.replace("+-", r"$\pm$")
+    """Text safe inside a LaTeX macro body: special characters escaped; ``+-``, ``<=``, ``>=``,
+    ``->`` and ``~`` as ``$\\pm$``, ``$\\le$``, ``$\\ge$``, ``$\\to$`` and ``$\\sim$``."""
+    return _TEX_TOKEN.sub(lambda m: _TEX_SPECIAL[m.group()], str(text))
+
+
+_SCIENTIFIC = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)e(-?)0*(\d+)(?![\w.])")
+
+
+def tex_number(text: str) -> str:
+    """A number from :func:`format_value` / :func:`format_uncertainty` as TeX that reads the
+    same in text and in math mode: ``1.3e-16`` -> ``\\ensuremath{1.3\\times10^{-16}}``,
+    ``-0.08`` -> ``\\ensuremath{-0.08}`` (a minus sign, not a hyphen), ``n/a`` ->
+    ``\\mbox{n/a}``."""
+    text = str(text)
+    if text == "n/a":
+        return r"\mbox{n/a}"
+    if match := _SCIENTIFIC.fullmatch(text):
+        mantissa, sign, exponent = match.groups()
+        return rf"\ensuremath{{{mantissa}\times10^{{{sign}{exponent}}}}}"
+    if text.startswith("-"):
+        return rf"\ensuremath{{{text}}}"
+    return text
+
+
+def tex_text(text: str) -> str:
+    """Plain text of the claims table as TeX: :func:`tex_escape`, and numbers in scientific
+    notation (``4e-19``) as ``$4\\times10^{-19}$``."""
+    escaped = tex_escape(text)
+    return _SCIENTIFIC.sub(
+        lambda m: rf"${m.group(1)}\times10^{{{m.group(2)}{m.group(3)}}}$", escaped
+    )
 
 
 _ONES = [
@@ -634,19 +669,41 @@ def _macro(name: str, body: str) -> str:
     return f"\\newcommand{{\\{name}}}{{{body}}}"
 
 
+#: Column widths of the claims table (fractions of ``\\linewidth``); with the five inner
+#: column gaps of ``\\tabcolsep`` (6 pt at 10 pt) they leave room on an A4 page with 2 cm
+#: margins, so the table cannot run into the margin.
+TABLE_COLUMNS = (("claim", 0.33), ("published", 0.15), ("reproduced", 0.30), ("status", 0.13))
+
+
 def claims_table_tex(claims: Sequence[Claim]) -> str:
-    """A ``tabular`` of the claims (claim, published, reproduced, status)."""
+    """A ``tabular`` of the claims (claim, published, reproduced value +- se, status), one row
+    per claim, ragged-right ``p`` columns (no package beyond LaTeX itself needed)."""
+    spec = "".join(rf"p{{{w}\linewidth}}" for _, w in TABLE_COLUMNS)
+    header = " & ".join(rf"\raggedright\textbf{{{name}}}" for name, _ in TABLE_COLUMNS)
     lines = [
-        r"\begin{tabular}{p{0.36\linewidth}p{0.14\linewidth}p{0.28\linewidth}p{0.12\linewidth}}",
-        r"\hline claim & published & reproduced & status \\ \hline",
+        rf"\begin{{tabular}}{{@{{}}{spec}@{{}}}}",
+        rf"\hline {header}\tabularnewline \hline",
     ]
     for c in claims:
+        cells = (c.claim, c.published, c.reproduced, c.status)
         lines.append(
-            f"{tex_escape(c.claim)} & {tex_escape(c.published)} & "
-            f"{tex_escape(c.reproduced)} & {tex_escape(c.status)} \\\\"
+            " & ".join(rf"\raggedright {tex_text(cell)}" for cell in cells) + r"\tabularnewline"
         )
     lines.append(r"\hline")
     lines.append(r"\end{tabular}")
+    return "%\n".join(lines)
+
+
+def claims_reasons_tex(claims: Sequence[Claim]) -> str:
+    """An ``itemize`` list with each claim's status, the rule that decided it and the reason
+    (the numbers the rule compared), in the order of the claims table."""
+    lines = [r"\begin{itemize}"]
+    for c in claims:
+        lines.append(
+            rf"\item \textbf{{{tex_text(c.claim)}}}: \emph{{{tex_escape(c.status)}}}. "
+            rf"Rule: {tex_text(c.rule)}. Reason: {tex_text(c.reason)}."
+        )
+    lines.append(r"\end{itemize}")
     return "%\n".join(lines)
 
 
@@ -675,9 +732,9 @@ def numbers_tex(
         out += [
             _macro(f"Claim{c.key}Text", tex_escape(c.claim)),
             _macro(f"Claim{c.key}Published", tex_escape(c.published)),
-            _macro(f"Claim{c.key}Value", tex_escape(format_value(c.value, c.uncertainty))),
+            _macro(f"Claim{c.key}Value", tex_number(format_value(c.value, c.uncertainty))),
             _macro(
-                f"Claim{c.key}Uncertainty", tex_escape(format_uncertainty(c.uncertainty, c.value))
+                f"Claim{c.key}Uncertainty", tex_number(format_uncertainty(c.uncertainty, c.value))
             ),
             _macro(f"Claim{c.key}Reproduced", tex_escape(c.reproduced)),
             _macro(f"Claim{c.key}Status", tex_escape(c.status)),
@@ -712,9 +769,13 @@ def numbers_tex(
     for phi, (p, se) in sorted(r.ss_slope.items()):
         scalars[f"SsSlopePhi{number_name(100 * phi)}"] = (p, se)
     for name, (x, se) in scalars.items():
-        out.append(_macro(f"Num{name}", tex_escape(format_value(x, se))))
-        out.append(_macro(f"Num{name}Err", tex_escape(format_uncertainty(se, x))))
+        out.append(_macro(f"Num{name}", tex_number(format_value(x, se))))
+        out.append(_macro(f"Num{name}Err", tex_number(format_uncertainty(se, x))))
+    out.append(
+        _macro("ExperimentData", "synthetic" if results.experiment_synthetic else "measured")
+    )
     out.append(_macro("ClaimsTable", claims_table_tex(claims)))
+    out.append(_macro("ClaimsReasons", claims_reasons_tex(claims)))
     return "\n".join(out) + "\n"
 
 
