@@ -36,10 +36,72 @@ def msd_per_period(ds: xr.Dataset) -> np.ndarray:
     return np.mean(np.sum(steps**2, axis=2), axis=1)
 
 
+def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> dict:
+    """Long absorbing runs (Sr = inf, gamma0 = 0.05) at each sampling density: any contact is
+    numerical, because the exact dynamics keeps every gap of the seed state. Eight periods
+    cannot show this: at 50 samples per period the first spurious contact comes after ~25
+    periods, and the active fraction then grows."""
+    first = np.full(len(densities), np.nan)
+    final_active = np.full(len(densities), np.nan)
+    late_msd = np.full(len(densities), np.nan)
+    cpu = np.full(len(densities), np.nan)
+    for k, samples in enumerate(densities):
+        config = {
+            "protocol": "oscillatory",
+            "phi": 0.4,
+            "N": 500,
+            "gamma0": 0.05,
+            "Sr": "inf",
+            "mu_c": 0.5,
+            "progress": False,
+            "length": {"periods": periods},
+            "initial": {"packing": "file", "file": str(SEED_FILE)},
+            "integrator": integrator,
+            "sampling": {"per_period": samples},
+        }
+        cpu[k], ds = timed_run(config)
+        active = ds.active.values.astype(bool).mean(axis=1)
+        if active.any():
+            first[k] = 1 + int(np.argmax(active > 0))
+        final_active[k] = active[-10:].mean()
+        late_msd[k] = msd_per_period(ds)[-20:].mean()
+        print(
+            f"absorbing, {periods} periods, {samples} samples: first contact {first[k]}, "
+            f"f_a {final_active[k]:.4f}, late MSD {late_msd[k]:.2e}",
+            flush=True,
+        )
+    dim = "long_samples"
+    return {
+        dim: (dim, densities, {"units": "1", "long_name": "samples per period of the long runs"}),
+        "long_first_contact_period": (
+            dim,
+            first,
+            {"units": "1", "long_name": "first period with a (spurious) contact; NaN: none"},
+        ),
+        "long_final_active_fraction": (
+            dim,
+            final_active,
+            {"units": "1", "long_name": "active fraction over the last 10 periods"},
+        ),
+        "long_late_msd": (
+            dim,
+            late_msd,
+            {"units": "a_1^2", "long_name": "MSD per period over the last 20 periods"},
+        ),
+        "long_cpu_seconds": (dim, cpu, {"units": "s", "long_name": "CPU time of the long run"}),
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=8)
     parser.add_argument("--transient", type=int, default=3, help="periods discarded")
+    parser.add_argument(
+        "--long-periods",
+        type=int,
+        default=200,
+        help="length of the long absorbing runs that look for spurious contacts",
+    )
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
     warm_up()
@@ -100,8 +162,12 @@ def main() -> None:
             print(list(cases)[c], name, cpu[c, s], msd[c, s], flush=True)
     late = msd[:, :, args.transient :]
     floor = np.nanmean(late, axis=2)
+    long_runs = spurious_contacts(
+        default, [200] if args.quick else [200, 100, 50, 25], args.long_periods
+    )
     ds = xr.Dataset(
         {
+            **long_runs,
             "msd_per_period": (
                 ("case", "setting", "period"),
                 msd,
@@ -142,6 +208,7 @@ def main() -> None:
                 "cases": {k: list(v) for k, v in cases.items()},
                 "periods": args.periods,
                 "transient": args.transient,
+                "long_periods": args.long_periods,
             },
             "numerical irreversibility floor",
             extra={"machine": json.dumps(machine())},

@@ -59,8 +59,8 @@ def settings(quick: bool) -> dict[str, dict]:
             "integrator": {"scheme": "verlet", "dt": 7e-7, "St": 0.005},
             "samples": 200,
         }
-    for samples in (200, 50, 25, 20):
-        for tol in (1.0, 0.5, 0.2, 0.1, 0.05):
+    for samples in (200, 100, 50, 25):
+        for tol in (0.5, 0.2, 0.1):
             for cg in (1e-4, 1e-5, 1e-6):
                 if quick and (cg != 1e-5 or tol not in (0.5, 0.1)):
                     continue

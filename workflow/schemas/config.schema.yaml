@@ -106,7 +106,7 @@ properties:
             exclusiveMinimum: 0.0
             maximum: 1.0
             description: Largest step of the implicit scheme, units of 1/gdot_ref.
-            default: 0.01
+            default: 0.0035
           dt:
             type: number
             exclusiveMinimum: 0.0
@@ -124,7 +124,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period.
-        default: 50
+        default: 100
       samples_per_strain:
         type: integer
         minimum: 1

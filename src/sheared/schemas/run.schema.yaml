@@ -136,9 +136,10 @@ properties:
         maximum: 1.0
         description: >
           Largest step of the implicit scheme, units of 1/gdot_ref (strain per step at the
-          peak rate). 0.05 lags the load of a pressed contact by a factor 6 at the first sample
-          (tests/test_integrators.py); 0.01 follows the reference.
-        default: 0.01
+          peak rate). Uniform steps of 0.0063 strain make spurious contacts in an absorbing
+          state within 30 periods, 0.0031 none in 1000 (benchmarks/irreversibility_floor.py);
+          0.05 also lags the load of a pressed contact sixfold (tests/test_integrators.py).
+        default: 0.0035
       dt_min:
         type: number
         exclusiveMinimum: 0.0
@@ -197,7 +198,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period (equally spaced, the last at t = kT).
-        default: 50
+        default: 100
       per_strain:
         type: integer
         minimum: 1

@@ -1,0 +1,178 @@
+"""How long attraction takes to make contacts: the run-length dependence of the onset.
+
+In the overdamped model with gamma0 well below the collision threshold, a sheared suspension
+without attraction is reversible: pairs come close and part again every period. Attraction adds
+a slow drift that closes the gaps of near pairs; its rate per period scales as 1/Sr (the
+attraction force over the shear force). The first contact, and with it the first irreversible
+event, should therefore appear after a number of periods proportional to Sr. If so, the Sr below
+which a run of M periods sees attraction-driven contacts grows like M, and a critical Sr read
+from runs of a given length is a statement about that length.
+
+This runs the implicit integrator (shipped defaults) from the authors' phi = 0.40 seed at
+gamma0 = 0.05, mu_c = 0.5, for Sr in --sr, each for --periods-per-sr x Sr periods (at least
+--min-periods), and records the active fraction per period (particles with a contact, h < 0,
+during the period), the stroboscopic MSD per period and the first period with a contact. The
+fitted exponent of first-contact period against Sr tests the 1/Sr drift.
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/attraction_onset.py [--quick]
+Writes results/benchmarks/attraction_onset.{nc,pdf,png}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+import xarray as xr
+from _common import RESULTS, SEEDS, machine, package_defaults, save_plot, timed_run, warm_up
+from irreversibility_floor import msd_per_period
+
+from sheared.analysis.fits import power_law_fit
+from sheared.netcdf import write_dataset
+from sheared.provenance import global_attributes
+
+SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+
+
+def run_config(sr: float, periods: int, integrator: dict, sampling: dict) -> dict:
+    return {
+        "protocol": "oscillatory",
+        "phi": 0.4,
+        "N": 500,
+        "gamma0": 0.05,
+        "Sr": sr,
+        "mu_c": 0.5,
+        "progress": False,
+        "length": {"periods": periods},
+        "initial": {"packing": "file", "file": str(SEED_FILE)},
+        "integrator": integrator,
+        "sampling": sampling,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sr", type=float, nargs="+", default=[0.3, 1.0, 3.0, 10.0, 30.0])
+    parser.add_argument("--periods-per-sr", type=float, default=60.0)
+    parser.add_argument("--min-periods", type=int, default=30)
+    parser.add_argument("--quick", action="store_true", help="Sr = 0.3 and 1 only")
+    args = parser.parse_args()
+    srs = [0.3, 1.0] if args.quick else sorted(args.sr)
+    integrator, sampling = package_defaults("implicit")
+    periods = [max(args.min_periods, math.ceil(args.periods_per_sr * sr)) for sr in srs]
+    longest = max(periods)
+    warm_up()
+    active = np.full((len(srs), longest), np.nan)
+    msd = np.full((len(srs), longest), np.nan)
+    first = np.full(len(srs), np.nan)
+    cpu = np.full(len(srs), np.nan)
+    for s, (sr, m) in enumerate(zip(srs, periods, strict=True)):
+        cpu[s], ds = timed_run(run_config(sr, m, integrator, sampling))
+        fa = ds.active.values.astype(bool).mean(axis=1)
+        active[s, :m] = fa
+        msd[s, :m] = msd_per_period(ds)
+        if fa.any():
+            first[s] = 1 + int(np.argmax(fa > 0))
+        print(
+            f"Sr = {sr}: {m} periods, first contact in period {first[s]}, "
+            f"f_a(last) = {fa[-1]:.4f}, {cpu[s]:.0f} s",
+            flush=True,
+        )
+    seen = np.isfinite(first)
+    fit = (
+        power_law_fit(np.array(srs)[seen], first[seen], name="first contact period")
+        if seen.sum() >= 3
+        else None
+    )
+    ds = xr.Dataset(
+        {
+            "active_fraction": (
+                ("Sr", "period"),
+                active,
+                {
+                    "units": "1",
+                    "long_name": "fraction of particles with a contact during the period",
+                },
+            ),
+            "msd_per_period": (
+                ("Sr", "period"),
+                msd,
+                {"units": "a_1^2", "long_name": "stroboscopic mean-square displacement per period"},
+            ),
+            "first_contact_period": (
+                "Sr",
+                first,
+                {"units": "1", "long_name": "first period with a contact (NaN: none in the run)"},
+            ),
+            "periods_run": ("Sr", np.array(periods), {"units": "1", "long_name": "run length"}),
+            "cpu_seconds": ("Sr", cpu, {"units": "s", "long_name": "CPU time of the run"}),
+        },
+        coords={
+            "Sr": ("Sr", np.array(srs), {"units": "1", "long_name": "Sr (oscillatory convention)"}),
+            "period": (
+                "period",
+                np.arange(1, longest + 1),
+                {"units": "1", "long_name": "period index"},
+            ),
+        },
+        attrs=global_attributes(
+            {
+                "Sr": srs,
+                "periods": periods,
+                "integrator": integrator,
+                "sampling": sampling,
+                "seed_file": SEED_FILE.name,
+            },
+            "onset of attraction-driven contacts against Sr and run length",
+            extra={"machine": json.dumps(machine())},
+        ),
+    )
+    if fit is not None:
+        ds.attrs["first_contact_exponent"] = float(fit.exponent)
+        ds.attrs["first_contact_exponent_stderr"] = float(fit.exponent_se)
+        ds.attrs["first_contact_prefactor"] = float(10**fit.log10_prefactor)
+        print(
+            f"first-contact period ~ Sr^{float(fit.exponent):.2f} +- {float(fit.exponent_se):.2f}"
+        )
+    write_dataset(ds, RESULTS / "attraction_onset.nc")
+    plot(ds)
+
+
+def plot(ds: xr.Dataset) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(8.4, 3.6))
+    for sr in ds.Sr.values:
+        row = ds.active_fraction.sel(Sr=sr)
+        ax.plot(ds.period / sr, 100 * row, lw=1, label=f"Sr = {sr:g}")
+    ax.set_xscale("log")
+    ax.set_xlabel("periods / Sr")
+    ax.set_ylabel("active fraction (%)")
+    ax.legend(fontsize=7)
+    seen = np.isfinite(ds.first_contact_period.values)
+    bx.loglog(ds.Sr.values[seen], ds.first_contact_period.values[seen], "ko")
+    if "first_contact_exponent" in ds.attrs:
+        sr = np.geomspace(ds.Sr.values.min(), ds.Sr.values.max(), 20)
+        bx.loglog(
+            sr,
+            ds.attrs["first_contact_prefactor"] * sr ** ds.attrs["first_contact_exponent"],
+            "k--",
+            lw=0.8,
+            label=f"slope {ds.attrs['first_contact_exponent']:.2f}"
+            f" +- {ds.attrs['first_contact_exponent_stderr']:.2f}",
+        )
+        bx.legend(fontsize=7)
+    bx.set_xlabel("Sr")
+    bx.set_ylabel("first period with a contact")
+    fig.suptitle("implicit, phi = 0.40, gamma0 = 0.05, authors' seed", fontsize=8)
+    fig.tight_layout()
+    save_plot(fig, "attraction_onset")
+
+
+if __name__ == "__main__":
+    main()
