@@ -8,11 +8,14 @@ event, should therefore appear after a number of periods proportional to Sr. If 
 which a run of M periods sees attraction-driven contacts grows like M, and a critical Sr read
 from runs of a given length is a statement about that length.
 
-This runs the implicit integrator (shipped defaults) from the authors' phi = 0.40 seed at
+This runs the implicit integrator from the authors' phi = 0.40 seed at
 gamma0 = 0.05, mu_c = 0.5, for Sr in --sr, each for --periods-per-sr x Sr periods (at least
 --min-periods), and records the active fraction per period (particles with a contact, h < 0,
 during the period), the stroboscopic MSD per period and the first period with a contact. The
-fitted exponent of first-contact period against Sr tests the 1/Sr drift.
+fitted exponent of first-contact period against Sr tests the 1/Sr drift. The steps are those
+of 200 samples per period (paper.yaml), and Sr = inf runs alongside as the control: integration
+error alone makes a first contact after some hundreds of periods at coarser steps
+(irreversibility_floor.py), and only contacts well before the control's are attraction's.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/attraction_onset.py [--quick]
 Writes results/benchmarks/attraction_onset.{nc,pdf,png}.
@@ -57,11 +60,16 @@ def main() -> None:
     parser.add_argument("--sr", type=float, nargs="+", default=[0.3, 1.0, 3.0, 10.0, 30.0])
     parser.add_argument("--periods-per-sr", type=float, default=60.0)
     parser.add_argument("--min-periods", type=int, default=30)
+    parser.add_argument("--samples", type=int, default=200, help="samples (steps) per period")
     parser.add_argument("--quick", action="store_true", help="Sr = 0.3 and 1 only")
     args = parser.parse_args()
     srs = [0.3, 1.0] if args.quick else sorted(args.sr)
     integrator, sampling = package_defaults("implicit")
+    sampling = {**sampling, "per_period": args.samples}
     periods = [max(args.min_periods, math.ceil(args.periods_per_sr * sr)) for sr in srs]
+    # the control: no attraction, as long as the longest attractive run
+    srs.append(math.inf)
+    periods.append(max(periods))
     longest = max(periods)
     warm_up()
     active = np.full((len(srs), longest), np.nan)
@@ -69,7 +77,7 @@ def main() -> None:
     first = np.full(len(srs), np.nan)
     cpu = np.full(len(srs), np.nan)
     for s, (sr, m) in enumerate(zip(srs, periods, strict=True)):
-        cpu[s], ds = timed_run(run_config(sr, m, integrator, sampling))
+        cpu[s], ds = timed_run(run_config("inf" if math.isinf(sr) else sr, m, integrator, sampling))
         fa = ds.active.values.astype(bool).mean(axis=1)
         active[s, :m] = fa
         msd[s, :m] = msd_per_period(ds)
@@ -80,7 +88,7 @@ def main() -> None:
             f"f_a(last) = {fa[-1]:.4f}, {cpu[s]:.0f} s",
             flush=True,
         )
-    seen = np.isfinite(first)
+    seen = np.isfinite(first) & np.isfinite(srs)
     fit = (
         power_law_fit(np.array(srs)[seen], first[seen], name="first contact period")
         if seen.sum() >= 3
@@ -149,15 +157,16 @@ def plot(ds: xr.Dataset) -> None:
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(8.4, 3.6))
     for sr in ds.Sr.values:
         row = ds.active_fraction.sel(Sr=sr)
-        ax.plot(ds.period / sr, 100 * row, lw=1, label=f"Sr = {sr:g}")
+        ax.plot(ds.period, 100 * row, lw=1, label=f"Sr = {sr:g}", ls=":" if np.isinf(sr) else "-")
     ax.set_xscale("log")
-    ax.set_xlabel("periods / Sr")
+    ax.set_xlabel("period")
     ax.set_ylabel("active fraction (%)")
     ax.legend(fontsize=7)
-    seen = np.isfinite(ds.first_contact_period.values)
+    seen = np.isfinite(ds.first_contact_period.values) & np.isfinite(ds.Sr.values)
     bx.loglog(ds.Sr.values[seen], ds.first_contact_period.values[seen], "ko")
     if "first_contact_exponent" in ds.attrs:
-        sr = np.geomspace(ds.Sr.values.min(), ds.Sr.values.max(), 20)
+        finite = ds.Sr.values[np.isfinite(ds.Sr.values)]
+        sr = np.geomspace(finite.min(), finite.max(), 20)
         bx.loglog(
             sr,
             ds.attrs["first_contact_prefactor"] * sr ** ds.attrs["first_contact_exponent"],

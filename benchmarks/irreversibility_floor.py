@@ -40,7 +40,7 @@ def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> d
     """Long absorbing runs (Sr = inf, gamma0 = 0.05) at each sampling density: any contact is
     numerical, because the exact dynamics keeps every gap of the seed state. Eight periods
     cannot show this: at 50 samples per period the first spurious contact comes after ~25
-    periods, and the active fraction then grows."""
+    periods, at 100 after ~220, and the active fraction then grows."""
     first = np.full(len(densities), np.nan)
     final_active = np.full(len(densities), np.nan)
     late_msd = np.full(len(densities), np.nan)
@@ -99,7 +99,7 @@ def main() -> None:
     parser.add_argument(
         "--long-periods",
         type=int,
-        default=200,
+        default=400,
         help="length of the long absorbing runs that look for spurious contacts",
     )
     parser.add_argument("--quick", action="store_true")

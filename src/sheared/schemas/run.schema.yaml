@@ -136,8 +136,8 @@ properties:
         maximum: 1.0
         description: >
           Largest step of the implicit scheme, units of 1/gdot_ref (strain per step at the
-          peak rate). Uniform steps of 0.0063 strain make spurious contacts in an absorbing
-          state within 30 periods, 0.0031 none in 1000 (benchmarks/irreversibility_floor.py);
+          peak rate). In an absorbing state uniform steps of 0.0063 strain make a first
+          spurious contact after 26 periods, 0.0031 after 222 (benchmarks/irreversibility_floor.py);
           0.05 also lags the load of a pressed contact sixfold (tests/test_integrators.py).
         default: 0.0035
       dt_min:
