@@ -10,7 +10,7 @@ run_defaults:
   N: 50                         # spheres per run (the paper: 500)
   integrator:
     scheme: implicit            # overdamped scheme with adaptive steps
-    tolerance: 0.1              # coarse displacement budget per step (default 0.05)
+    tolerance: 0.1              # displacement budget per step (default 0.5)
     dt_max: 0.01
   samples_per_period: 50        # enough for the viscosity projections (>= 8)
   samples_per_strain: 50

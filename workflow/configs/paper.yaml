@@ -7,8 +7,12 @@ run_defaults:
   N: 500                        # spheres per run, as in the paper
   integrator:
     scheme: implicit            # overdamped scheme (the workhorse)
-    tolerance: 0.05             # tighter than the default for long, contact-rich runs
-  samples_per_period: 200       # stress samples per period
+    tolerance: 0.5              # the default: at 200 samples the step is the sampling interval,
+                                #   equal and mirror-symmetric; a tighter budget cuts intervals
+                                #   unevenly and raises the irreversibility floor
+    dt_max: 0.0035              # the default: <= 0.35% strain per step at any gamma0
+  samples_per_period: 200       # steps of 0.16% strain: first spurious contact after ~465
+                                #   periods in an absorbing state (docs/integrators.md)
 
 sweeps:
   oscillatory:
