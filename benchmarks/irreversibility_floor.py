@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import warnings
 
 import numpy as np
 import xarray as xr
@@ -161,7 +162,9 @@ def main() -> None:
             msd[c, s] = msd_per_period(ds)
             print(list(cases)[c], name, cpu[c, s], msd[c, s], flush=True)
     late = msd[:, :, args.transient :]
-    floor = np.nanmean(late, axis=2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # settings not run for a case are NaN
+        floor = np.nanmean(late, axis=2)
     long_runs = spurious_contacts(
         default, [200] if args.quick else [200, 100, 50, 25], args.long_periods
     )
