@@ -90,6 +90,9 @@ def main() -> None:
         diag,
         state.active,
         np.full(state.stretch.shape[0], np.inf),
+        state.energy,
+        stepper.solver[5],
+        stepper.solver[6],
     )
     ki._set_spring_terms(
         stepper.act,

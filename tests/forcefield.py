@@ -59,6 +59,7 @@ class ForceField:
         self.stretch = np.zeros((cap, 3))
         self.touching = np.zeros(cap, dtype=np.int8)
         self.active = np.zeros(n, dtype=np.int8)
+        self.energy = np.zeros(kf.N_ENERGY)
 
     def evaluate(self, vel=None, spin=None, gdot=0.0, dt=1e-3, want_stress=True):
         n = self.pos.shape[0]
@@ -68,7 +69,7 @@ class ForceField:
         torque = np.zeros((n, 3))
         stress = np.zeros((4, 6))
         diag = kf.new_diagnostics()
-        status = kf.compute_forces(
+        status, _ = kf.compute_forces(
             self.pos,
             vel,
             spin,
@@ -92,6 +93,8 @@ class ForceField:
             stress,
             diag,
             self.active,
+            self.energy,
+            True,
         )
         assert status == kf.STATUS_OK, status
         return force, torque, stress, diag

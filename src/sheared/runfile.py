@@ -8,10 +8,49 @@ import numpy as np
 import xarray as xr
 
 from sheared.dimensionless import OSCILLATORY
+from sheared.kernels import forces as kf
 from sheared.kernels.forces import COMPONENTS, CONTRIBUTIONS
 from sheared.provenance import global_attributes
 
 RUN_FILE_VERSION = 1
+
+ENERGY_UNITS = "mu*a_1^3*gdot_ref"
+#: dissipation channels of the run file (indices into the kernels' energy accumulator)
+DISSIPATION = {"drag": kf.E_DRAG, "lub": kf.E_LUB, "friction": kf.E_FRICTION}
+#: pair forces whose absorbed work the run file reports (diagnostic of each channel)
+ABSORBERS = {"contact": kf.E_CONTACT, "vdw": kf.E_VDW}
+
+
+def energy_imbalance(work, stored, initial, per_window: int) -> tuple[np.ndarray, float]:
+    """Relative energy imbalance per window of ``per_window`` samples, and over the whole run.
+
+    ``work`` (sample, forces.N_WORK): integrals from t = 0 of the powers (forces.E_* order);
+    ``stored`` (sample, forces.N_STORES): energies held at each sample; ``initial``: at t = 0.
+    Over a window, residual = W_in - (D_drag + D_lub + D_friction) - Delta E - W_inertial
+    (docs/energy_balance.md), divided by the larger of the input and the dissipation (so that a
+    window in which stored energy is released is measured against what flowed through it).
+    Signed: positive when the scheme loses energy. Returns (per-window array, whole run).
+    """
+    work = np.asarray(work, dtype=float)
+    stored = np.asarray(stored, dtype=float)
+    work0 = np.vstack([np.zeros((1, work.shape[1])), work])
+    stored0 = np.vstack([np.asarray(initial, dtype=float)[None, :], stored])
+    n = work.shape[0]
+    ends = np.arange(per_window, n + 1, per_window) if per_window > 0 else np.zeros(0, int)
+
+    def relative(start, end):
+        dw = work0[end] - work0[start]
+        d_e = (stored0[end] - stored0[start]).sum(axis=-1)
+        w_in = dw[..., kf.E_INPUT]
+        diss = sum(dw[..., c] for c in DISSIPATION.values())
+        residual = w_in - diss - d_e - dw[..., kf.E_INERTIAL]
+        scale = np.maximum(w_in, diss)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(scale > 0, residual / scale, np.where(residual == 0, 0.0, np.inf))
+
+    per_window_values = relative(ends - per_window, ends)
+    whole = float(relative(np.array(0), np.array(n)))
+    return np.asarray(per_window_values, dtype=float), whole
 
 
 def _var(dims, data, units: str, long_name: str, **extra) -> xr.Variable:
@@ -109,12 +148,73 @@ def build_run_dataset(
     data["final_stretch"] = _var(
         ("final_contact", "xyz"), state.stretch[live], "a_1", "tangential spring stretch at the end"
     )
+    work = recorder.energy_work
+    data["energy_input"] = _var(
+        "sample",
+        work[:, kf.E_INPUT],
+        ENERGY_UNITS,
+        "work done by the imposed flow on the particles since t = 0",
+        comment="int P_in dt, P_in = gdot sum_pairs [F_x r_y + (T_i + T_j)_z / 2]; "
+        "the stk (solvent + Einstein) stress is excluded: see docs/energy_balance.md",
+    )
+    data["energy_dissipated"] = _var(
+        ("sample", "dissipation"),
+        work[:, list(DISSIPATION.values())],
+        ENERGY_UNITS,
+        "energy dissipated since t = 0 per channel",
+    )
+    data["energy_stored"] = _var(
+        ("sample", "store"),
+        recorder.energy_stored,
+        ENERGY_UNITS,
+        "energy held at the instant (springs, van der Waals potential, kinetic)",
+        comment="kinetic: of the motion relative to the imposed flow (verlet only)",
+    )
+    data["energy_stored_initial"] = _var(
+        "store", recorder.energy_initial, ENERGY_UNITS, "energy held at t = 0"
+    )
+    data["energy_inertial"] = _var(
+        "sample",
+        work[:, kf.E_INERTIAL],
+        ENERGY_UNITS,
+        "work spent accelerating the particles with the imposed flow since t = 0 (verlet)",
+        comment="int sum_i m_i u'_i . dU_inf/dt + I_i w'_i . dOmega_inf/dt dt",
+    )
+    data["energy_absorbed"] = _var(
+        ("sample", "absorber"),
+        work[:, list(ABSORBERS.values())],
+        ENERGY_UNITS,
+        "work done against the contact / van der Waals forces since t = 0",
+        comment="contact = normal + tangential spring energy change + friction dissipation; "
+        "vdw = change of the van der Waals potential (exact in continuous time)",
+    )
+    per_window = int(schedule.per_frame)
+    imbalance, whole_run = energy_imbalance(
+        work, recorder.energy_stored, recorder.energy_initial, per_window
+    )
+    data["energy_imbalance"] = _var(
+        "period",
+        imbalance,
+        "1",
+        "relative energy imbalance per period (or frame interval)",
+        comment="(W_in - D - Delta E - W_inertial) / max(W_in, D); positive = energy lost",
+    )
+    worst = float(np.max(np.abs(imbalance))) if imbalance.size else abs(whole_run)
     coords: dict[str, Any] = {
         "time": _var("sample", times, "1/gdot_ref", "sampling instant"),
         "strain": _var("sample", strain, "1", "box strain gamma(t)"),
         "contribution": _var("contribution", list(CONTRIBUTIONS), "1", "stress contribution"),
         "component": _var("component", list(COMPONENTS), "1", "stress tensor component"),
         "xyz": _var("xyz", ["x", "y", "z"], "1", "axis (x flow, y gradient, z vorticity)"),
+        "dissipation": _var("dissipation", list(DISSIPATION), "1", "dissipation channel"),
+        "store": _var("store", list(kf.STORES), "1", "energy store"),
+        "absorber": _var("absorber", list(ABSORBERS), "1", "pair force absorbing work"),
+        "period": _var(
+            "period",
+            np.arange(1, schedule.n_samples // per_window + 1),
+            "1",
+            "period (or frame interval) index",
+        ),
     }
     if recorder.stroboscopic:
         n_frames = schedule.n_frames
@@ -153,9 +253,6 @@ def build_run_dataset(
         data["contact_frame"] = _var("contact", frames, "1", "frame index of the contact pair")
         data["contact_i"] = _var("contact", pairs[:, 0], "1", "first particle (i < j)")
         data["contact_j"] = _var("contact", pairs[:, 1], "1", "second particle")
-        coords["period"] = _var(
-            "period", np.arange(1, n_frames), "1", "period (or frame interval) index"
-        )
 
     attrs = global_attributes(
         config,
@@ -185,6 +282,8 @@ def build_run_dataset(
             "n_steps": int(state.steps_done[0]),
             "steps_per_sample": int(schedule.steps_per_sample),
             "tolerance": float(config["integrator"]["tolerance"]),
+            "energy_imbalance": worst,
+            "energy_imbalance_run": abs(whole_run),
             "completed": True,
             "units_note": "code units: a_1 = mu = gdot_ref = 1",
         },

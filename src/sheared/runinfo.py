@@ -60,6 +60,13 @@ def summary(path: str | os.PathLike[str]) -> str:
             f"{float(ds.max_tangential_stretch.max()):.4g} a_1, "
             f"overlaps > limit counted {int(ds.n_large_overlaps.sum())}, "
             f"contacts mean {float(ds.n_contacts.mean()):.1f}",
+        ]
+        if "energy_imbalance" in a:
+            lines.append(
+                f"energy     worst period imbalance {float(a['energy_imbalance']):.3g} "
+                "(input - dissipated - stored, relative; docs/energy_balance.md)"
+            )
+        lines += [
             "",
             "viscosity  (whole run, quick look; use the analysis for error bars)",
         ]

@@ -117,6 +117,7 @@ class State:
         "active",
         "dt_next",
         "steps_done",
+        "energy",
     )
 
     def __init__(self, packing: Packing, capacity: int):
@@ -136,6 +137,8 @@ class State:
         self.active = np.zeros(n, dtype=np.int8)
         self.dt_next = np.zeros(1)
         self.steps_done = np.zeros(1, dtype=np.int64)
+        # energy integrals since t = 0 and the last powers (forces.E_* indices)
+        self.energy = np.zeros(kf.N_ENERGY)
 
     def velocities(self, scheme: str) -> tuple[np.ndarray, np.ndarray]:
         """(translational, angular) velocities of the integrator that ran."""
@@ -158,6 +161,9 @@ class Recorder:
         "n_contacts",
         "n_large_overlaps",
         "n_list_builds",
+        "energy_work",
+        "energy_stored",
+        "energy_initial",  # not a series: the stored energies at t = 0
     )
 
     def __init__(self, n_samples: int, n_frames: int, n_particles: int, stroboscopic: bool):
@@ -171,6 +177,9 @@ class Recorder:
         self.n_contacts = np.zeros(n_samples, dtype=np.int64)
         self.n_large_overlaps = np.zeros(n_samples, dtype=np.int64)
         self.n_list_builds = np.zeros(n_samples, dtype=np.int64)
+        self.energy_work = np.zeros((n_samples, kf.N_WORK))
+        self.energy_stored = np.zeros((n_samples, kf.N_STORES))
+        self.energy_initial = np.zeros(kf.N_STORES)
         self.stroboscopic = stroboscopic
         if stroboscopic:
             self.positions = np.zeros((n_frames, n_particles, 3))
@@ -192,6 +201,8 @@ class Setup:
         mass = params.density * 4.0 / 3.0 * math.pi * self.radius**3
         self.inv_mass = 1.0 / mass
         self.inv_inertia = 1.0 / (0.4 * mass * self.radius**2)
+        self.mass = mass
+        self.inertia = 0.4 * mass * self.radius**2
         self.einstein = 1.0 + 10.0 / 3.0 * math.pi * float(np.sum(self.radius**3)) / self.volume
         vector = np.zeros(kf.N_PARAMS)
         vector[kf.P_BOX] = self.box
@@ -272,6 +283,8 @@ class Stepper:
                 np.zeros((n, 6, 6)),
                 np.zeros((4, n, 6)),
                 np.zeros((n, 6)),
+                np.zeros((n, 3)),  # net van der Waals force per sphere (energy balance)
+                np.zeros(cap + 1, dtype=np.int64),  # contact and cross-face rows (ditto)
             )
             self.stats = np.zeros(ki.N_ISTAT)
 
@@ -291,7 +304,7 @@ class Stepper:
         if self.schedule.scheme != "verlet":
             return
         diag = kf.new_diagnostics()
-        status = kf.compute_forces(
+        status, _ = kf.compute_forces(
             st.pos,
             st.vel,
             st.spin,
@@ -315,9 +328,21 @@ class Stepper:
             self.stress,
             diag,
             st.active,
+            st.energy,
+            True,
         )
         if status != kf.STATUS_OK:
             raise SimulationError(_failure_message(status, 0, 0.0, diag))
+        st.energy[kf.E_RATE + kf.E_INERTIAL] = kv.inertial_power(
+            st.pos,
+            st.vel,
+            st.spin,
+            su.mass,
+            su.inertia,
+            su.box,
+            gdot0,
+            kv.shear_acceleration(0.0, su.shear),
+        )
         st.acc[...] = self.force * su.inv_mass[:, None]
         st.ang_acc[...] = self.torque * su.inv_inertia[:, None]
         st.active[:] = 0
@@ -349,6 +374,8 @@ class Stepper:
             su.lub_table,
             su.inv_mass,
             su.inv_inertia,
+            su.mass,
+            su.inertia,
             su.params,
             su.flags,
             su.shear,
@@ -360,6 +387,7 @@ class Stepper:
             self.stress,
             diag,
             st.active,
+            st.energy,
             self.fail_step,
         )
         if status != kf.STATUS_OK:
@@ -393,6 +421,7 @@ class Stepper:
             diag,
             st.active,
             stats,
+            st.energy,
         )
         steps = int(stats[ki.I_STEPS])
         if status != kf.STATUS_OK:
@@ -418,6 +447,7 @@ class Stepper:
             diag,
             st.active,
             self.stress,
+            st.energy,
         )
         if iters < 0:
             raise SimulationError(
@@ -428,6 +458,36 @@ class Stepper:
                 _failure_message(kf.STATUS_OVERLAP, int(st.steps_done[0]), t1, diag)
             )
         return steps, int(stats[ki.I_CG_ITERS]) + iters, float(stats[ki.I_DT_MIN])
+
+    def stored_energy(self, t: float) -> np.ndarray:
+        """Energy held at time ``t`` (forces.STORES order): springs, attraction and, for the
+        inertial scheme, the kinetic energy of the motion relative to the imposed flow."""
+        su, st = self.setup, self.state
+        shift, _ = kv.lees_edwards_shift(t, su.box, su.shear)
+        out = np.zeros(kf.N_STORES)
+        out[: kf.S_VDW + 1] = kf.stored_energy(
+            st.pos,
+            su.radius,
+            st.pairs[0],
+            st.pairs[1],
+            int(st.n_pairs[0]),
+            st.stretch,
+            st.touching,
+            shift,
+            su.params,
+            su.flags,
+        )
+        if self.schedule.scheme == "verlet":
+            gdot = kv.shear_rate(t, su.shear)
+            rel = st.vel.copy()
+            rel[:, 0] -= gdot * (st.pos[:, 1] - 0.5 * su.box)
+            rot = st.spin.copy()
+            rot[:, 2] += 0.5 * gdot
+            out[kf.S_KINETIC] = 0.5 * float(
+                np.sum(su.mass * np.sum(rel**2, axis=1))
+                + np.sum(su.inertia * np.sum(rot**2, axis=1))
+            )
+        return out
 
 
 def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) -> str:
@@ -526,6 +586,7 @@ def simulate(
         start_sample, wall_before = _load_checkpoint(ckpt, sha, state, rec)
     else:
         stepper.initialise()
+        rec.energy_initial[:] = stepper.stored_energy(0.0)
         if stroboscopic:
             rec.positions[0] = state.pos
             rec.frame_shift[0] = kv.lees_edwards_shift(0.0, setup.box, setup.shear)[0]
@@ -589,6 +650,8 @@ def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations,
     rec.n_contacts[i] = int(diag[kf.D_N_CONTACTS])
     rec.n_large_overlaps[i] = int(diag[kf.D_N_LARGE_OVERLAP])
     rec.n_list_builds[i] = int(stepper.state.list_state[kv.L_N_BUILDS])
+    rec.energy_work[i] = stepper.state.energy[: kf.N_WORK]
+    rec.energy_stored[i] = stepper.stored_energy(t)
 
 
 def _record_frame(rec, k, state, setup, schedule):

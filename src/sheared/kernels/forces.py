@@ -8,6 +8,12 @@ xx, yy, zz, xy, xz, yz (``xy = F_x r_y``: flow component of the force times grad
 of the separation).
 
 Every switched-off interaction (flag bit clear) is skipped: its function is never called.
+
+:func:`compute_forces` also returns the powers of the energy balance (docs/energy_balance.md):
+the input ``P_in = gdot sum_pairs [F_x r_y + (T_i + T_j)_z / 2]``, the drag and lubrication
+dissipation, the power absorbed by the contacts and by the attraction, and adds the Coulomb
+dissipation of the step; :func:`stored_energy` gives the energy held by the springs and the
+van der Waals potential.
 """
 
 from __future__ import annotations
@@ -57,6 +63,30 @@ D_BAD_I = 5
 D_BAD_J = 6
 D_BAD_VALUE = 7
 N_DIAG = 8
+
+# Energy accumulator (``energy``, N_ENERGY floats): time integrals from t = 0 of the powers
+# (E_INPUT ... E_INERTIAL), the Coulomb dissipation (E_FRICTION, summed step by step), then
+# the powers at the last force evaluation (E_RATE + c, used by the Verlet trapezoid).
+E_INPUT = 0  # P_in: work done by the imposed flow on the pair stresslets
+E_DRAG = 1  # one-body Stokes drag dissipation
+E_LUB = 2  # lubrication dissipation
+E_CONTACT = 3  # power absorbed by the contact forces (springs + Coulomb sliding)
+E_VDW = 4  # power absorbed by the van der Waals forces (= rate of change of its potential)
+E_INERTIAL = 5  # inertial power sum m u'.dU_inf/dt + I w'.dOmega_inf/dt (Verlet only)
+N_POWERS = 6
+E_FRICTION = 6  # Coulomb sliding dissipation (and stretch energy released when contacts open)
+N_WORK = 7
+E_RATE = 7
+N_ENERGY = E_RATE + N_POWERS
+WORK_TERMS = ("input", "drag", "lub", "contact", "vdw", "inertial", "friction")
+
+# Stored energies (:func:`stored_energy`, plus the kinetic energy filled in by the driver).
+S_SPRING_N = 0
+S_SPRING_T = 1
+S_VDW = 2
+S_KINETIC = 3
+N_STORES = 4
+STORES = ("spring_normal", "spring_tangential", "vdw", "kinetic")
 
 STATUS_OK = 0
 STATUS_OVERLAP = 1
@@ -162,6 +192,9 @@ def _contact(
 ):
     """Normal spring plus Coulomb stick/slide tangential spring (force on i in out[0:3]).
 
+    out[3:6] is the tangential force, out[6] the power it absorbs (-F_t . v_t) and out[7] the
+    Coulomb dissipation of this step of length ``dt`` (nonzero only when the contact slides:
+    the tangential work minus the change of the stretch energy, which is never negative).
     Updates the stretch ``stretch[k]`` of pair k in place; returns |xi| after the update.
     """
     k_n = params[P_KN]
@@ -172,6 +205,8 @@ def _contact(
     out[3] = 0.0
     out[4] = 0.0
     out[5] = 0.0
+    out[6] = 0.0
+    out[7] = 0.0
     if not (flags & USE_FRICTION):
         return 0.0
     if not was_touching:
@@ -196,9 +231,12 @@ def _contact(
         + (a_i * spin[i, 0] + a_j * spin[j, 0]) * ny
         - (a_i * spin[i, 1] + a_j * spin[j, 1]) * nx
     )
-    xx = stretch[k, 0] + vx * dt
-    xy = stretch[k, 1] + vy * dt
-    xz = stretch[k, 2] + vz * dt
+    ox = stretch[k, 0]
+    oy = stretch[k, 1]
+    oz = stretch[k, 2]
+    xx = ox + vx * dt
+    xy = oy + vy * dt
+    xz = oz + vz * dt
     # Projecting onto the current tangent plane keeps the spring frame-invariant as n rotates.
     xn = xx * nx + xy * ny + xz * nz
     xx -= xn * nx
@@ -210,7 +248,8 @@ def _contact(
     ftz = -k_t * xz
     ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
     limit = params[P_MU_C] * fn
-    if ft > limit:
+    slides = ft > limit
+    if slides:
         scale = limit / ft
         ftx *= scale
         fty *= scale
@@ -218,6 +257,12 @@ def _contact(
         xx = -ftx / k_t
         xy = -fty / k_t
         xz = -ftz / k_t
+    power = -(ftx * vx + fty * vy + ftz * vz)
+    out[6] = power
+    if slides:
+        out[7] = power * dt - 0.5 * k_t * (
+            xx * xx + xy * xy + xz * xz - (ox * ox + oy * oy + oz * oz)
+        )
     stretch[k, 0] = xx
     stretch[k, 1] = xy
     stretch[k, 2] = xz
@@ -228,6 +273,29 @@ def _contact(
     out[4] = fty
     out[5] = ftz
     return math.sqrt(xx * xx + xy * xy + xz * xz)
+
+
+@nb.njit(cache=True, inline="always")
+def finish_powers(energy, gdot, shear_moment, net_power, pair_torque_z):
+    """Complete the powers of :func:`compute_forces` from its per-sphere sums.
+
+    ``shear_moment`` = sum_pairs F_x r_y, ``net_power`` = sum_i F_i . u'_i + T_i . w'_i (total
+    force and torque, relative velocities u' = u - U_inf, w' = w - Omega_inf) and
+    ``pair_torque_z`` = sum_i T^P_z (the pair torque, total minus drag). With F^P = F - F^S:
+        P_in = gdot (sum_pairs F_x r_y + sum_i T^P_z / 2),
+        sum_i (F^P . u' + T^P . w') = net_power + D_drag
+                                    = P_in + sum_pairs (F . du + T_i . w_i + T_j . w_j),
+    so the lubrication dissipation is P_in - D_drag - net_power - W_contact - W_vdw.
+    """
+    p_in = gdot * (shear_moment + 0.5 * pair_torque_z)
+    energy[E_RATE + E_INPUT] = p_in
+    energy[E_RATE + E_LUB] = (
+        p_in
+        - energy[E_RATE + E_DRAG]
+        - net_power
+        - energy[E_RATE + E_CONTACT]
+        - energy[E_RATE + E_VDW]
+    )
 
 
 @nb.njit(cache=True)
@@ -255,6 +323,8 @@ def compute_forces(
     stress,
     diag,
     active,
+    energy,
+    complete,
 ):
     """Total force and torque on every sphere at velocities ``vel`` and spins ``spin``.
 
@@ -262,7 +332,13 @@ def compute_forces(
     Omega_inf = (0, 0, -gdot/2), and the pair terms of every enabled interaction. Updates the
     tangential stretches (one step of length ``dt``), ``touching`` flags, per-particle
     ``active`` contact flags and the diagnostics; adds pair stresslets to ``stress`` (not yet
-    divided by the volume) when ``want_stress``. Returns a status code.
+    divided by the volume) when ``want_stress``. Writes the powers of the energy balance at
+    these velocities into ``energy[E_RATE + c]`` for c = E_INPUT ... E_VDW (the inertial power
+    is the integrator's) and adds the Coulomb dissipation of the step to ``energy[E_FRICTION]``.
+    With ``complete`` False the input and lubrication powers are left to the caller, which
+    passes sum_pairs F_x r_y (returned second) and its own per-sphere sums to
+    :func:`finish_powers` (the Verlet step loop does, where it reads the forces anyway).
+    Returns (status code, sum_pairs F_x r_y).
     """
     n = pos.shape[0]
     box = params[P_BOX]
@@ -276,24 +352,37 @@ def compute_forces(
     use_lub = (flags & USE_LUBRICATION) != 0
     use_contact = (flags & USE_CONTACT) != 0
     use_vdw = (flags & USE_ATTRACTION) != 0
+    use_friction = (flags & USE_FRICTION) != 0
+    half_kt = 0.5 * params[P_KT]
     status = STATUS_OK
 
+    d_drag = 0.0
     for i in range(n):
         a = radius[i]
         drag = 6.0 * math.pi * a
-        force[i, 0] = -drag * (vel[i, 0] - gdot * (pos[i, 1] - half))
+        ux = vel[i, 0] - gdot * (pos[i, 1] - half)
+        force[i, 0] = -drag * ux
         force[i, 1] = -drag * vel[i, 1]
         force[i, 2] = -drag * vel[i, 2]
         rot = 8.0 * math.pi * a * a * a
+        wz = spin[i, 2] + 0.5 * gdot
         torque[i, 0] = -rot * spin[i, 0]
         torque[i, 1] = -rot * spin[i, 1]
-        torque[i, 2] = -rot * (spin[i, 2] + 0.5 * gdot)
+        torque[i, 2] = -rot * wz
+        d_drag += drag * (ux * ux + vel[i, 1] * vel[i, 1] + vel[i, 2] * vel[i, 2]) + rot * (
+            spin[i, 0] * spin[i, 0] + spin[i, 1] * spin[i, 1] + wz * wz
+        )
 
     du = np.empty(3)
     res = np.empty(7)
     lub = np.empty(9)
-    ctt = np.empty(6)
+    ctt = np.empty(8)
     n_contacts = 0
+    # power absorbed by contacts and attraction, Coulomb dissipation, sum_pairs F_x r_y
+    w_contact = 0.0
+    w_vdw = 0.0
+    friction = 0.0
+    shear_moment = 0.0
     for k in range(n_pairs):
         i = pair_i[k]
         j = pair_j[k]
@@ -303,6 +392,7 @@ def compute_forces(
         a_j = radius[j]
         gap = dist - a_i - a_j
         if gap >= h_outer:
+            # (a contact cannot open beyond h_outer in one step: no stretch energy to release)
             touching[k] = 0
             continue
         if gap < diag[D_MIN_GAP]:
@@ -366,6 +456,10 @@ def compute_forces(
                 )
                 if xi > diag[D_MAX_STRETCH]:
                     diag[D_MAX_STRETCH] = xi
+                # -F_C . du - T_i . w_i - T_j . w_j = k_n overlap (du . n) - F_t . v_t
+                w_contact += params[P_KN] * overlap * (du[0] * nx + du[1] * ny + du[2] * nz)
+                w_contact += ctt[6]
+                friction += ctt[7]
                 fx += ctt[0]
                 fy += ctt[1]
                 fz += ctt[2]
@@ -383,10 +477,14 @@ def compute_forces(
                     add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
             touching[k] = 1
         else:
+            if touching[k] != 0 and use_friction:
+                # the contact opened: its stretch energy is released (and never used again)
+                friction += half_kt * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
             touching[k] = 0
         if use_vdw:
             abar = 2.0 * a_i * a_j / (a_i + a_j)
             fa = hamaker * abar / (12.0 * (gap * gap + eps2))
+            w_vdw -= fa * (du[0] * nx + du[1] * ny + du[2] * nz)
             fx += fa * nx
             fy += fa * ny
             fz += fa * nz
@@ -398,6 +496,7 @@ def compute_forces(
         force[j, 0] -= fx
         force[j, 1] -= fy
         force[j, 2] -= fz
+        shear_moment += fx * dy
 
     diag[D_N_CONTACTS] = n_contacts
     total = 0.0
@@ -405,8 +504,60 @@ def compute_forces(
         total += abs(force[i, 0]) + abs(force[i, 1]) + abs(force[i, 2])
         total += abs(torque[i, 0]) + abs(torque[i, 1]) + abs(torque[i, 2])
     if not math.isfinite(total):
-        return STATUS_NONFINITE
-    return status
+        return STATUS_NONFINITE, shear_moment
+    energy[E_RATE + E_DRAG] = d_drag
+    energy[E_RATE + E_CONTACT] = w_contact
+    energy[E_RATE + E_VDW] = w_vdw
+    energy[E_FRICTION] += friction
+    if complete:
+        net_power = 0.0
+        pair_torque_z = 0.0
+        for i in range(n):
+            ux = vel[i, 0] - gdot * (pos[i, 1] - half)
+            wz = spin[i, 2] + 0.5 * gdot
+            net_power += force[i, 0] * ux + force[i, 1] * vel[i, 1] + force[i, 2] * vel[i, 2]
+            net_power += torque[i, 0] * spin[i, 0] + torque[i, 1] * spin[i, 1] + torque[i, 2] * wz
+            pair_torque_z += torque[i, 2] + 8.0 * math.pi * radius[i] ** 3 * wz
+        finish_powers(energy, gdot, shear_moment, net_power, pair_torque_z)
+    return status, shear_moment
+
+
+@nb.njit(cache=True)
+def stored_energy(pos, radius, pair_i, pair_j, n_pairs, stretch, touching, shift, params, flags):
+    """Energy held by the pair potentials: (normal springs, tangential springs, attraction).
+
+    Normal: k_n overlap^2 / 2 over overlapping pairs; tangential: k_t |xi|^2 / 2 over touching
+    pairs (``touching`` as left by the last force evaluation); attraction: the potential of
+    F_A = A abar / (12 (h^2 + eps^2)) (F_A = dU/dh, zero at the outer cutoff, where the force
+    is truncated): U(h) = -(A abar / (12 eps)) (atan(h_outer / eps) - atan(h / eps)), h < h_outer.
+    """
+    box = params[P_BOX]
+    h_outer = params[P_H_OUTER]
+    k_n = params[P_KN]
+    k_t = params[P_KT]
+    eps = math.sqrt(params[P_EPS2])
+    use_contact = (flags & USE_CONTACT) != 0
+    use_friction = (flags & USE_FRICTION) != 0
+    use_vdw = (flags & USE_ATTRACTION) != 0
+    u_outer = math.atan(h_outer / eps)
+    e_n = 0.0
+    e_t = 0.0
+    e_a = 0.0
+    for k in range(n_pairs):
+        i = pair_i[k]
+        j = pair_j[k]
+        dx, dy, dz, _ = pair_vector(pos, i, j, box, shift)
+        gap = math.sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j]
+        if gap >= h_outer:
+            continue
+        if gap < 0.0 and use_contact:
+            e_n += 0.5 * k_n * gap * gap
+            if use_friction and touching[k] != 0:
+                e_t += 0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+        if use_vdw:
+            abar = 2.0 * radius[i] * radius[j] / (radius[i] + radius[j])
+            e_a -= params[P_HAMAKER] * abar / (12.0 * eps) * (u_outer - math.atan(gap / eps))
+    return e_n, e_t, e_a
 
 
 @nb.njit(cache=True)

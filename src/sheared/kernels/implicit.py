@@ -19,6 +19,10 @@ warm-started from the last velocities), matrix-free over the pair list, fully co
 Positions advance by x_{n+1} = x_n + dt u (first order). The step is adapted so that no sphere
 moves (non-affinely) by more than ``tol * a_1`` and no gap closes by more than
 ``tol * max(h, h_inner)`` per step, and always lands exactly on the end of the interval.
+
+Energy balance (docs/energy_balance.md): after each stage's solve :func:`stage_power` evaluates
+the power input and the dissipation at the stage's velocities; the step adds their trapezoid
+average times dt to the accumulator, plus the Coulomb dissipation of sliding contacts.
 """
 
 from __future__ import annotations
@@ -92,12 +96,19 @@ def collect_pairs(
     diag,
     active,
     gap_override,
+    energy,
+    attraction,
+    special,
 ):
     """Geometry, resistances and explicit forces of every pair with gap < h_outer.
 
     ``gap_override[k]``, where finite, replaces the geometric gap of pair k (the corrector
     stage passes first-order predicted gaps, see :func:`advance_implicit`). Tangential
-    stretches are projected onto the current tangent plane (and reset for new contacts).
+    stretches are projected onto the current tangent plane (and reset for new contacts). The
+    stretch energy of a contact found open is added to ``energy[E_FRICTION]``.
+    For the energy balance (:func:`stage_power`) ``attraction`` (N, 3) receives the net van der
+    Waals force on each sphere and ``special`` the active rows that are contacts or cross the
+    sheared faces (``special[0]`` = their number, the rows in ``special[1:]``).
     Returns the number of active pairs written to ``act_k`` / ``act``.
     """
     box = params[kf.P_BOX]
@@ -112,6 +123,9 @@ def collect_pairs(
     use_friction = (flags & kf.USE_FRICTION) != 0
     use_vdw = (flags & kf.USE_ATTRACTION) != 0
     res = np.zeros(7)
+    released = 0.0
+    attraction[:] = 0.0
+    n_special = 0
     m = 0
     n_contacts = 0
     for k in range(n_pairs):
@@ -121,6 +135,10 @@ def collect_pairs(
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
         gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
         if gap >= h_outer:
+            if use_friction and touching[k] != 0:
+                released += (
+                    0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+                )
             touching[k] = 0
             continue
         nx = dx / dist
@@ -182,6 +200,11 @@ def collect_pairs(
                     row[A_FT + 2] = -k_t * stretch[k, 2]
             touching[k] = 1
         else:
+            if use_friction and touching[k] != 0:
+                # the contact opened: its stretch energy is released
+                released += (
+                    0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+                )
             touching[k] = 0
         if use_vdw:
             abar = 2.0 * radius[i] * radius[j] / (radius[i] + radius[j])
@@ -189,13 +212,190 @@ def collect_pairs(
             fnx += fa * nx
             fny += fa * ny
             fnz += fa * nz
+            attraction[i, 0] += fa * nx
+            attraction[i, 1] += fa * ny
+            attraction[i, 2] += fa * nz
+            attraction[j, 0] -= fa * nx
+            attraction[j, 1] -= fa * ny
+            attraction[j, 2] -= fa * nz
+        if image != 0 or row[A_KN] != 0.0:
+            n_special += 1
+            special[n_special] = m
         row[A_FN] = fnx
         row[A_FN + 1] = fny
         row[A_FN + 2] = fnz
         act_k[m] = k
         m += 1
     diag[kf.D_N_CONTACTS] = n_contacts
+    energy[kf.E_FRICTION] += released
+    special[0] = n_special
     return m
+
+
+@nb.njit(cache=True, inline="always")
+def _clear_stretch(stretch, k, k_t):
+    """Zero the stretch of pair k; returns the spring energy k_t |xi|^2 / 2 it held."""
+    e = 0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+    stretch[k, 0] = 0.0
+    stretch[k, 1] = 0.0
+    stretch[k, 2] = 0.0
+    return e
+
+
+@nb.njit(cache=True, inline="always")
+def _pair_force_x(row, a_i, a_j, dux, duy, duz, un, vel, i, j):
+    """The x component of the velocity-dependent pair force of :func:`_pair_response`."""
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    fx = -((row[A_RES] + row[A_KN_DT]) * un * nx + row[A_RES + 1] * (dux - un * nx))
+    fx += row[A_RES + 2] * (vel[i, 4] * nz - vel[i, 5] * ny)
+    fx += row[A_RES + 3] * (vel[j, 4] * nz - vel[j, 5] * ny)
+    kt_dt = row[A_KT_DT]
+    if kt_dt > 0.0:
+        wx = a_i * vel[i, 3] + a_j * vel[j, 3]
+        wy = a_i * vel[i, 4] + a_j * vel[j, 4]
+        wz = a_i * vel[i, 5] + a_j * vel[j, 5]
+        px = dux + wy * nz - wz * ny
+        pn = px * nx + (duy + wz * nx - wx * nz) * ny + (duz + wx * ny - wy * nx) * nz
+        fx -= kt_dt * (px - pn * nx)
+    return fx
+
+
+@nb.njit(cache=True)
+def stage_power(
+    pos,
+    vel,
+    radius,
+    box,
+    gdot,
+    act_k,
+    act,
+    pairs,
+    params,
+    flags,
+    residual,
+    attraction,
+    special,
+    rates,
+    tpow,
+    phase,
+):
+    """Powers of the energy balance at the velocities ``vel`` (N, 6) of a solved stage.
+
+    Overwrites rates[E_INPUT ... E_INERTIAL] (forces.py indices; E_INERTIAL is zero here):
+    * P_in = gdot sum_pairs [F_x r_y + (T_i + T_j)_z / 2], the pair forces and torques being
+      those of the stage's force balance: lubrication, the contact springs at the end of the
+      step (F_C(x) + dt K_C V, or the Coulomb force of a sliding contact) and the attraction;
+    * the drag dissipation sum_i 6 pi a_i |u_i - U_inf|^2 + 8 pi a_i^3 |w_i - Omega_inf|^2;
+    * the lubrication dissipation -sum_pairs (F^L . du + T^L_i . w_i + T^L_j . w_j) >= 0;
+    * the power absorbed by the contacts, F_n (du . n) - F_t . v_t, and by the attraction,
+      -sum_pairs F_A (du . n).
+    The pair force and torque on each sphere are F^P = r - F^S, with r = ``residual`` (the
+    solve's b - A V, ~0) and F^S the drag. With u' = u - U_inf, w' = w - Omega_inf and
+    du = u_i - u_j - image u_sh e_x (image = +-1 for the pairs across the sheared faces):
+        sum_pairs F_x r_y = -sum_i F^P_x (y_i - L/2) + L sum_pairs image F_x,
+        P_in + sum_pairs (F . du + T_i . w_i + T_j . w_j) = sum_i (F^P . u' + T^P . w')
+                                                          = D_drag + sum_i r . V',
+        sum_pairs F_A . du = sum_i F^A_i . u_i - u_sh sum_pairs image F_A,x,
+    so the lubrication dissipation follows from the contact and attraction parts and only
+    the contacts and the pairs across the faces (``special``, from :func:`collect_pairs`, with
+    the net attraction on each sphere in ``attraction``) are visited: the memory traffic of a
+    pass over all pairs would cost as much as a conjugate-gradient iteration. The balance
+    P_in = D_drag + D_lub + W_contact + W_vdw then holds up to the residual's power sum r . V'.
+    ``tpow[k, phase]`` receives the tangential power -F_t . v_t of contact k; with phase 0
+    also ``tpow[k, 2]`` = 1 if the contact slides in this stage, else 0 (other pairs: unset).
+    """
+    half = 0.5 * box
+    k_n = params[kf.P_KN]
+    use_friction = (flags & kf.USE_FRICTION) != 0
+    u_shift = gdot * box
+    w_contact = 0.0
+    image_fx = 0.0
+    image_fa = 0.0
+    for q in range(special[0]):
+        p = special[1 + q]
+        row = act[p]
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        a_i = radius[i]
+        a_j = radius[j]
+        nx = row[A_NX]
+        ny = row[A_NY]
+        nz = row[A_NZ]
+        dux = vel[i, 0] - vel[j, 0] - row[A_OFF]
+        duy = vel[i, 1] - vel[j, 1]
+        duz = vel[i, 2] - vel[j, 2]
+        un = dux * nx + duy * ny + duz * nz
+        power_t = 0.0
+        slides = 0.0
+        spring = 0.0  # explicit normal spring force magnitude held in A_FN
+        if row[A_KN] != 0.0 and row[A_KT_DT] != -2.0:
+            spring = k_n * (-row[A_GAP])
+            w_contact += (spring + row[A_KN_DT] * un) * un
+            if use_friction:
+                wx = a_i * vel[i, 3] + a_j * vel[j, 3]
+                wy = a_i * vel[i, 4] + a_j * vel[j, 4]
+                wz = a_i * vel[i, 5] + a_j * vel[j, 5]
+                sx = dux + wy * nz - wz * ny
+                sy = duy + wz * nx - wx * nz
+                sz = duz + wx * ny - wy * nx
+                sn = sx * nx + sy * ny + sz * nz
+                sx -= sn * nx
+                sy -= sn * ny
+                sz -= sn * nz
+                power_t = -(row[A_FT] * sx + row[A_FT + 1] * sy + row[A_FT + 2] * sz)
+                kt_dt = row[A_KT_DT]
+                if kt_dt > 0.0:
+                    power_t += kt_dt * (sx * sx + sy * sy + sz * sz)
+                elif kt_dt == -1.0:
+                    slides = 1.0
+                w_contact += power_t
+        if phase == 0:
+            tpow[k, 0] = power_t
+            tpow[k, 2] = slides
+        else:
+            tpow[k, 1] = power_t
+        if row[A_OFF] != 0.0:
+            # across the sheared faces (image = A_OFF / u_shift): the pair's total x force
+            image = round(row[A_OFF] / u_shift)
+            fx = _pair_force_x(row, a_i, a_j, dux, duy, duz, un, vel, i, j)
+            image_fx += image * (fx + row[A_FN] + row[A_FT])
+            image_fa += image * (row[A_FN] + spring * nx)  # A_FN = (F_A - spring) n
+    d_drag = 0.0
+    residual_power = 0.0
+    moment = 0.0
+    attraction_power = 0.0
+    for i in range(pos.shape[0]):
+        a = radius[i]
+        ct = 6.0 * math.pi * a
+        cr = 8.0 * math.pi * a * a * a
+        yc = pos[i, 1] - half
+        ux = vel[i, 0] - gdot * yc
+        wz = vel[i, 5] + 0.5 * gdot
+        r = residual[i]
+        # one addition per accumulator and sphere: the sums are latency bound
+        d_drag += ct * (ux * ux + vel[i, 1] ** 2 + vel[i, 2] ** 2) + cr * (
+            vel[i, 3] ** 2 + vel[i, 4] ** 2 + wz * wz
+        )
+        residual_power += (r[0] * ux + r[1] * vel[i, 1] + r[2] * vel[i, 2]) + (
+            r[3] * vel[i, 3] + r[4] * vel[i, 4] + r[5] * wz
+        )
+        moment += 0.5 * (r[5] + cr * wz) - (r[0] + ct * ux) * yc
+        attraction_power += (
+            attraction[i, 0] * vel[i, 0]
+            + attraction[i, 1] * vel[i, 1]
+            + attraction[i, 2] * vel[i, 2]
+        )
+    w_vdw = u_shift * image_fa - attraction_power
+    p_in = gdot * (moment + box * image_fx)
+    rates[kf.E_INPUT] = p_in
+    rates[kf.E_DRAG] = d_drag
+    rates[kf.E_LUB] = p_in - d_drag - residual_power - w_contact - w_vdw
+    rates[kf.E_CONTACT] = w_contact
+    rates[kf.E_VDW] = w_vdw
+    rates[kf.E_INERTIAL] = 0.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -477,6 +677,7 @@ def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, w
             r2 += r[i, c] * r[i, c]
     if b2 == 0.0:
         x[:] = 0.0
+        r[:] = 0.0
         return 0, 0.0
     b_norm = math.sqrt(b2)
     _precondition(blocks, r, z)
@@ -613,8 +814,13 @@ def _contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, mu_c, us
 
 
 @nb.njit(cache=True)
-def _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag):
-    """xi <- xi + dt v_t for sticking contacts, or the Coulomb-limited value for sliding ones."""
+def _update_stretch(
+    act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag, energy
+):
+    """xi <- xi + dt v_t for sticking contacts, or the Coulomb-limited value for sliding ones.
+
+    A contact opened by the active set loses its stretch; the energy it held goes to
+    ``energy[E_FRICTION]``."""
     if not use_friction:
         return
     for p in range(m):
@@ -623,9 +829,7 @@ def _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_fri
             continue
         k = act_k[p]
         if row[A_KT_DT] == -2.0:
-            stretch[k, 0] = 0.0
-            stretch[k, 1] = 0.0
-            stretch[k, 2] = 0.0
+            energy[kf.E_FRICTION] += _clear_stretch(stretch, k, k_t)
         elif row[A_KT_DT] == -1.0:
             stretch[k, 0] = -row[A_FT] / k_t
             stretch[k, 1] = -row[A_FT + 1] / k_t
@@ -691,13 +895,14 @@ def _solve_stage(
     stats,
     gap_override,
     refactor,
+    energy,
 ):
     """Collect the pairs at ``pos``, then solve the force balance for a step ``dt`` with the
     contact active set iterated to consistency (``refactor``: build a fresh preconditioner).
     Returns (status, number of active pairs)."""
     pairs, stretch, touching = plist[0], plist[2], plist[3]
     n_pairs = plist[1][0]
-    act_k, act, blocks, work, rhs = solver
+    act_k, act, blocks, work, rhs, attraction, special = solver
     box = params[kf.P_BOX]
     k_t = params[kf.P_KT]
     mu_c = params[kf.P_MU_C]
@@ -722,6 +927,9 @@ def _solve_stage(
         diag,
         active,
         gap_override,
+        energy,
+        attraction,
+        special,
     )
     if diag[kf.D_BAD_I] >= 0:
         return kf.STATUS_OVERLAP, m
@@ -797,6 +1005,7 @@ def advance_implicit(
     diag,
     active,
     stats,
+    energy,
 ):
     """Integrate the overdamped dynamics from ``t_start`` to exactly ``t_end``.
 
@@ -807,13 +1016,18 @@ def advance_implicit(
     would open contacts spuriously, becomes O(dt^3).
 
     ``plist`` is the pair-list state (see :data:`sheared.kernels.verlet.PAIR_LIST_FIELDS`),
-    ``solver`` the workspace (act_k, act, blocks, work, rhs) of :func:`_solve_stage`.
+    ``solver`` the workspace (act_k, act, blocks, work, rhs, attraction, special) of
+    :func:`_solve_stage`.
     ``vel`` (N, 6) holds (u, w): on entry the warm start, on exit the corrector velocities.
     Returns (status, next proposed dt). ``stats`` accumulates steps, CG iterations, re-solves,
-    active-set changes and the range of steps used.
+    active-set changes and the range of steps used. ``energy`` (forces.N_ENERGY) accumulates
+    the energy integrals: dt times the mean of the two stages' powers (:func:`stage_power`),
+    and for each contact that slid in the step (or was opened, or capped by the Coulomb limit
+    at the end of the step) its tangential work minus the change of its stretch energy.
     """
     pairs, n_pairs_box, stretch, disp = plist[0], plist[1], plist[2], plist[4]
-    act_k, act = solver[0], solver[1]
+    act_k, act, attraction, special = solver[0], solver[1], solver[5], solver[6]
+    residual = solver[3][0]  # the conjugate-gradient residual b - A V of the last solve
     n = pos.shape[0]
     box = params[kf.P_BOX]
     half = 0.5 * box
@@ -833,6 +1047,10 @@ def advance_implicit(
     gap_pred = np.full(stretch.shape[0], np.inf)
     gap_now = np.zeros(stretch.shape[0])
     no_velocity = np.zeros((n, 3))
+    tpow = np.empty((stretch.shape[0], 3))  # written for every pair before it is read
+    rates1 = np.zeros(kf.N_POWERS)
+    rates2 = np.zeros(kf.N_POWERS)
+    half_kt = 0.5 * k_t
     t = t_start
     dt = min(dt_proposal, dt_max)
     allowed = dt_max
@@ -862,6 +1080,7 @@ def advance_implicit(
                 stats,
                 no_override,
                 True,
+                energy,
             )
             if status != kf.STATUS_OK:
                 return status, dt
@@ -874,6 +1093,10 @@ def advance_implicit(
             dt = max(allowed, dt_min)
             last = False
         t_new = t_end if last else t + dt
+        stage_power(
+            pos, vel, radius, box, gdot, act_k, act, pairs, params, flags, residual, attraction,
+            special, rates1, tpow, 0,
+        )  # fmt: skip
         # predictor. The corrector sees each close pair at the gap of first-order kinematics,
         # h_n - dt (du1 . n): the Euler predictor x* = x_n + dt u1 would also open every
         # rotating pair by dt^2 |du_t|^2 / 2d, which at large steps exceeds the contact
@@ -892,7 +1115,9 @@ def advance_implicit(
             gap_now[k] = row[A_GAP]
         stretch_old[:n_pairs] = stretch[:n_pairs]
         _store_slip(act, act_k, m, pairs, radius, vel, dt, slip, 0)
-        _update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag)
+        _update_stretch(
+            act, act_k, m, pairs, radius, vel, stretch, dt, k_t, use_friction, diag, energy
+        )
         for i in range(n):
             for c in range(3):
                 pos_pred[i, c] = pos[i, c] + dt * vel[i, c]
@@ -917,9 +1142,17 @@ def advance_implicit(
             stats,
             gap_pred,
             False,
+            energy,
         )
         if status != kf.STATUS_OK:
             return status, dt
+        gdot_new = shear_rate(t_new, shear)
+        stage_power(
+            pos_pred, vel_pred, radius, box, gdot_new, act_k, act, pairs, params, flags,
+            residual, attraction, special, rates2, tpow, 1,
+        )  # fmt: skip
+        for c in range(kf.N_POWERS):
+            energy[c] += 0.5 * dt * (rates1[c] + rates2[c])
         _store_slip(act, act_k, m2, pairs, radius, vel_pred, dt, slip, 1)
         # average of the two stages; a contact that slid in the corrector keeps its Coulomb
         # force, and the stretches of contacts opened by the end of the step are cleared
@@ -928,11 +1161,20 @@ def advance_implicit(
             k = act_k[p]
             if row[A_KN] == 0.0 or not use_friction:
                 continue
+            # energy bookkeeping: the tangential work of both stages and the stretch energy at
+            # the start of the step (a contact new in the corrector had neither in stage 1)
+            in_stage1 = math.isfinite(gap_pred[k]) and gap_now[k] < 0.0  # a stage-1 contact
+            work_t = 0.5 * dt * ((tpow[k, 0] if in_stage1 else 0.0) + tpow[k, 1])
+            e_old = half_kt * (
+                stretch_old[k, 0] ** 2 + stretch_old[k, 1] ** 2 + stretch_old[k, 2] ** 2
+            )
             if row[A_KT_DT] == -2.0:
                 stretch[k, 0] = 0.0
                 stretch[k, 1] = 0.0
                 stretch[k, 2] = 0.0
+                energy[kf.E_FRICTION] += work_t + e_old
                 continue
+            slid = in_stage1 and tpow[k, 2] != 0.0
             xx = stretch_old[k, 0] + 0.5 * dt * slip[k, 0]
             xy = stretch_old[k, 1] + 0.5 * dt * slip[k, 1]
             xz = stretch_old[k, 2] + 0.5 * dt * slip[k, 2]
@@ -957,6 +1199,10 @@ def advance_implicit(
                 xy *= scale
                 xz *= scale
                 xi = cap
+                slid = True
+            if slid:
+                # Coulomb dissipation: tangential work less the change of the stretch energy
+                energy[kf.E_FRICTION] += work_t - (half_kt * xi * xi - e_old)
             stretch[k, 0] = xx
             stretch[k, 1] = xy
             stretch[k, 2] = xz
@@ -965,7 +1211,6 @@ def advance_implicit(
         # the overrides belong to this step only (and to this numbering of the pair list)
         gap_pred[:n_pairs] = np.inf
         max_disp2 = 0.0
-        gdot_new = shear_rate(t_new, shear)
         for i in range(n):
             ux = 0.5 * (vel[i, 0] + vel_pred[i, 0])
             affine = 0.5 * (gdot * (pos[i, 1] - half) + gdot_new * (pos_pred[i, 1] - half))
@@ -1025,12 +1270,13 @@ def sample_state(
     diag,
     active,
     stress,
+    energy,
 ):
     """Solve the instantaneous force balance at time ``t`` (springs explicit, dt = 0) and add
     the pair stresslets (not divided by the volume) to ``stress``. Returns the CG iterations
-    (negative on failure)."""
+    (negative on failure). ``energy`` receives the stretch energy of contacts found open."""
     pairs, n_pairs_box, stretch, touching = plist[0], plist[1], plist[2], plist[3]
-    act_k, act, blocks, work, rhs = solver
+    act_k, act, blocks, work, rhs, attraction, special = solver
     box = params[kf.P_BOX]
     shift, u_shift = lees_edwards_shift(t, box, shear)
     gdot = shear_rate(t, shear)
@@ -1052,6 +1298,9 @@ def sample_state(
         diag,
         active,
         np.full(stretch.shape[0], np.inf),
+        energy,
+        attraction,
+        special,
     )
     _set_spring_terms(act, act_k, m, 0.0, params[kf.P_KT], (flags & kf.USE_FRICTION) != 0, stretch)
     build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)

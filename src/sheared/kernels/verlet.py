@@ -8,6 +8,11 @@
 and likewise for spins with torque / moment of inertia. The clock advances first, so the imposed
 flow and the Lees-Edwards shift are taken at t(n+1). The whole step loop runs compiled; the
 Python driver calls :func:`advance` once per stress sample.
+
+Every step also integrates the powers of the energy balance by the trapezoid rule
+(docs/energy_balance.md): the forces' powers come from :func:`compute_forces`, the inertial power
+sum_i m_i u'_i . dU_inf(x_i, t)/dt + I_i w'_i . dOmega_inf/dt (u' = u - U_inf, w' = w -
+Omega_inf, at the predicted velocities the forces use) from :func:`inertial_power`.
 """
 
 from __future__ import annotations
@@ -15,12 +20,17 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 
 from sheared.kernels.forces import (
+    E_INERTIAL,
+    E_RATE,
+    N_POWERS,
     STATUS_NEIGHBOUR_OVERFLOW,
     STATUS_NONFINITE,
     STATUS_OK,
     compute_forces,
+    finish_powers,
 )
 from sheared.kernels.lees_edwards import wrap_into_box
 from sheared.kernels.neighbours import build_pair_list, carry_pair_state
@@ -70,6 +80,32 @@ def shear_rate(t, shear):
     if shear[S_PROTOCOL] == OSCILLATORY:
         return shear[S_GAMMA0] * shear[S_OMEGA] * math.cos(shear[S_OMEGA] * t)
     return shear[S_RATE]
+
+
+@nb.njit(cache=True, inline="always")
+def shear_acceleration(t, shear):
+    """d gdot / dt: 0 (steady) or -gamma0 omega^2 sin(omega t) (oscillatory)."""
+    if shear[S_PROTOCOL] == OSCILLATORY:
+        w = shear[S_OMEGA]
+        return -shear[S_GAMMA0] * w * w * math.sin(w * t)
+    return 0.0
+
+
+@nb.njit(cache=True)
+def inertial_power(pos, vel, spin, mass, inertia, box, gdot, gdot_rate):
+    """sum_i m_i u'_i . dU_inf(x_i)/dt + I_i w'_i . dOmega_inf/dt at rate ``gdot`` and its time
+    derivative ``gdot_rate``: dU_inf/dt = (gdot_rate (y - L/2) + gdot u_y) e_x,
+    dOmega_inf/dt = -gdot_rate/2 e_z. With it d/dt of the kinetic energy of the motion relative
+    to the imposed flow is the net force and torque power (relative velocities) minus this."""
+    half = 0.5 * box
+    out = 0.0
+    for i in range(pos.shape[0]):
+        yc = pos[i, 1] - half
+        ux = vel[i, 0] - gdot * yc
+        wz = spin[i, 2] + 0.5 * gdot
+        out += mass[i] * ux * (gdot_rate * yc + gdot * vel[i, 1])
+        out -= 0.5 * gdot_rate * inertia[i] * wz
+    return out
 
 
 @nb.njit(cache=True, inline="always")
@@ -198,6 +234,8 @@ def advance(
     lub_table,
     inv_mass,
     inv_inertia,
+    mass,
+    inertia,
     params,
     flags,
     shear,
@@ -209,12 +247,15 @@ def advance(
     stress,
     diag,
     active,
+    energy,
     fail_step,
 ):
     """Advance ``n_steps`` steps of length ``dt`` from time ``t_start``.
 
     ``plist`` is the pair-list state (:data:`PAIR_LIST_FIELDS`). The stresslet sums of the
-    last step are accumulated into ``stress``. ``disp`` holds each
+    last step are accumulated into ``stress``. ``energy`` (forces.N_ENERGY) accumulates the
+    trapezoid integrals of the powers; on entry its rates are those of the last force
+    evaluation (the previous step, or the initial one). ``disp`` holds each
     particle's non-affine displacement since the last list build; the list is rebuilt when
     2 max|disp| + (strain since build) * r_list could exceed the skin. Returns a status code;
     on failure ``fail_step[0]`` is the step (0-based within this call).
@@ -223,6 +264,7 @@ def advance(
     box = params[0]
     half = 0.5 * box
     pairs, n_pairs_box, stretch, touching, disp = plist[0], plist[1], plist[2], plist[3], plist[4]
+    previous = np.empty(N_POWERS)
     for step in range(n_steps):
         t_old = t_start + step * dt
         t = t_start + (step + 1) * dt
@@ -255,7 +297,9 @@ def advance(
             fail_step[0] = step
             return STATUS_NEIGHBOUR_OVERFLOW
         gdot = shear_rate(t, shear)
-        status = compute_forces(
+        for c in range(N_POWERS):
+            previous[c] = energy[E_RATE + c]
+        status, shear_moment = compute_forces(
             pos,
             vel_pred,
             spin_pred,
@@ -279,11 +323,31 @@ def advance(
             stress,
             diag,
             active,
+            energy,
+            False,
         )
         if status != STATUS_OK:
             fail_step[0] = step
             return status
+        # per-sphere sums of the powers at the predicted velocities (relative ones: ux, wz):
+        # the inertial power (see inertial_power) and those that finish_powers needs
+        gdot_rate = shear_acceleration(t, shear)
+        p_inertial = 0.0
+        net_power = 0.0
+        pair_torque_z = 0.0
         for i in range(n):
+            yc = pos[i, 1] - half
+            ux = vel_pred[i, 0] - gdot * yc
+            wz = spin_pred[i, 2] + 0.5 * gdot
+            p_inertial += mass[i] * ux * (gdot_rate * yc + gdot * vel_pred[i, 1]) - (
+                0.5 * gdot_rate * inertia[i] * wz
+            )
+            net_power += (
+                force[i, 0] * ux + force[i, 1] * vel_pred[i, 1] + force[i, 2] * vel_pred[i, 2]
+            ) + (
+                torque[i, 0] * spin_pred[i, 0] + torque[i, 1] * spin_pred[i, 1] + torque[i, 2] * wz
+            )
+            pair_torque_z += torque[i, 2] + 8.0 * math.pi * radius[i] ** 3 * wz
             for c in range(3):
                 a_new = force[i, c] * inv_mass[i]
                 vel[i, c] += 0.5 * dt * (acc[i, c] + a_new)
@@ -291,6 +355,10 @@ def advance(
                 w_new = torque[i, c] * inv_inertia[i]
                 spin[i, c] += 0.5 * dt * (ang_acc[i, c] + w_new)
                 ang_acc[i, c] = w_new
+        energy[E_RATE + E_INERTIAL] = p_inertial
+        finish_powers(energy, gdot, shear_moment, net_power, pair_torque_z)
+        for c in range(N_POWERS):
+            energy[c] += 0.5 * dt * (previous[c] + energy[E_RATE + c])
         if not (math.isfinite(pos[0, 0]) and math.isfinite(vel[n - 1, 0])):
             fail_step[0] = step
             return STATUS_NONFINITE
