@@ -105,7 +105,7 @@ def collect_pairs(
     ``gap_override[k]``, where finite, replaces the geometric gap of pair k (the corrector
     stage passes first-order predicted gaps, see :func:`advance_implicit`). Tangential
     stretches are projected onto the current tangent plane (and reset for new contacts). The
-    stretch energy of a contact found open is added to ``energy[E_FRICTION]``.
+    stretch of a contact found open is cleared, its energy added to ``energy[E_FRICTION]``.
     For the energy balance (:func:`stage_power`) ``attraction`` (N, 3) receives the net van der
     Waals force on each sphere and ``special`` the active rows that are contacts or cross the
     sheared faces (``special[0]`` = their number, the rows in ``special[1:]``).
@@ -136,9 +136,7 @@ def collect_pairs(
         gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
         if gap >= h_outer:
             if use_friction and touching[k] != 0:
-                released += (
-                    0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
-                )
+                released += _clear_stretch(stretch, k, k_t)
             touching[k] = 0
             continue
         nx = dx / dist
@@ -201,10 +199,10 @@ def collect_pairs(
             touching[k] = 1
         else:
             if use_friction and touching[k] != 0:
-                # the contact opened: its stretch energy is released
-                released += (
-                    0.5 * k_t * (stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
-                )
+                # A contact that opened without the active set noticing (the end-of-step gap
+                # differs from its first-order estimate): clear its stretch, or a later contact
+                # of the pair first seen in a corrector stage would start from it.
+                released += _clear_stretch(stretch, k, k_t)
             touching[k] = 0
         if use_vdw:
             abar = 2.0 * radius[i] * radius[j] / (radius[i] + radius[j])
