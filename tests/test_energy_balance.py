@@ -14,6 +14,7 @@ import xarray as xr
 from forcefield import ForceField
 from test_simulation import base_config
 
+from sheared.config import ConfigError
 from sheared.dimensionless import code_parameters
 from sheared.kernels import forces as kf
 from sheared.kernels import implicit as ki
@@ -317,6 +318,27 @@ def test_unstable_verlet_step_fails_the_balance_not_the_overlap_check(tmp_path):
     assert dissipated > 100 * float(ds.energy_input[-1])
     assert ds.attrs["energy_imbalance"] > 0.5
     assert float(ds.energy_imbalance[0]) < 0  # energy created, not lost
+
+
+def test_checkpoint_without_energy_state_is_refused(tmp_path):
+    """A checkpoint from before the energy balance cannot be resumed consistently."""
+    config = {
+        "phi": 0.3,
+        "N": 20,
+        "gamma0": 0.1,
+        "Sr": "inf",
+        "progress": False,
+        "length": {"periods": 1},
+        "sampling": {"per_period": 8},
+        "integrator": {"scheme": "implicit"},
+    }
+    out = tmp_path / "run.nc"
+    ckpt = simulate(config, out, stop_after_samples=2)
+    with np.load(ckpt) as data:
+        arrays = {k: data[k] for k in data.files if k != "state_energy"}
+    np.savez(ckpt, **arrays)
+    with pytest.raises(ConfigError, match="older version of sheared lacks state_energy"):
+        simulate(config, out)
 
 
 def test_imbalance_detection_on_a_synthetic_record():

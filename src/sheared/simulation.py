@@ -539,6 +539,14 @@ def _load_checkpoint(path: Path, sha: str, state: State, rec: Recorder) -> tuple
                 f"(sha256 {str(data['meta_sha'])[:12]}..., this config {sha[:12]}...); "
                 "delete it to start afresh"
             )
+        expected = [f"state_{name}" for name in State.ARRAYS]
+        expected += [f"rec_{name}" for name in Recorder.SERIES]
+        missing = [key for key in expected if key not in data.files]
+        if missing:
+            raise ConfigError(
+                f"{path}: checkpoint written by an older version of sheared lacks "
+                f"{', '.join(missing)}; delete it to start afresh"
+            )
         for name in State.ARRAYS:
             getattr(state, name)[...] = data[f"state_{name}"]
         for name in Recorder.SERIES:
