@@ -10,9 +10,11 @@ flow and the Lees-Edwards shift are taken at t(n+1). The whole step loop runs co
 Python driver calls :func:`advance` once per stress sample.
 
 Every step also integrates the powers of the energy balance by the trapezoid rule
-(docs/energy_balance.md): the forces' powers come from :func:`compute_forces`, the inertial power
-sum_i m_i u'_i . dU_inf(x_i, t)/dt + I_i w'_i . dOmega_inf/dt (u' = u - U_inf, w' = w -
-Omega_inf, at the predicted velocities the forces use) from :func:`inertial_power`.
+(docs/energy_balance.md): the forces' powers come from :func:`compute_forces`, finished by
+:func:`finish_powers` with per-sphere sums taken in the velocity update, which also sums the
+inertial power sum_i m_i u'_i . dU_inf(x_i, t)/dt + I_i w'_i . dOmega_inf/dt (u' = u - U_inf,
+w' = w - Omega_inf, at the predicted velocities the forces use; :func:`inertial_power` is the
+same sum for the initial state).
 """
 
 from __future__ import annotations
