@@ -18,14 +18,14 @@ run_defaults:                   # model and numerics shared by every run of the 
   integrator:                   # time integration of every run
     scheme: implicit            # implicit (overdamped, adaptive) or verlet (explicit reference)
     tolerance: 0.5              # implicit: displacement budget per step (fraction of a_1 and gap);
-                                #   with 100 samples and CG 1e-5 the cheapest setting within 1% of
-                                #   eta' and free of spurious contacts (docs/integrators.md)
+                                #   with CG 1e-5 and dt_max 0.0035 the cheapest setting within 1% of
+                                #   eta' that keeps the irreversibility floor (docs/integrators.md)
     cg_tolerance: 1.0e-5        # implicit: relative residual of the CG solves
     dt_max: 0.0035              # implicit: largest step (1/gdot_ref = strain at the peak rate)
     dt: 1.0e-6                  # verlet: fixed step (1/gdot_ref), the authors' dt*gdot
     St: 0.005                   # verlet: Stokes number
-  samples_per_period: 100       # stress samples per oscillation period (the implicit steps land
-                                #   on each one; 50 makes spurious contacts within 30 periods)
+  samples_per_period: 50        # stress samples per oscillation period; the implicit steps land
+                                #   on each one and are at most dt_max (docs/integrators.md)
   samples_per_strain: 100       # stress samples per unit strain (steady)
 
 sweeps:

@@ -124,7 +124,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period.
-        default: 100
+        default: 50
       samples_per_strain:
         type: integer
         minimum: 1

@@ -198,7 +198,7 @@ properties:
         minimum: 8
         maximum: 100000
         description: Stress samples per oscillation period (equally spaced, the last at t = kT).
-        default: 100
+        default: 50
       per_strain:
         type: integer
         minimum: 1
