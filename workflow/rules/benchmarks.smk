@@ -34,7 +34,7 @@ rule benchmark_integrator:
         f"{RESULTS}/benchmarks/{{name}}.pdf",
         f"{RESULTS}/benchmarks/{{name}}.png",
     wildcard_constraints:
-        name="work_precision|irreversibility_floor|stability|scaling",
+        name="work_precision|irreversibility_floor|stability|scaling|attraction_onset",
     log:
         f"{RESULTS}/logs/benchmarks/{{name}}.log",
     benchmark:
@@ -74,12 +74,42 @@ rule benchmark_steady_physics:
         "python {input.script} > {log:q} 2>&1"
 
 
+# ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
+rule benchmark_inertial_contacts:
+    input:
+        script="benchmarks/inertial_contacts.py",
+    output:
+        f"{RESULTS}/benchmarks/inertial_contacts.nc",
+    log:
+        f"{RESULTS}/logs/benchmarks/inertial_contacts.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/benchmark_inertial_contacts.tsv"
+    params:
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=120,
+    conda:
+        SHEARED_ENV
+    shell:
+        "SHEARED_BENCHMARK_DIR={params.outdir:q} NUMBA_NUM_THREADS=1 "
+        "python {input.script} > {log:q} 2>&1"
+
+
 rule benchmarks:
     input:
         f"{RESULTS}/benchmarks/engine.json",
         f"{RESULTS}/benchmarks/steady_physics.json",
         expand(
             f"{RESULTS}/benchmarks/{{name}}.{{ext}}",
-            name=["work_precision", "irreversibility_floor", "stability", "scaling"],
+            name=[
+                "work_precision",
+                "irreversibility_floor",
+                "stability",
+                "scaling",
+                "attraction_onset",
+            ],
             ext=["nc", "pdf", "png"],
         ),
+        f"{RESULTS}/benchmarks/inertial_contacts.nc",
