@@ -24,14 +24,14 @@ import json
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine, package_defaults, warm_up
+from _common import RESULTS, machine, package_defaults, warm_up
+from attraction_onset import run_config
 from irreversibility_floor import msd_per_period
 
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 from sheared.simulation import load_run_config, simulate
 
-SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
 RUNS = RESULTS / "inertial_contacts"
 
 
@@ -45,22 +45,6 @@ def cases() -> dict[str, dict]:
         "verlet_dt5e-7_Sr1": (1.0, 30, {**verlet, "dt": 5e-7}),
         "implicit_Sr_inf": ("inf", 30, implicit),
         "implicit_Sr1": (1.0, 30, implicit),
-    }
-
-
-def run_config(sr, periods: int, integrator: dict) -> dict:
-    return {
-        "protocol": "oscillatory",
-        "phi": 0.4,
-        "N": 500,
-        "gamma0": 0.05,
-        "Sr": sr,
-        "mu_c": 0.5,
-        "progress": False,
-        "length": {"periods": periods},
-        "sampling": {"per_period": 50},
-        "initial": {"packing": "file", "file": str(SEED_FILE)},
-        "integrator": integrator,
     }
 
 
@@ -98,7 +82,7 @@ def main() -> None:
     first = np.full(len(names), np.nan)
     versions = {}
     for k, (name, (sr, periods, integrator)) in enumerate(cases().items()):
-        ds = run_or_reuse(name, run_config(sr, periods, integrator))
+        ds = run_or_reuse(name, run_config(sr, periods, integrator, {"per_period": 50}))
         fa = ds.active.values.astype(bool).mean(axis=1)
         active[k, :periods] = fa
         msd[k, :periods] = msd_per_period(ds)
