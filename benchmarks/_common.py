@@ -14,6 +14,8 @@ from sheared.provenance import library_versions, utc_timestamp
 
 RESULTS = Path(os.environ.get("SHEARED_BENCHMARK_DIR", "results/benchmarks"))
 SEEDS = Path(__file__).resolve().parents[1] / "tests" / "fixtures" / "seeds"
+#: the authors' phi = 0.40, N = 500 initial configuration
+SEED_FILE_PHI40 = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
 
 
 def machine() -> dict[str, Any]:
@@ -96,3 +98,41 @@ def save_plot(fig, name: str) -> None:
     RESULTS.mkdir(parents=True, exist_ok=True)
     for ext in ("pdf", "png"):
         fig.savefig(RESULTS / f"{name}.{ext}", dpi=150)
+
+
+def seed_run_config(sr, gamma0: float, periods: int, integrator: dict, per_period: int) -> dict:
+    """Oscillatory run from the authors' phi = 0.40 seed (N = 500, mu_c = 0.5); ``sr`` may be
+    "inf" (or math.inf) for no attraction."""
+    return {
+        "protocol": "oscillatory",
+        "phi": 0.4,
+        "N": 500,
+        "gamma0": gamma0,
+        "Sr": "inf" if sr == "inf" or sr == float("inf") else sr,
+        "mu_c": 0.5,
+        "progress": False,
+        "length": {"periods": periods},
+        "initial": {"packing": "file", "file": str(SEED_FILE_PHI40)},
+        "integrator": integrator,
+        "sampling": {"per_period": per_period},
+    }
+
+
+def msd_per_period(ds: Any) -> Any:
+    """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames, per period."""
+    import numpy as np
+
+    from sheared.analysis.diffusion import stroboscopic_displacements
+
+    steps = stroboscopic_displacements(ds)["steps"].values
+    return np.mean(np.sum(steps**2, axis=2), axis=1)
+
+
+def active_per_period(ds: Any) -> tuple[Any, float]:
+    """(fraction of particles with a contact in each period, first such period counted from 1,
+    NaN if none)."""
+    import numpy as np
+
+    fraction = ds.active.values.astype(bool).mean(axis=1)
+    first = 1.0 + float(np.argmax(fraction > 0)) if fraction.any() else float("nan")
+    return fraction, first

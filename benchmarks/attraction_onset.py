@@ -29,30 +29,22 @@ import math
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine, package_defaults, save_plot, timed_run, warm_up
-from irreversibility_floor import msd_per_period
+from _common import (
+    RESULTS,
+    SEED_FILE_PHI40,
+    active_per_period,
+    machine,
+    msd_per_period,
+    package_defaults,
+    save_plot,
+    seed_run_config,
+    timed_run,
+    warm_up,
+)
 
 from sheared.analysis.fits import power_law_fit
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
-
-SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
-
-
-def run_config(sr: float, periods: int, integrator: dict, sampling: dict) -> dict:
-    return {
-        "protocol": "oscillatory",
-        "phi": 0.4,
-        "N": 500,
-        "gamma0": 0.05,
-        "Sr": sr,
-        "mu_c": 0.5,
-        "progress": False,
-        "length": {"periods": periods},
-        "initial": {"packing": "file", "file": str(SEED_FILE)},
-        "integrator": integrator,
-        "sampling": sampling,
-    }
 
 
 def main() -> None:
@@ -77,12 +69,11 @@ def main() -> None:
     first = np.full(len(srs), np.nan)
     cpu = np.full(len(srs), np.nan)
     for s, (sr, m) in enumerate(zip(srs, periods, strict=True)):
-        cpu[s], ds = timed_run(run_config("inf" if math.isinf(sr) else sr, m, integrator, sampling))
-        fa = ds.active.values.astype(bool).mean(axis=1)
+        config = seed_run_config(sr, 0.05, m, integrator, sampling["per_period"])
+        cpu[s], ds = timed_run(config)
+        fa, first[s] = active_per_period(ds)
         active[s, :m] = fa
         msd[s, :m] = msd_per_period(ds)
-        if fa.any():
-            first[s] = 1 + int(np.argmax(fa > 0))
         print(
             f"Sr = {sr}: {m} periods, first contact in period {first[s]}, "
             f"f_a(last) = {fa[-1]:.4f}, {cpu[s]:.0f} s",
@@ -131,7 +122,7 @@ def main() -> None:
                 "periods": periods,
                 "integrator": integrator,
                 "sampling": sampling,
-                "seed_file": SEED_FILE.name,
+                "seed_file": SEED_FILE_PHI40.name,
             },
             "onset of attraction-driven contacts against Sr and run length",
             extra={"machine": json.dumps(machine())},

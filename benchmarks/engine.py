@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from _common import SEEDS, write_result
+from _common import SEED_FILE_PHI40, write_result
 
 from sheared.dimensionless import code_parameters
 from sheared.simulation import Schedule, checkpoint_path, load_run_config, simulate
@@ -36,7 +36,7 @@ def config(lubrication: bool = True) -> dict:
         "progress": False,
         "record": {"stroboscopic": False},
         "interactions": {"lubrication": lubrication},
-        "initial": {"packing": "file", "file": str(SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat")},
+        "initial": {"packing": "file", "file": str(SEED_FILE_PHI40)},
         "length": {"periods": 1},
         "sampling": {"per_period": 200},
     }

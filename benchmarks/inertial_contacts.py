@@ -24,9 +24,15 @@ import json
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, machine, package_defaults, warm_up
-from attraction_onset import run_config
-from irreversibility_floor import msd_per_period
+from _common import (
+    RESULTS,
+    active_per_period,
+    machine,
+    msd_per_period,
+    package_defaults,
+    seed_run_config,
+    warm_up,
+)
 
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
@@ -82,12 +88,10 @@ def main() -> None:
     first = np.full(len(names), np.nan)
     versions = {}
     for k, (name, (sr, periods, integrator)) in enumerate(cases().items()):
-        ds = run_or_reuse(name, run_config(sr, periods, integrator, {"per_period": 50}))
-        fa = ds.active.values.astype(bool).mean(axis=1)
+        ds = run_or_reuse(name, seed_run_config(sr, 0.05, periods, integrator, 50))
+        fa, first[k] = active_per_period(ds)
         active[k, :periods] = fa
         msd[k, :periods] = msd_per_period(ds)
-        if fa.any():
-            first[k] = 1 + int(np.argmax(fa > 0))
         versions[name] = ds.attrs.get("sheared_version", "unknown")
         print(
             f"{name}: first contact {first[k]}, f_a(last 10) {np.mean(fa[-10:]):.4f}, "

@@ -22,19 +22,20 @@ import warnings
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine, package_defaults, save_plot, timed_run, warm_up
+from _common import (
+    RESULTS,
+    active_per_period,
+    machine,
+    msd_per_period,
+    package_defaults,
+    save_plot,
+    seed_run_config,
+    timed_run,
+    warm_up,
+)
 
-from sheared.analysis.diffusion import stroboscopic_displacements
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
-
-SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
-
-
-def msd_per_period(ds: xr.Dataset) -> np.ndarray:
-    """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames, per period."""
-    steps = stroboscopic_displacements(ds)["steps"].values
-    return np.mean(np.sum(steps**2, axis=2), axis=1)
 
 
 def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> dict:
@@ -47,23 +48,8 @@ def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> d
     late_msd = np.full(len(densities), np.nan)
     cpu = np.full(len(densities), np.nan)
     for k, samples in enumerate(densities):
-        config = {
-            "protocol": "oscillatory",
-            "phi": 0.4,
-            "N": 500,
-            "gamma0": 0.05,
-            "Sr": "inf",
-            "mu_c": 0.5,
-            "progress": False,
-            "length": {"periods": periods},
-            "initial": {"packing": "file", "file": str(SEED_FILE)},
-            "integrator": integrator,
-            "sampling": {"per_period": samples},
-        }
-        cpu[k], ds = timed_run(config)
-        active = ds.active.values.astype(bool).mean(axis=1)
-        if active.any():
-            first[k] = 1 + int(np.argmax(active > 0))
+        cpu[k], ds = timed_run(seed_run_config("inf", 0.05, periods, integrator, samples))
+        active, first[k] = active_per_period(ds)
         final_active[k] = active[-10:].mean()
         late_msd[k] = msd_per_period(ds)[-20:].mean()
         print(
@@ -145,19 +131,13 @@ def main() -> None:
         for s, name in enumerate(names):
             if c > 0 and name != default_name:
                 continue  # the physical references need one integrator only
-            config = {
-                "protocol": "oscillatory",
-                "phi": 0.4,
-                "N": 500,
-                "gamma0": gamma0,
-                "Sr": sr,
-                "mu_c": 0.5,
-                "progress": False,
-                "length": {"periods": args.periods},
-                "initial": {"packing": "file", "file": str(SEED_FILE)},
-                "integrator": settings[name]["integrator"],
-                "sampling": {"per_period": settings[name]["samples"]},
-            }
+            config = seed_run_config(
+                sr,
+                gamma0,
+                args.periods,
+                settings[name]["integrator"],
+                settings[name]["samples"],
+            )
             cpu[c, s], ds = timed_run(config)
             msd[c, s] = msd_per_period(ds)
             print(list(cases)[c], name, cpu[c, s], msd[c, s], flush=True)

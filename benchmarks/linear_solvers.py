@@ -21,7 +21,7 @@ import time
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from _common import RESULTS, SEEDS, write_result
+from _common import RESULTS, SEED_FILE_PHI40, write_result
 
 from sheared.kernels import forces as kf
 from sheared.kernels import implicit as ki
@@ -52,7 +52,7 @@ def main() -> None:
     args = parser.parse_args()
     start = RESULTS / "work_precision_start.dat"
     if not start.exists():
-        start = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+        start = SEED_FILE_PHI40
     run = load_run_config(
         {
             "phi": 0.4,

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, write_result
+from _common import RESULTS, SEED_FILE_PHI40, write_result
 
 from sheared.simulation import simulate
 
@@ -33,7 +33,7 @@ def run_case(mu_c: float, strain: float, label: str) -> dict:
         "length": {"strain": strain},
         "sampling": {"per_strain": 50},
         "record": {"stroboscopic": False},
-        "initial": {"packing": "file", "file": str(SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat")},
+        "initial": {"packing": "file", "file": str(SEED_FILE_PHI40)},
         "checkpoint": {"every_seconds": 300},
     }
     out = RESULTS / f"steady_physics_{label}.nc"

@@ -27,14 +27,14 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, SEEDS, machine, warm_up
+from _common import RESULTS, SEED_FILE_PHI40, machine, warm_up
 
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 from sheared.runinfo import mean_viscosity
 from sheared.simulation import simulate
 
-SEED_FILE = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+SEED_FILE = SEED_FILE_PHI40
 CASES = {
     "osc_Sr1": {"protocol": "oscillatory", "gamma0": 0.05, "Sr": 1.0},
     "osc_Sr100": {"protocol": "oscillatory", "gamma0": 0.05, "Sr": 100.0},
@@ -146,7 +146,8 @@ def main() -> None:
     args = parser.parse_args()
     warm_up()
     start = presheared_state(RESULTS / "work_precision_start.dat")
-    names = list(settings(args.quick))
+    grid = settings(args.quick)
+    names = list(grid)
     table = {
         key: np.full((len(CASES), len(names)), np.nan)
         for key in (
@@ -164,7 +165,7 @@ def main() -> None:
         reference[case_name] = measure(
             run_config(case, REFERENCE, args.periods, start, REFERENCE_SAMPLES), args.periods
         )
-        for s, (name, setting) in enumerate(settings(args.quick).items()):
+        for s, (name, setting) in enumerate(grid.items()):
             config = run_config(
                 case, setting["integrator"], args.periods, start, setting["samples"]
             )
@@ -220,7 +221,7 @@ def main() -> None:
             },
             "samples_per_period": (
                 "setting",
-                [settings(args.quick)[n]["samples"] for n in names],
+                [grid[n]["samples"] for n in names],
                 {"units": "1", "long_name": "stress samples per period (per 0.2 strain)"},
             ),
             "error_eta_double_prime": (
@@ -252,7 +253,7 @@ def main() -> None:
         attrs=global_attributes(
             {
                 "cases": CASES,
-                "settings": settings(args.quick),
+                "settings": grid,
                 "reference": REFERENCE,
                 "periods": args.periods,
             },
