@@ -9,6 +9,7 @@ run_defaults:                   # model and numerics shared by every run of the 
   N: 500                        # spheres per run
   size_ratio: 1.4               # a_2 / a_1
   volume_ratio: 1.0             # phi_2 / phi_1 (1 = equal volumes: 366 small + 134 large at N = 500)
+  packing_min_gap: 0.01         # smallest gap of the initial packings (authors' seeds: 0.012)
   mu_c: 0.5                     # Coulomb friction coefficient (0 = frictionless)
   stiffness: 106103.29          # k_n / (6 pi mu a_1 gdot_ref); authors: k_n = 1e4 at gdot_ref = 0.005
   kt_over_kn: 0.2857142857142857  # k_t / k_n = 2/7

@@ -7,6 +7,7 @@ import pytest
 from conftest import FIXTURES
 
 from sheared.packing import (
+    DEFAULT_MIN_GAP,
     PackingError,
     composition,
     random_packing,
@@ -27,7 +28,7 @@ def test_paper_composition():
 def test_random_packing_has_no_overlaps_and_requested_phi(phi):
     packing = random_packing(500, phi, seed=7)
     assert packing.volume_fraction == pytest.approx(phi, rel=1e-12)
-    assert packing.min_gap() >= 1e-3 * (1 - 1e-9)
+    assert packing.min_gap() >= DEFAULT_MIN_GAP * (1 - 1e-9)
     radii = packing.radii
     assert (radii == 1.0).sum() == 366 and (radii == 1.4).sum() == 134
     phi_small = 4 / 3 * np.pi * np.sum(radii[radii == 1.0] ** 3) / packing.box_length**3
@@ -85,3 +86,23 @@ def test_bad_seed_files(tmp_path, text, match):
     path.write_text(text)
     with pytest.raises(PackingError, match=match):
         read_seed_file(path)
+
+
+def test_default_gap_keeps_pairs_out_of_the_attraction_range_like_the_authors_seed():
+    """No pair of a default packing starts inside the van der Waals range (eps = 3.2e-3 a_1),
+    as in the authors' phi = 0.40 seed; a gap of 1e-3 would put hundreds of pairs there."""
+    seed = read_seed_file(SEED_040)
+    ours = random_packing(500, 0.4, seed=1)
+    tight = random_packing(500, 0.4, seed=1, min_gap=1e-3)
+    eps = np.sqrt(1e-5)
+
+    def pairs_within(packing, gap):
+        x, a, box = packing.positions, packing.radii, packing.box_length
+        d = x[:, None, :] - x[None, :, :]
+        d -= box * np.round(d / box)
+        h = np.sqrt((d**2).sum(-1)) - (a[:, None] + a[None, :])
+        return int((h[np.triu_indices(len(a), 1)] < gap).sum())
+
+    assert pairs_within(seed, 3 * eps) == 0
+    assert pairs_within(ours, 3 * eps) == 0
+    assert pairs_within(tight, 3 * eps) > 100

@@ -62,6 +62,9 @@ def test_every_sweep_point_gives_a_valid_run_config(workflow_config):
         assert run["record"]["stroboscopic"] == records_microstructure(workflow_config, rid)
         params = packing_parameters(workflow_config, packing_id(workflow_config, rid))
         assert params["phi"] == run["phi"] and params["seed"] == run["seed"]
+        # the packing's gap is part of the run's config (and so of its hash and provenance)
+        assert params["min_gap"] == run["initial"]["min_gap"]
+        assert params["min_gap"] == workflow_config["run_defaults"]["packing_min_gap"]
 
 
 def test_microstructure_selection_decides_stroboscopic_recording(workflow_config):

@@ -61,7 +61,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_pack(args: argparse.Namespace) -> int:
-    from sheared.packing import random_packing, write_seed_file
+    from sheared.packing import DEFAULT_MIN_GAP, random_packing, write_seed_file
 
     packing = random_packing(
         args.N,
@@ -69,7 +69,7 @@ def _cmd_pack(args: argparse.Namespace) -> int:
         size_ratio=args.size_ratio,
         volume_ratio=args.volume_ratio,
         seed=args.seed,
-        min_gap=args.min_gap,
+        min_gap=DEFAULT_MIN_GAP if args.min_gap is None else args.min_gap,
     )
     write_seed_file(packing, args.output)
     print(
@@ -110,7 +110,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size-ratio", type=float, default=1.4, help="a_2/a_1 (default 1.4)")
     p.add_argument("--volume-ratio", type=float, default=1.0, help="phi_2/phi_1 (default 1)")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    p.add_argument("--min-gap", type=float, default=1e-3, help="smallest gap / a_1")
+    p.add_argument(
+        "--min-gap",
+        type=float,
+        default=None,
+        help="smallest gap / a_1 (default: sheared.packing.DEFAULT_MIN_GAP, 0.01)",
+    )
     p.add_argument("-o", "--output", type=Path, required=True, help="seed file to write")
     p.set_defaults(func=_cmd_pack)
 

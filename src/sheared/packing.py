@@ -28,6 +28,12 @@ import numpy as np
 from sheared.errors import PackingError
 from sheared.kernels.packing import remove_overlaps
 
+#: Smallest surface gap (a_1) of a random packing. The authors' seed configurations (N = 500,
+#: phi = 0.40 and 0.50) have no gap below 0.0118 and most near pairs at 0.015-0.03; a gap of
+#: 1e-3 would leave about 540 pairs below the van der Waals range eps = 3.2e-3, at 90% of the
+#: peak attraction and at the lubrication cutoff, in contact within the first period at any Sr.
+DEFAULT_MIN_GAP = 0.01
+
 
 @dataclass(frozen=True)
 class Packing:
@@ -81,14 +87,15 @@ def random_packing(
     size_ratio: float = 1.4,
     volume_ratio: float = 1.0,
     seed: int = 0,
-    min_gap: float = 1e-3,
+    min_gap: float = DEFAULT_MIN_GAP,
     max_sweeps: int = 200_000,
 ) -> Packing:
     """Random non-overlapping bidisperse packing, deterministic for a given ``seed``.
 
     Centres are drawn uniformly, then overlaps are relaxed away until every surface gap is at
-    least ``min_gap`` (units of a_1). Works up to phi = 0.55 (random close packing of this
-    mixture is near 0.65). Small spheres come first in the arrays.
+    least ``min_gap`` (units of a_1; see :data:`DEFAULT_MIN_GAP` for why 0.01). The relaxation
+    leaves many pairs between ``min_gap`` and ``2 min_gap``. Works up to phi = 0.55 (random
+    close packing of this mixture is near 0.65). Small spheres come first in the arrays.
     """
     if not 0.0 < phi <= 0.58:
         raise PackingError(f"phi must be in (0, 0.58] for a random packing, got {phi}")

@@ -98,6 +98,7 @@ def packing_parameters(config: Mapping[str, Any], pid: str) -> dict[str, Any]:
         "seed": int(match["seed"]),
         "size_ratio": defaults["size_ratio"],
         "volume_ratio": defaults["volume_ratio"],
+        "min_gap": defaults["packing_min_gap"],
     }
 
 
@@ -114,7 +115,7 @@ def run_config(
     run: dict[str, Any] = {
         key: value
         for key, value in defaults.items()
-        if key not in ("integrator", "samples_per_period", "samples_per_strain")
+        if key not in ("integrator", "samples_per_period", "samples_per_strain", "packing_min_gap")
     }
     run["integrator"] = dict(defaults["integrator"])
     run["sampling"] = {
@@ -134,8 +135,11 @@ def run_config(
         sweep = config["sweeps"]["steady"]
         run["length"] = {"strain": sweep["strain"]}
         run["record"] = {"stroboscopic": False}
+    # The packing's gap goes into the run config in both cases, so that it is part of the run's
+    # provenance and of its config hash.
+    run["initial"] = {"min_gap": defaults["packing_min_gap"]}
     if packing_file is not None:
-        run["initial"] = {"packing": "file", "file": str(packing_file)}
+        run["initial"].update(packing="file", file=str(packing_file))
     return run
 
 

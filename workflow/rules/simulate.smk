@@ -12,7 +12,6 @@ rule packing:
         f"{RESULTS}/packings/{{packing}}.dat",
     params:
         p=lambda wc: packing_parameters(config, wc.packing),
-        min_gap=0.001,
     log:
         f"{RESULTS}/logs/packing/{{packing}}.log",
     benchmark:
@@ -26,7 +25,7 @@ rule packing:
     shell:
         "sheared pack --phi {params.p[phi]} -N {params.p[n_particles]} "
         "--size-ratio {params.p[size_ratio]} --volume-ratio {params.p[volume_ratio]} "
-        "--seed {params.p[seed]} --min-gap {params.min_gap} -o {output:q} > {log:q} 2>&1"
+        "--seed {params.p[seed]} --min-gap {params.p[min_gap]} -o {output:q} > {log:q} 2>&1"
 
 
 rule simulate:

@@ -38,6 +38,14 @@ properties:
         maximum: 100.0
         description: Volume-fraction ratio phi_2/phi_1 of large to small spheres (1 = equal volumes).
         default: 1.0
+      packing_min_gap:
+        type: number
+        minimum: 0.0
+        maximum: 0.5
+        description: >
+          Smallest surface gap (a_1) of the random initial packings. The authors' seeds have none
+          below 0.012; 1e-3 leaves hundreds of pairs inside the attraction range eps = 3.2e-3.
+        default: 0.01
       mu_c:
         type: number
         minimum: 0.0

@@ -243,8 +243,11 @@ properties:
         type: number
         minimum: 0.0
         maximum: 0.5
-        description: Smallest surface gap (a_1) of a random packing.
-        default: 0.001
+        description: >
+          Smallest surface gap (a_1) of a random packing (sheared.packing.DEFAULT_MIN_GAP; the
+          authors' seeds have none below 0.012). With packing = file it records the gap the
+          file was made with, for the run's provenance, and is not used.
+        default: 0.01
   seed:
     type: integer
     minimum: 0
