@@ -236,3 +236,13 @@ def test_numbers_cli_on_the_synthetic_sweep(products, tmp_path, capsys):
     assert macros["ClaimBetaStatus"] == REPRODUCED
     printed = capsys.readouterr().out
     assert "not testable" in printed and "claim" in printed
+
+
+def test_per_phi_notes_read_as_words():
+    from sheared.report.numbers import note_text
+
+    assert note_text('{"0.4": "too few points", "0.5": "no fit"}') == (
+        "phi 0.4: too few points; phi 0.5: no fit"
+    )
+    assert note_text("fewer than 5 distinct Sr") == "fewer than 5 distinct Sr"
+    assert note_text("[1, 2]") == "[1, 2]"

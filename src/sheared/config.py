@@ -45,6 +45,19 @@ def package_schema(name: str) -> dict[str, Any]:
     return yaml.safe_load(text)
 
 
+def merge_configs(base: Mapping[str, Any], override: Mapping[str, Any] | None) -> dict[str, Any]:
+    """``base`` updated by ``override`` recursively, as Snakemake's ``--configfile`` merges an
+    override file into the embedded config: mappings merge key by key, anything else (lists
+    included) is replaced."""
+    result = copy.deepcopy(dict(base))
+    for key, value in (override or {}).items():
+        if isinstance(value, Mapping) and isinstance(result.get(key), Mapping):
+            result[key] = merge_configs(result[key], value)
+        else:
+            result[key] = copy.deepcopy(value)
+    return result
+
+
 def fill_defaults(instance: Any, schema: Mapping[str, Any]) -> Any:
     """Return a copy of ``instance`` with missing object properties set to schema defaults.
 

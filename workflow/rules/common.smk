@@ -4,6 +4,7 @@
 
 from importlib.util import find_spec
 
+from sheared.config import load_yaml, merge_configs, validate
 from sheared.provenance import canonical_json, config_sha256
 
 
@@ -61,3 +62,15 @@ def _in_report(path, name):
 def figure_sources(*modules):
     """Source files of the modules that draw a figure (the installed package's own files)."""
     return [find_spec(m).origin for m in ("sheared.figures.style", *modules)]
+
+
+# The paper-fidelity config (the embedded default overlaid with workflow/configs/paper.yaml,
+# as `--configfile` would), validated: the report sets this run's sampling against it.
+PAPER_CONFIG = Path(workflow.basedir) / "workflow" / "configs" / "paper.yaml"
+
+
+def paper_config_json():
+    base = Path(workflow.basedir)
+    merged = merge_configs(load_yaml(base / "config.yaml"), load_yaml(PAPER_CONFIG))
+    schema = load_yaml(base / "workflow" / "schemas" / "config.schema.yaml")
+    return canonical_json(validate(merged, schema, source=str(PAPER_CONFIG)))

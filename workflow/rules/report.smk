@@ -20,6 +20,7 @@ rule numbers:
         claims=f"{RESULTS}/report/claims.csv",
     params:
         config=config_json(),
+        reference=paper_config_json(),
     log:
         f"{RESULTS}/logs/numbers.log",
     benchmark:
@@ -34,7 +35,8 @@ rule numbers:
         "sheared numbers --rheology {input.rheology:q} --microstructure {input.microstructure:q}"
         " --hamaker {input.hamaker:q} --phase-diagram {input.phase_diagram:q}"
         " --budget {input.budget:q} --figures {input.figures:q}"
-        " --config-json {params.config:q} -o {output.tex:q} --claims-csv {output.claims:q}"
+        " --config-json {params.config:q} --reference-config-json {params.reference:q}"
+        " -o {output.tex:q} --claims-csv {output.claims:q}"
         " > {log:q} 2>&1"
 
 

@@ -32,6 +32,11 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument(
         "--config-json", default="{}", help="the resolved workflow config (for hash and summary)"
     )
+    p.add_argument(
+        "--reference-config-json",
+        help="the resolved paper-fidelity config, for the report's table of what the reduced "
+        "sampling costs",
+    )
     p.add_argument("-o", "--output", type=Path, required=True, help="numbers.tex to write")
     p.add_argument("--claims-csv", type=Path, help="also write the claims table as CSV")
     p.set_defaults(func=_cmd_numbers)
@@ -95,6 +100,16 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
     if missing:
         print(f"sheared numbers: error: missing input {missing}", file=sys.stderr)
         return 2
+    sampling = None
+    if args.reference_config_json:
+        from sheared.report.sampling import sweep_sampling
+
+        try:
+            reference = json.loads(args.reference_config_json)
+            sampling = (sweep_sampling(config), sweep_sampling(reference))
+        except (json.JSONDecodeError, ValueError) as exc:
+            print(f"sheared numbers: error: --reference-config-json: {exc}", file=sys.stderr)
+            return 2
     products = [xr.load_dataset(p) for p in paths]
     results = extract_results(*products)
     claims = evaluate_claims(results)
@@ -104,6 +119,7 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
         config_sha256=config_sha256(config),
         run_summary=_summary(config),
         inputs=[*paths, *args.figures],
+        sampling=sampling,
     )
     with atomic_path(args.output) as tmp:
         tmp.write_text(text, encoding="utf-8")
