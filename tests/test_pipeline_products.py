@@ -162,3 +162,11 @@ def test_phase_diagram_reference_numbers(products):
     assert float(pd["gamma0_phi_c_reference"]) == pytest.approx(0.82, rel=1e-12)
     assert float(pd["window_volume"]) > 0
     assert json.loads(pd.attrs["config_json"])["inputs"] == [str(products["hamaker"])]
+
+
+def test_first_contact_counts_periods_from_one():
+    from sheared.analysis.tables import first_contact
+
+    assert first_contact(np.array([0.0, 0.0, 0.004, 0.0])) == (3.0, 4)
+    first, periods = first_contact(np.zeros(5))
+    assert np.isnan(first) and periods == 5

@@ -22,6 +22,7 @@ needed variables are missing is an :class:`~sheared.analysis.AnalysisError` nami
 from __future__ import annotations
 
 import json
+import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -235,12 +236,20 @@ def steady_viscosity_table(products: Sequence[ProductLike]) -> xr.Dataset:
     return finish(xr.Dataset(data, coords=coords), loaded, title="steady-shear runs: rheology")
 
 
+def first_contact(f_a: np.ndarray) -> tuple[float, int]:
+    """(first period with ``f_a > 0``, counted from 1, or NaN if none; periods in the series)."""
+    f_a = np.asarray(f_a, dtype=float)
+    hits = np.flatnonzero(f_a > 0)
+    return (float(hits[0] + 1) if hits.size else math.nan), int(f_a.size)
+
+
 def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
     """Diffusivities, active fractions and pooled cluster sizes of oscillatory runs (Fig. 4).
 
     Variables: ``D``, ``D_se`` (case, xyz) in a_1^2 per unit accumulated strain;
     ``f_a_inf``, ``f_a_inf_se`` (contact definition) and ``f_a_disp_inf``,
-    ``f_a_disp_inf_se`` (displacement definition); ``clustered_fraction`` (case, the mean over
+    ``f_a_disp_inf_se`` (displacement definition); ``first_contact_period`` (case, NaN if the
+    run had no contact) and ``periods_run``; ``clustered_fraction`` (case, the mean over
     the analysed frames); over dimension ``cluster``: ``cluster_size`` and ``cluster_case``
     (every cluster of two or more particles, pooled over frames and runs).
     """
@@ -249,7 +258,7 @@ def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
         raise AnalysisError("a microstructure table needs at least one run")
     needed = ["D", "D_se", "f_a_inf", "f_a_inf_se", "f_a_disp_inf", "f_a_disp_inf_se"]
     for ds in loaded:
-        _require(ds, [*needed, "size", "clustered_fraction"], "a microstructure table")
+        _require(ds, [*needed, "f_a", "size", "clustered_fraction"], "a microstructure table")
     data: dict[str, xr.DataArray] = {}
     for name in needed:
         first = loaded[0][name]
@@ -259,6 +268,18 @@ def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
             units=first.attrs["units"],
             long_name=first.attrs["long_name"],
         )
+    # When attraction acts: contacts need many periods to form (docs/analysis.md), so the first
+    # period with a contact tells whether a run was long enough to see them at all.
+    first, periods = zip(*(first_contact(ds["f_a"].values) for ds in loaded), strict=True)
+    data["first_contact_period"] = variable(
+        np.asarray(first, dtype=float),
+        "case",
+        units="1",
+        long_name="first period with a contact, counted from 1 (NaN: none in the run)",
+    )
+    data["periods_run"] = variable(
+        np.asarray(periods, dtype=np.int64), "case", units="1", long_name="periods in the run"
+    )
     data["clustered_fraction"] = variable(
         np.asarray([float(ds["clustered_fraction"].mean()) for ds in loaded]),
         "case",

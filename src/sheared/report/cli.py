@@ -70,6 +70,7 @@ def _summary(config: dict) -> dict[str, object]:
     defaults = config.get("run_defaults") or {}
     return {
         "N": defaults.get("N", "n/a"),
+        "PackingMinGap": defaults.get("packing_min_gap", "n/a"),
         "Integrator": (defaults.get("integrator") or {}).get("scheme", "n/a"),
         "Periods": (sweeps.get("oscillatory") or {}).get("periods", "n/a"),
         "NumOscillatory": len(run_ids(config, "oscillatory")) if sweeps else "n/a",

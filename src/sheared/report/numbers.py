@@ -130,6 +130,8 @@ class Results:
     gamma0_omega_c_se: float = math.nan
     gamma0_phi_c: float = math.nan
     window_volume: float = math.nan
+    #: (phi, Sr) -> (first period with a contact or NaN, periods run), microstructure runs
+    first_contact: dict[tuple[float, float], tuple[float, int]] = field(default_factory=dict)
     notes: dict[str, str] = field(default_factory=dict)
 
 
@@ -202,6 +204,15 @@ def extract_results(
             setattr(r, f"{attr}_se", _f(microstructure, f"{attr}_se"))
         elif f"{prefix}_note" in microstructure.attrs:
             r.notes[f"{prefix}_note"] = str(microstructure.attrs[f"{prefix}_note"])
+    if "first_contact_period" in microstructure:
+        for phi, sr, first, periods in zip(
+            microstructure["case_phi"].values,
+            microstructure["Sr"].values,
+            microstructure["first_contact_period"].values,
+            microstructure["periods_run"].values,
+            strict=True,
+        ):
+            r.first_contact[(float(phi), float(sr))] = (float(first), int(periods))
     if int(microstructure["pn_fitted"]):
         r.pn_exponent = _f(microstructure, "pn_exponent")
         r.pn_exponent_se = _f(microstructure, "pn_exponent_se")
@@ -723,6 +734,33 @@ def claims_reasons_tex(claims: Sequence[Claim]) -> str:
     return "%\n".join(lines)
 
 
+def first_contact_table_tex(first_contact: Mapping[tuple[float, float], tuple[float, int]]) -> str:
+    """A ``tabular`` with one row per Sr and one column per phi: the first period with a
+    contact in that run, or "none in M" (M the run's periods)."""
+    if not first_contact:
+        return r"\mbox{n/a}"
+    phis = sorted({phi for phi, _ in first_contact})
+    srs = sorted({sr for _, sr in first_contact})
+    header = " & ".join(
+        [r"\textbf{Sr}", *(rf"\textbf{{phi = {tex_escape(_phi_pct(p))}}}" for p in phis)]
+    )
+    lines = [
+        rf"\begin{{tabular}}{{@{{}}l{'r' * len(phis)}@{{}}}}",
+        rf"\hline {header}\tabularnewline \hline",
+    ]
+    for sr in srs:
+        cells = [f"{sr:g}"]
+        for phi in phis:
+            if (phi, sr) not in first_contact:
+                cells.append("")
+                continue
+            first, periods = first_contact[(phi, sr)]
+            cells.append(f"none in {periods}" if _missing(first) else f"{first:.0f}")
+        lines.append(" & ".join(cells) + r"\tabularnewline")
+    lines += [r"\hline", r"\end{tabular}"]
+    return "%\n".join(lines)
+
+
 def sampling_table_tex(this: Sampling, reference: Sampling) -> str:
     """A ``tabular`` of this run's oscillatory sampling against the reference config's."""
     lines = [
@@ -824,6 +862,12 @@ def numbers_tex(
         _macro("ExperimentData", "synthetic" if results.experiment_synthetic else "measured")
     )
     out += sampling_macros(sampling)
+    seen = [f for f, _ in results.first_contact.values() if not _missing(f)]
+    out += [
+        _macro("RunFirstContactTable", first_contact_table_tex(results.first_contact)),
+        _macro("NumRunsWithContact", str(len(seen))),
+        _macro("NumRunsContactTabled", str(len(results.first_contact))),
+    ]
     out.append(_macro("ClaimsTable", claims_table_tex(claims)))
     out.append(_macro("ClaimsReasons", claims_reasons_tex(claims)))
     return "\n".join(out) + "\n"
