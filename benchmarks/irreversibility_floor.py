@@ -38,8 +38,10 @@ from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
 
-def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> dict:
-    """Long absorbing runs (Sr = inf, gamma0 = 0.05) at each sampling density: any contact is
+def spurious_contacts(
+    integrator: dict, densities: list[int], periods: int, gamma0: float = 0.05
+) -> dict:
+    """Long absorbing runs (Sr = inf, ``gamma0``) at each sampling density: any contact is
     numerical, because the exact dynamics keeps every gap of the seed state. Eight periods
     cannot show this: at 50 samples per period the first spurious contact comes after ~25
     periods, at 100 after ~220, and the active fraction then grows."""
@@ -48,7 +50,7 @@ def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> d
     late_msd = np.full(len(densities), np.nan)
     cpu = np.full(len(densities), np.nan)
     for k, samples in enumerate(densities):
-        cpu[k], ds = timed_run(seed_run_config("inf", 0.05, periods, integrator, samples))
+        cpu[k], ds = timed_run(seed_run_config("inf", gamma0, periods, integrator, samples))
         active, first[k] = active_per_period(ds)
         final_active[k] = active[-10:].mean()
         late_msd[k] = msd_per_period(ds)[-20:].mean()

@@ -34,7 +34,7 @@ rule benchmark_integrator:
         f"{RESULTS}/benchmarks/{{name}}.pdf",
         f"{RESULTS}/benchmarks/{{name}}.png",
     wildcard_constraints:
-        name="work_precision|irreversibility_floor|stability|scaling|attraction_onset",
+        name="work_precision|irreversibility_floor|stability|scaling|attraction_onset|spurious_contacts",
     log:
         f"{RESULTS}/logs/benchmarks/{{name}}.log",
     benchmark:
@@ -109,6 +109,7 @@ rule benchmarks:
                 "stability",
                 "scaling",
                 "attraction_onset",
+                "spurious_contacts",
             ],
             ext=["nc", "pdf", "png"],
         ),
