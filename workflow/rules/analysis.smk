@@ -6,7 +6,8 @@ from sheared.sweeps import budget_run_ids, microstructure_run_ids, run_ids
 
 rule analyse_run:
     input:
-        f"{RESULTS}/runs/{{run}}.nc",
+        run=f"{RESULTS}/runs/{{run}}.nc",
+        code=RUN_ANALYSIS_CODE,
     output:
         f"{ANALYSIS_DIR}/runs/{{run}}.nc",
     log:
@@ -20,12 +21,13 @@ rule analyse_run:
     conda:
         SHEARED_ENV
     shell:
-        "sheared analyse {input:q} -o {output:q} > {log:q} 2>&1"
+        "sheared analyse {input.run:q} -o {output:q} > {log:q} 2>&1"
 
 
 rule aggregate_viscosity:
     input:
-        analyses(run_ids(config)),
+        products=analyses(run_ids(config)),
+        code=TABLES_CODE,
     output:
         oscillatory=f"{TABLES_DIR}/oscillatory.nc",
         steady=f"{TABLES_DIR}/steady.nc",
@@ -40,13 +42,14 @@ rule aggregate_viscosity:
     conda:
         SHEARED_ENV
     shell:
-        "sheared aggregate viscosity {input:q} --oscillatory-out {output.oscillatory:q}"
+        "sheared aggregate viscosity {input.products:q} --oscillatory-out {output.oscillatory:q}"
         " --steady-out {output.steady:q} > {log:q} 2>&1"
 
 
 rule aggregate_microstructure:
     input:
-        analyses(microstructure_run_ids(config)),
+        products=analyses(microstructure_run_ids(config)),
+        code=TABLES_CODE,
     output:
         f"{TABLES_DIR}/microstructure.nc",
     log:
@@ -60,12 +63,13 @@ rule aggregate_microstructure:
     conda:
         SHEARED_ENV
     shell:
-        "sheared aggregate microstructure {input:q} -o {output:q} > {log:q} 2>&1"
+        "sheared aggregate microstructure {input.products:q} -o {output:q} > {log:q} 2>&1"
 
 
 rule stress_budget:
     input:
-        analyses(budget_run_ids(config)),
+        products=analyses(budget_run_ids(config)),
+        code=TABLES_CODE,
     output:
         f"{TABLES_DIR}/budget.nc",
     log:
@@ -79,13 +83,14 @@ rule stress_budget:
     conda:
         SHEARED_ENV
     shell:
-        "sheared aggregate budget {input:q} -o {output:q} > {log:q} 2>&1"
+        "sheared aggregate budget {input.products:q} -o {output:q} > {log:q} 2>&1"
 
 
 rule fit_rheology:
     input:
         oscillatory=rules.aggregate_viscosity.output.oscillatory,
         steady=rules.aggregate_viscosity.output.steady,
+        code=FITS_CODE,
     output:
         f"{FITS_DIR}/rheology.nc",
     params:
@@ -110,6 +115,7 @@ rule fit_microstructure:
     input:
         microstructure=rules.aggregate_microstructure.output[0],
         rheology=rules.fit_rheology.output[0],
+        code=FITS_CODE,
     output:
         f"{FITS_DIR}/microstructure.nc",
     log:
@@ -131,6 +137,7 @@ rule hamaker:
     input:
         master_curve=rules.ingest_experiments.output.master_curve,
         rheology=rules.fit_rheology.output[0],
+        code=FITS_CODE,
     output:
         f"{FITS_DIR}/hamaker.nc",
     params:
@@ -153,7 +160,8 @@ rule hamaker:
 
 rule phase_diagram:
     input:
-        rules.hamaker.output[0],
+        hamaker=rules.hamaker.output[0],
+        code=FITS_CODE,
     output:
         f"{FITS_DIR}/phase_diagram.nc",
     log:
@@ -167,4 +175,4 @@ rule phase_diagram:
     conda:
         SHEARED_ENV
     shell:
-        "sheared phase-diagram --hamaker {input:q} -o {output:q} > {log:q} 2>&1"
+        "sheared phase-diagram --hamaker {input.hamaker:q} -o {output:q} > {log:q} 2>&1"

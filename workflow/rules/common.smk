@@ -59,9 +59,30 @@ def _in_report(path, name):
     return report(path, caption=f"../report/{name}.rst", category="Figures", subcategory=name)
 
 
+def module_sources(*modules):
+    """Source files of the package modules a rule's products are computed by (the installed
+    package's own files). Listed as inputs, so that editing them reruns the rule: Snakemake
+    tracks only a rule's own code. Simulations do not list theirs (a refactoring of the
+    engine must not rerun every run); analyses, tables, fits and figures do."""
+    return [find_spec(m).origin for m in modules]
+
+
 def figure_sources(*modules):
-    """Source files of the modules that draw a figure (the installed package's own files)."""
-    return [find_spec(m).origin for m in ("sheared.figures.style", *modules)]
+    """Source files of the modules that draw a figure."""
+    return module_sources("sheared.figures.style", *modules)
+
+
+# The analysis modules behind each stage (analysis.smk).
+RUN_ANALYSIS_CODE = module_sources(
+    *(
+        f"sheared.analysis.{m}"
+        for m in ("aggregate", "rheology", "diffusion", "activity", "clusters", "stats", "powerlaw")
+    )
+)
+TABLES_CODE = module_sources("sheared.analysis.tables")
+FITS_CODE = module_sources(
+    *(f"sheared.analysis.{m}" for m in ("pipeline", "fits", "hamaker", "phase_diagram"))
+)
 
 
 # The paper-fidelity config (the embedded default overlaid with workflow/configs/paper.yaml,

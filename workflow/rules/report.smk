@@ -14,7 +14,7 @@ rule numbers:
         budget=rules.stress_budget.output[0],
         figures=rules.figures.input,
         # the claims' rules and tolerances: editing them re-decides the statuses
-        code=find_spec("sheared.report.numbers").origin,
+        code=module_sources("sheared.report.numbers", "sheared.report.sampling"),
     output:
         tex=NUMBERS_TEX,
         claims=f"{RESULTS}/report/claims.csv",
