@@ -248,19 +248,20 @@ def test_per_phi_notes_read_as_words():
     assert note_text("[1, 2]") == "[1, 2]"
 
 
-def test_first_contact_table_has_a_row_per_sr_and_a_column_per_phi():
-    from sheared.report.numbers import first_contact_table_tex
+def test_contact_onset_table_has_a_row_per_sr_and_a_column_per_phi():
+    from sheared.report.numbers import contact_onset_table_tex
 
-    table = first_contact_table_tex(
+    nan = math.nan
+    table = contact_onset_table_tex(
         {
-            (0.4, 0.3): (24.0, 80),
-            (0.4, 1000.0): (math.nan, 80),
-            (0.5, 0.3): (1.0, 80),
+            (0.4, 0.3): (1.0, 24.0, 80),
+            (0.4, 1000.0): (1.0, nan, 80),
+            (0.5, 0.3): (nan, nan, 80),
         }
     )
     rows = table.split(r"\tabularnewline")[1:-1]
     assert len(rows) == 2
-    assert rows[0].split("&")[1:] == [" 24 ", " 1"]
+    assert rows[0].split("&")[1:] == [" 24 ", " from the start"]
     assert "1000" in rows[1] and "none in 80" in rows[1]
     assert rows[1].rstrip().endswith("&")  # no run at phi = 0.5, Sr = 1000: an empty cell
-    assert first_contact_table_tex({}) == r"\mbox{n/a}"
+    assert contact_onset_table_tex({}) == r"\mbox{n/a}"

@@ -164,9 +164,12 @@ def test_phase_diagram_reference_numbers(products):
     assert json.loads(pd.attrs["config_json"])["inputs"] == [str(products["hamaker"])]
 
 
-def test_first_contact_counts_periods_from_one():
-    from sheared.analysis.tables import first_contact
+def test_contact_onset_is_the_first_contact_after_a_contact_free_period():
+    from sheared.analysis.tables import contact_onset
 
-    assert first_contact(np.array([0.0, 0.0, 0.004, 0.0])) == (3.0, 4)
-    first, periods = first_contact(np.zeros(5))
-    assert np.isnan(first) and periods == 5
+    # the packing's contact closes in period 2; attraction makes a new one in period 4
+    assert contact_onset(np.array([0.004, 0.0, 0.0, 0.004, 0.0])) == (2.0, 4.0, 5)
+    free, onset, periods = contact_onset(np.zeros(5))
+    assert free == 1.0 and np.isnan(onset) and periods == 5
+    free, onset, _ = contact_onset(np.full(3, 0.01))  # never free of contacts
+    assert np.isnan(free) and np.isnan(onset)

@@ -236,11 +236,21 @@ def steady_viscosity_table(products: Sequence[ProductLike]) -> xr.Dataset:
     return finish(xr.Dataset(data, coords=coords), loaded, title="steady-shear runs: rheology")
 
 
-def first_contact(f_a: np.ndarray) -> tuple[float, int]:
-    """(first period with ``f_a > 0``, counted from 1, or NaN if none; periods in the series)."""
+def contact_onset(f_a: np.ndarray) -> tuple[float, float, int]:
+    """(first contact-free period, first period with a contact after it, periods in the
+    series); periods counted from 1, NaN where there is none.
+
+    A run can start with contacts that its first strain closes and reopens (the packing's
+    closest pairs); the onset is the first contact once the run has been free of contacts,
+    which is what attraction, or integration error, makes later.
+    """
     f_a = np.asarray(f_a, dtype=float)
-    hits = np.flatnonzero(f_a > 0)
-    return (float(hits[0] + 1) if hits.size else math.nan), int(f_a.size)
+    free = np.flatnonzero(f_a == 0)
+    if not free.size:
+        return math.nan, math.nan, int(f_a.size)
+    after = np.flatnonzero(f_a[free[0] :] > 0)
+    onset = float(free[0] + after[0] + 1) if after.size else math.nan
+    return float(free[0] + 1), onset, int(f_a.size)
 
 
 def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
@@ -248,8 +258,9 @@ def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
 
     Variables: ``D``, ``D_se`` (case, xyz) in a_1^2 per unit accumulated strain;
     ``f_a_inf``, ``f_a_inf_se`` (contact definition) and ``f_a_disp_inf``,
-    ``f_a_disp_inf_se`` (displacement definition); ``first_contact_period`` (case, NaN if the
-    run had no contact) and ``periods_run``; ``clustered_fraction`` (case, the mean over
+    ``f_a_disp_inf_se`` (displacement definition); ``contact_free_period`` and
+    ``contact_onset_period`` (case, :func:`contact_onset`), ``periods_run``;
+    ``clustered_fraction`` (case, the mean over
     the analysed frames); over dimension ``cluster``: ``cluster_size`` and ``cluster_case``
     (every cluster of two or more particles, pooled over frames and runs).
     """
@@ -270,12 +281,18 @@ def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
         )
     # When attraction acts: contacts need many periods to form (docs/analysis.md), so the first
     # period with a contact tells whether a run was long enough to see them at all.
-    first, periods = zip(*(first_contact(ds["f_a"].values) for ds in loaded), strict=True)
-    data["first_contact_period"] = variable(
-        np.asarray(first, dtype=float),
+    free, onset, periods = zip(*(contact_onset(ds["f_a"].values) for ds in loaded), strict=True)
+    data["contact_free_period"] = variable(
+        np.asarray(free, dtype=float),
         "case",
         units="1",
-        long_name="first period with a contact, counted from 1 (NaN: none in the run)",
+        long_name="first period without any contact, counted from 1 (NaN: none)",
+    )
+    data["contact_onset_period"] = variable(
+        np.asarray(onset, dtype=float),
+        "case",
+        units="1",
+        long_name="first period with a contact after a contact-free one (NaN: none)",
     )
     data["periods_run"] = variable(
         np.asarray(periods, dtype=np.int64), "case", units="1", long_name="periods in the run"

@@ -130,8 +130,9 @@ class Results:
     gamma0_omega_c_se: float = math.nan
     gamma0_phi_c: float = math.nan
     window_volume: float = math.nan
-    #: (phi, Sr) -> (first period with a contact or NaN, periods run), microstructure runs
-    first_contact: dict[tuple[float, float], tuple[float, int]] = field(default_factory=dict)
+    #: (phi, Sr) -> (first contact-free period, contact onset after it, periods run), NaN
+    #: where none; the microstructure runs (sheared.analysis.tables.contact_onset)
+    contact_onset: dict[tuple[float, float], tuple[float, float, int]] = field(default_factory=dict)
     notes: dict[str, str] = field(default_factory=dict)
 
 
@@ -204,15 +205,16 @@ def extract_results(
             setattr(r, f"{attr}_se", _f(microstructure, f"{attr}_se"))
         elif f"{prefix}_note" in microstructure.attrs:
             r.notes[f"{prefix}_note"] = str(microstructure.attrs[f"{prefix}_note"])
-    if "first_contact_period" in microstructure:
-        for phi, sr, first, periods in zip(
+    if "contact_onset_period" in microstructure:
+        for phi, sr, free, onset, periods in zip(
             microstructure["case_phi"].values,
             microstructure["Sr"].values,
-            microstructure["first_contact_period"].values,
+            microstructure["contact_free_period"].values,
+            microstructure["contact_onset_period"].values,
             microstructure["periods_run"].values,
             strict=True,
         ):
-            r.first_contact[(float(phi), float(sr))] = (float(first), int(periods))
+            r.contact_onset[(float(phi), float(sr))] = (float(free), float(onset), int(periods))
     if int(microstructure["pn_fitted"]):
         r.pn_exponent = _f(microstructure, "pn_exponent")
         r.pn_exponent_se = _f(microstructure, "pn_exponent_se")
@@ -734,13 +736,16 @@ def claims_reasons_tex(claims: Sequence[Claim]) -> str:
     return "%\n".join(lines)
 
 
-def first_contact_table_tex(first_contact: Mapping[tuple[float, float], tuple[float, int]]) -> str:
-    """A ``tabular`` with one row per Sr and one column per phi: the first period with a
-    contact in that run, or "none in M" (M the run's periods)."""
-    if not first_contact:
+def contact_onset_table_tex(
+    contact_onset: Mapping[tuple[float, float], tuple[float, float, int]],
+) -> str:
+    """A ``tabular`` with one row per Sr and one column per phi: the period of the first
+    contact after the run has been free of contacts, "none in M" (M the run's periods) if
+    there was none, or "from the start" if the run was never free of contacts."""
+    if not contact_onset:
         return r"\mbox{n/a}"
-    phis = sorted({phi for phi, _ in first_contact})
-    srs = sorted({sr for _, sr in first_contact})
+    phis = sorted({phi for phi, _ in contact_onset})
+    srs = sorted({sr for _, sr in contact_onset})
     header = " & ".join(
         [r"\textbf{Sr}", *(rf"\textbf{{phi = {tex_escape(_phi_pct(p))}}}" for p in phis)]
     )
@@ -751,11 +756,14 @@ def first_contact_table_tex(first_contact: Mapping[tuple[float, float], tuple[fl
     for sr in srs:
         cells = [f"{sr:g}"]
         for phi in phis:
-            if (phi, sr) not in first_contact:
+            if (phi, sr) not in contact_onset:
                 cells.append("")
                 continue
-            first, periods = first_contact[(phi, sr)]
-            cells.append(f"none in {periods}" if _missing(first) else f"{first:.0f}")
+            free, onset, periods = contact_onset[(phi, sr)]
+            if _missing(free):
+                cells.append("from the start")
+            else:
+                cells.append(f"none in {periods}" if _missing(onset) else f"{onset:.0f}")
         lines.append(" & ".join(cells) + r"\tabularnewline")
     lines += [r"\hline", r"\end{tabular}"]
     return "%\n".join(lines)
@@ -862,11 +870,12 @@ def numbers_tex(
         _macro("ExperimentData", "synthetic" if results.experiment_synthetic else "measured")
     )
     out += sampling_macros(sampling)
-    seen = [f for f, _ in results.first_contact.values() if not _missing(f)]
+    onsets = results.contact_onset.values()
     out += [
-        _macro("RunFirstContactTable", first_contact_table_tex(results.first_contact)),
-        _macro("NumRunsWithContact", str(len(seen))),
-        _macro("NumRunsContactTabled", str(len(results.first_contact))),
+        _macro("RunContactOnsetTable", contact_onset_table_tex(results.contact_onset)),
+        _macro("NumRunsContactOnset", str(sum(not _missing(o) for _, o, _ in onsets))),
+        _macro("NumRunsContactFromStart", str(sum(_missing(f) for f, _, _ in onsets))),
+        _macro("NumRunsContactTabled", str(len(results.contact_onset))),
     ]
     out.append(_macro("ClaimsTable", claims_table_tex(claims)))
     out.append(_macro("ClaimsReasons", claims_reasons_tex(claims)))
