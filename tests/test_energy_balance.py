@@ -311,8 +311,13 @@ def test_many_body_period_is_balanced(tmp_path, integrator, gamma0, limit):
 def test_unstable_verlet_step_fails_the_balance_not_the_overlap_check(tmp_path):
     """dt = 6e-6 at St = 0.005 exceeds the squeeze-mode limit (~0.5 m_red / X_A(h_inner)): the
     run completes with finite stresses and overlaps below 5% a_1, but a close pair rings and
-    the scheme creates energy: the dissipation exceeds the input many times over."""
-    ds = many_body(tmp_path, {"scheme": "verlet", "St": 0.005, "dt": 6e-6})
+    the scheme creates energy: the dissipation exceeds the input many times over. The packing's
+    smallest gap is the lubrication cutoff, so that close pairs exist from the first step."""
+    ds = many_body(
+        tmp_path,
+        {"scheme": "verlet", "St": 0.005, "dt": 6e-6},
+        initial={"packing": "random", "min_gap": 1e-3},
+    )
     assert np.isfinite(ds.stress.values).all() and float(ds.max_overlap.max()) < 0.05
     dissipated = float(ds.energy_dissipated.sum("dissipation")[-1])
     assert dissipated > 100 * float(ds.energy_input[-1])

@@ -94,7 +94,8 @@ def test_reference_scheme_is_first_order_for_drag(tmp_path):
 
 
 def n100_config(tmp_path, scheme, **integrator):
-    packing = random_packing(100, 0.4, seed=2)
+    # gaps down to the lubrication cutoff, so that the first period has contacts to compare
+    packing = random_packing(100, 0.4, seed=2, min_gap=1e-3)
     seed = tmp_path / "n100.dat"
     write_seed_file(packing, seed)
     return base_config(

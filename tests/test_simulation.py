@@ -169,7 +169,8 @@ def test_two_sphere_squeeze_under_attraction_matches_overdamped_rate(tmp_path):
 def small_run(tmp_path, **overrides):
     from sheared.packing import random_packing
 
-    packing = random_packing(40, 0.35, seed=3)
+    # gaps down to the lubrication cutoff: the restart must carry contacts and their springs
+    packing = random_packing(40, 0.35, seed=3, min_gap=1e-3)
     seed = tmp_path / "small.dat"
     write_seed_file(packing, seed)
     config = base_config(
