@@ -14,8 +14,9 @@ from sheared.provenance import library_versions, utc_timestamp
 
 RESULTS = Path(os.environ.get("SHEARED_BENCHMARK_DIR", "results/benchmarks"))
 SEEDS = Path(__file__).resolve().parents[1] / "tests" / "fixtures" / "seeds"
-#: the authors' phi = 0.40, N = 500 initial configuration
-SEED_FILE_PHI40 = SEEDS / "D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat"
+#: the authors' N = 500 initial configurations, by volume fraction
+SEED_FILES = {phi: SEEDS / f"D3N500VF{phi}Bidi1.4_0.5Cubic_1_.dat" for phi in (0.4, 0.5)}
+SEED_FILE_PHI40 = SEED_FILES[0.4]
 
 
 def machine() -> dict[str, Any]:
@@ -100,19 +101,21 @@ def save_plot(fig, name: str) -> None:
         fig.savefig(RESULTS / f"{name}.{ext}", dpi=150)
 
 
-def seed_run_config(sr, gamma0: float, periods: int, integrator: dict, per_period: int) -> dict:
-    """Oscillatory run from the authors' phi = 0.40 seed (N = 500, mu_c = 0.5); ``sr`` may be
-    "inf" (or math.inf) for no attraction."""
+def seed_run_config(
+    sr, gamma0: float, periods: int, integrator: dict, per_period: int, phi: float = 0.4
+) -> dict:
+    """Oscillatory run from the authors' seed at ``phi`` (0.4 or 0.5; N = 500, mu_c = 0.5);
+    ``sr`` may be "inf" (or math.inf) for no attraction."""
     return {
         "protocol": "oscillatory",
-        "phi": 0.4,
+        "phi": phi,
         "N": 500,
         "gamma0": gamma0,
         "Sr": "inf" if sr == "inf" or sr == float("inf") else sr,
         "mu_c": 0.5,
         "progress": False,
         "length": {"periods": periods},
-        "initial": {"packing": "file", "file": str(SEED_FILE_PHI40)},
+        "initial": {"packing": "file", "file": str(SEED_FILES[phi])},
         "integrator": integrator,
         "sampling": {"per_period": per_period},
     }

@@ -18,7 +18,8 @@ error alone makes a first contact after some hundreds of periods at coarser step
 (irreversibility_floor.py), and only contacts well before the control's are attraction's.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/attraction_onset.py [--quick]
-Writes results/benchmarks/attraction_onset.{nc,pdf,png}.
+  [--phi 0.5] [--sr 30 100] [--samples 400] [--max-periods 800] [--name NAME]
+Writes results/benchmarks/NAME.{nc,pdf,png} (default NAME: attraction_onset).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ import numpy as np
 import xarray as xr
 from _common import (
     RESULTS,
-    SEED_FILE_PHI40,
+    SEED_FILES,
     active_per_period,
     machine,
     msd_per_period,
@@ -53,12 +54,21 @@ def main() -> None:
     parser.add_argument("--periods-per-sr", type=float, default=60.0)
     parser.add_argument("--min-periods", type=int, default=30)
     parser.add_argument("--samples", type=int, default=200, help="samples (steps) per period")
+    parser.add_argument(
+        "--max-periods", type=int, default=None, help="cap on the run length (default: none)"
+    )
+    parser.add_argument("--phi", type=float, choices=[0.4, 0.5], default=0.4, help="seed state")
+    parser.add_argument(
+        "--name", default="attraction_onset", help="result file name (without extension)"
+    )
     parser.add_argument("--quick", action="store_true", help="Sr = 0.3 and 1 only")
     args = parser.parse_args()
     srs = [0.3, 1.0] if args.quick else sorted(args.sr)
     integrator, sampling = package_defaults("implicit")
     sampling = {**sampling, "per_period": args.samples}
     periods = [max(args.min_periods, math.ceil(args.periods_per_sr * sr)) for sr in srs]
+    if args.max_periods is not None:
+        periods = [min(m, args.max_periods) for m in periods]
     # the control: no attraction, as long as the longest attractive run
     srs.append(math.inf)
     periods.append(max(periods))
@@ -69,7 +79,7 @@ def main() -> None:
     first = np.full(len(srs), np.nan)
     cpu = np.full(len(srs), np.nan)
     for s, (sr, m) in enumerate(zip(srs, periods, strict=True)):
-        config = seed_run_config(sr, 0.05, m, integrator, sampling["per_period"])
+        config = seed_run_config(sr, 0.05, m, integrator, sampling["per_period"], args.phi)
         cpu[s], ds = timed_run(config)
         fa, first[s] = active_per_period(ds)
         active[s, :m] = fa
@@ -122,7 +132,7 @@ def main() -> None:
                 "periods": periods,
                 "integrator": integrator,
                 "sampling": sampling,
-                "seed_file": SEED_FILE_PHI40.name,
+                "seed_file": SEED_FILES[args.phi].name,
             },
             "onset of attraction-driven contacts against Sr and run length",
             extra={"machine": json.dumps(machine())},
@@ -135,11 +145,11 @@ def main() -> None:
         print(
             f"first-contact period ~ Sr^{float(fit.exponent):.2f} +- {float(fit.exponent_se):.2f}"
         )
-    write_dataset(ds, RESULTS / "attraction_onset.nc")
-    plot(ds)
+    write_dataset(ds, RESULTS / f"{args.name}.nc")
+    plot(ds, args.name, args.phi)
 
 
-def plot(ds: xr.Dataset) -> None:
+def plot(ds: xr.Dataset, name: str, phi: float) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -169,9 +179,9 @@ def plot(ds: xr.Dataset) -> None:
         bx.legend(fontsize=7)
     bx.set_xlabel("Sr")
     bx.set_ylabel("first period with a contact")
-    fig.suptitle("implicit, phi = 0.40, gamma0 = 0.05, authors' seed", fontsize=8)
+    fig.suptitle(f"implicit, phi = {phi:.2f}, gamma0 = 0.05, authors' seed", fontsize=8)
     fig.tight_layout()
-    save_plot(fig, "attraction_onset")
+    save_plot(fig, name)
 
 
 if __name__ == "__main__":
