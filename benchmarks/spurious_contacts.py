@@ -32,8 +32,14 @@ def main() -> None:
     parser.add_argument("--samples", type=int, nargs="+", default=[400])
     parser.add_argument("--periods", type=int, default=1200)
     parser.add_argument("--gamma0", type=float, default=0.05)
+    parser.add_argument(
+        "--cg-tolerance", type=float, default=None, help="CG residual (default: the package's)"
+    )
+    parser.add_argument("--name", default="spurious_contacts", help="result file name")
     args = parser.parse_args()
     integrator, _ = package_defaults("implicit")
+    if args.cg_tolerance is not None:
+        integrator["cg_tolerance"] = args.cg_tolerance
     warm_up()
     found = spurious_contacts(integrator, args.samples, args.periods, gamma0=args.gamma0)
     # Strain per step at the peak rate (time unit 1/(gamma0 omega), so a period is
@@ -61,11 +67,11 @@ def main() -> None:
             extra={"machine": json.dumps(machine())},
         ),
     )
-    write_dataset(ds, RESULTS / "spurious_contacts.nc")
-    plot(ds, args.periods)
+    write_dataset(ds, RESULTS / f"{args.name}.nc")
+    plot(ds, args.periods, args.name)
 
 
-def plot(ds: xr.Dataset, periods: int) -> None:
+def plot(ds: xr.Dataset, periods: int, name: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -88,7 +94,7 @@ def plot(ds: xr.Dataset, periods: int) -> None:
     ax.legend(fontsize=7)
     ax.set_title("absorbing state (Sr = inf), authors' phi = 0.40 seed", fontsize=8)
     fig.tight_layout()
-    save_plot(fig, "spurious_contacts")
+    save_plot(fig, name)
 
 
 if __name__ == "__main__":
