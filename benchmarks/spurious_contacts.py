@@ -1,15 +1,18 @@
-"""When the integrator makes its first contact in an absorbing state, at finer steps than
-irreversibility_floor.py's long runs: the horizon up to which a run's contacts can be read as
-physical.
+"""When the integrator makes its first contact in an absorbing state, against the step and the
+CG residual: the horizon up to which a run's contacts can be read as physical.
 
 Without attraction (Sr = inf) at gamma0 = 0.05 the exact dynamics keeps every gap of the
-authors' phi = 0.40 seed state open, so the first contact is numerical. irreversibility_floor.py
-runs 400 periods at 200, 100, 50 and 25 samples (steps) per period; this script extends the
-series to finer steps and longer runs, to choose the step of runs that must stay contact-free
-for thousands of periods (workflow/configs/paper.yaml).
+authors' phi = 0.40 seed state open (Stokes flow is reversible and no pair touches), so the
+first contact is numerical. irreversibility_floor.py runs 400 periods at 200, 100, 50 and 25
+samples (steps) per period at the default CG residual; this script runs longer and varies the
+residual too, to choose the settings of runs that must stay contact-free for a thousand
+periods (workflow/configs/paper.yaml).
 
-Usage: NUMBA_NUM_THREADS=1 python benchmarks/spurious_contacts.py [--samples 400] [--periods 1200]
-Writes results/benchmarks/spurious_contacts.{nc,pdf,png}.
+A setting is SAMPLES:CG_RESIDUAL (the implicit steps land on every sample; dt_max caps them).
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/spurious_contacts.py
+  [--settings 200:1e-5 400:1e-5 200:1e-7 50:1e-7] [--periods 1000] [--name NAME]
+Writes results/benchmarks/NAME.{nc,pdf,png} (default NAME: spurious_contacts).
 """
 
 from __future__ import annotations
@@ -27,43 +30,77 @@ from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
 
+def setting(text: str) -> tuple[int, float]:
+    """``SAMPLES:CG`` -> (samples per period, CG residual)."""
+    try:
+        samples, cg = text.split(":")
+        return int(samples), float(cg)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(
+            f"setting {text!r}: expected SAMPLES:CG_RESIDUAL, e.g. 200:1e-7"
+        ) from exc
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--samples", type=int, nargs="+", default=[400])
-    parser.add_argument("--periods", type=int, default=1200)
-    parser.add_argument("--gamma0", type=float, default=0.05)
     parser.add_argument(
-        "--cg-tolerance", type=float, default=None, help="CG residual (default: the package's)"
+        "--settings",
+        type=setting,
+        nargs="+",
+        default=[(200, 1e-5), (400, 1e-5), (200, 1e-7), (50, 1e-7)],
     )
+    parser.add_argument("--periods", type=int, default=1000)
+    parser.add_argument("--gamma0", type=float, default=0.05)
     parser.add_argument("--name", default="spurious_contacts", help="result file name")
     args = parser.parse_args()
-    integrator, _ = package_defaults("implicit")
-    if args.cg_tolerance is not None:
-        integrator["cg_tolerance"] = args.cg_tolerance
+    default, _ = package_defaults("implicit")
     warm_up()
-    found = spurious_contacts(integrator, args.samples, args.periods, gamma0=args.gamma0)
+    rows = []
+    for samples, cg in args.settings:
+        found = spurious_contacts(
+            {**default, "cg_tolerance": cg}, [samples], args.periods, gamma0=args.gamma0
+        )
+        rows.append({k: v[1][0] for k, v in found.items() if k != "long_samples"})
+    dim = "setting"
+    attrs = {k: v[2] for k, v in found.items() if k != "long_samples"}
     # Strain per step at the peak rate (time unit 1/(gamma0 omega), so a period is
     # 2 pi gamma0): the steps land on every sample, and dt_max caps them.
-    per_step = [min(integrator["dt_max"], 2.0 * math.pi * args.gamma0 / n) for n in args.samples]
+    per_step = [min(default["dt_max"], 2.0 * math.pi * args.gamma0 / n) for n, _ in args.settings]
     ds = xr.Dataset(
         {
-            **{k: v for k, v in found.items() if k != "long_samples"},
+            **{k: (dim, [r[k] for r in rows], attrs[k]) for k in attrs},
+            "samples_per_period": (
+                dim,
+                [n for n, _ in args.settings],
+                {"units": "1", "long_name": "samples (steps) per period"},
+            ),
+            "cg_tolerance": (
+                dim,
+                [cg for _, cg in args.settings],
+                {"units": "1", "long_name": "relative residual of the CG solves"},
+            ),
             "strain_per_step": (
-                "long_samples",
+                dim,
                 per_step,
                 {"units": "1", "long_name": "strain per step at the peak rate"},
             ),
         },
-        coords={"long_samples": found["long_samples"]},
+        coords={
+            dim: (
+                dim,
+                [f"{n} samples, CG {cg:g}" for n, cg in args.settings],
+                {"units": "1", "long_name": "integrator setting"},
+            )
+        },
         attrs=global_attributes(
             {
-                "samples": args.samples,
+                "settings": [list(s) for s in args.settings],
                 "periods": args.periods,
                 "gamma0": args.gamma0,
-                "integrator": integrator,
+                "integrator": default,
                 "seed_file": SEED_FILE_PHI40.name,
             },
-            "first spurious contact in an absorbing state against the step",
+            "first spurious contact in an absorbing state against the step and the CG residual",
             extra={"machine": json.dumps(machine())},
         ),
     )
@@ -77,18 +114,21 @@ def plot(ds: xr.Dataset, periods: int, name: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    fig, ax = plt.subplots(figsize=(4.6, 3.4))
     first = ds["long_first_contact_period"].values
-    strain = 100 * ds["strain_per_step"].values
-    seen = np.isfinite(first)
-    ax.loglog(strain[seen], first[seen], "ko", label="first contact")
-    ax.loglog(
-        strain[~seen],
-        np.full((~seen).sum(), periods),
-        "k^",
-        mfc="none",
-        label="none within the run (run length)",
-    )
+    for cg in np.unique(ds["cg_tolerance"].values):
+        pick = ds["cg_tolerance"].values == cg
+        strain = 100 * ds["strain_per_step"].values[pick]
+        seen = np.isfinite(first[pick])
+        (line,) = ax.loglog(strain[seen], first[pick][seen], "o", label=f"CG {cg:g}: first contact")
+        ax.loglog(
+            strain[~seen],
+            np.full((~seen).sum(), periods),
+            "^",
+            color=line.get_color(),
+            mfc="none",
+            label=f"CG {cg:g}: none in {periods} periods",
+        )
     ax.set_xlabel("strain per step at the peak rate (%)")
     ax.set_ylabel("first period with a contact")
     ax.legend(fontsize=7)
