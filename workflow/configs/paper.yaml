@@ -10,9 +10,13 @@ run_defaults:
     tolerance: 0.5              # the default: at 200 samples the step is the sampling interval,
                                 #   equal and mirror-symmetric; a tighter budget cuts intervals
                                 #   unevenly and raises the irreversibility floor
-    dt_max: 0.0035              # the default: <= 0.35% strain per step at any gamma0
-  samples_per_period: 200       # steps of 0.16% strain: first spurious contact after ~465
-                                #   periods in an absorbing state (docs/integrators.md)
+    dt_max: 0.0016              # <= 0.16% strain per step at every gamma0 (the 200 samples of
+                                #   gamma0 = 0.05): with 0.31% steps, or with the default CG
+                                #   residual 1e-5, an absorbing state makes its first spurious
+                                #   contact after 220-470 periods, within the runs below
+    cg_tolerance: 1.0e-7        # with 0.16% steps: no contact in 1000 periods, stroboscopic
+                                #   MSD 3e-13 a_1^2 per period (docs/integrators.md)
+  samples_per_period: 200       # stress samples per period (and steps, at gamma0 = 0.05)
 
 sweeps:
   oscillatory:
