@@ -28,6 +28,22 @@ class Sampling:
     periods: int
     samples_per_period: int
     n_oscillatory_runs: int
+    #: implicit integrator only (NaN for Verlet): the step cap and the CG residual
+    dt_max: float = math.nan
+    cg_tolerance: float = math.nan
+
+    @property
+    def largest_strain_per_step(self) -> float:
+        """Largest strain per implicit step at the peak rate over the amplitudes: a sampling
+        interval spans 2 pi gamma0 / samples of strain (time unit 1/(gamma0 omega)) and is cut
+        into the fewest equal steps of at most dt_max (the implicit schedule; the gap budget
+        may cut further where pairs are close)."""
+
+        def per_step(gamma0: float) -> float:
+            interval = 2.0 * math.pi * gamma0 / self.samples_per_period
+            return interval / math.ceil(interval / self.dt_max - 1e-12)
+
+        return max(per_step(g) for g in self.gamma0)
 
     @property
     def particle_periods(self) -> int:
@@ -40,6 +56,15 @@ def sweep_sampling(config: Mapping[str, Any]) -> Sampling:
     try:
         osc = config["sweeps"]["oscillatory"]
         defaults = config["run_defaults"]
+        integrator = defaults["integrator"]
+        implicit = (
+            {
+                "dt_max": float(integrator["dt_max"]),
+                "cg_tolerance": float(integrator["cg_tolerance"]),
+            }
+            if integrator["scheme"] == "implicit"
+            else {}
+        )
         return Sampling(
             n_particles=int(defaults["N"]),
             phi=tuple(float(v) for v in osc["phi"]),
@@ -52,6 +77,7 @@ def sweep_sampling(config: Mapping[str, Any]) -> Sampling:
             * len(osc["gamma0"])
             * len(osc["Sr"])
             * len(osc["seeds"]),
+            **implicit,
         )
     except KeyError as exc:
         raise ValueError(
@@ -72,6 +98,10 @@ def _values(values: tuple[float, ...]) -> str:
     return f"{len(values)} values, {min(values):g} to {max(values):g}"
 
 
+def _percent(value: float) -> str:
+    return "n/a (explicit scheme)" if math.isnan(value) else f"{100 * value:.2g}%"
+
+
 def sampling_rows(this: Sampling, reference: Sampling) -> list[tuple[str, str, str]]:
     """(quantity, this run, reference) rows of the report's sampling table, as plain text."""
 
@@ -86,6 +116,10 @@ def sampling_rows(this: Sampling, reference: Sampling) -> list[tuple[str, str, s
         row("seeds (packings)", lambda s: f"{s.seeds}"),
         row("periods per run", lambda s: f"{s.periods}"),
         row("samples per period", lambda s: f"{s.samples_per_period}"),
+        row("largest strain per step", lambda s: _percent(s.largest_strain_per_step)),
+        row(
+            "CG residual", lambda s: "n/a" if math.isnan(s.cg_tolerance) else f"{s.cg_tolerance:g}"
+        ),
         row("oscillatory runs", lambda s: f"{s.n_oscillatory_runs}"),
         row("particle-periods per point", lambda s: f"{s.particle_periods:,}"),
     ]
