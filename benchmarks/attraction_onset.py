@@ -61,17 +61,26 @@ def main() -> None:
     parser.add_argument(
         "--name", default="attraction_onset", help="result file name (without extension)"
     )
+    parser.add_argument(
+        "--cg-tolerance", type=float, default=None, help="CG residual (default: the package's)"
+    )
+    parser.add_argument(
+        "--no-control", action="store_true", help="leave out the Sr = inf control run"
+    )
     parser.add_argument("--quick", action="store_true", help="Sr = 0.3 and 1 only")
     args = parser.parse_args()
     srs = [0.3, 1.0] if args.quick else sorted(args.sr)
     integrator, sampling = package_defaults("implicit")
+    if args.cg_tolerance is not None:
+        integrator["cg_tolerance"] = args.cg_tolerance
     sampling = {**sampling, "per_period": args.samples}
     periods = [max(args.min_periods, math.ceil(args.periods_per_sr * sr)) for sr in srs]
     if args.max_periods is not None:
         periods = [min(m, args.max_periods) for m in periods]
-    # the control: no attraction, as long as the longest attractive run
-    srs.append(math.inf)
-    periods.append(max(periods))
+    if not args.no_control:
+        # the control: no attraction, as long as the longest attractive run
+        srs.append(math.inf)
+        periods.append(max(periods))
     longest = max(periods)
     warm_up()
     active = np.full((len(srs), longest), np.nan)
