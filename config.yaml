@@ -35,7 +35,7 @@ sweeps:
     gamma0: [0.05]              # strain amplitudes
     Sr: [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A
                                 #   (varied through A); >= 3 points each side of Sr_c for its fit
-    periods: 80                 # oscillation periods per run (spurious contacts only after ~220)
+    periods: 150                # oscillation periods per run (spurious contacts only after ~220)
     seeds: [1]                  # packing seeds
   steady:                       # constant shear rate
     phi: [0.4]                  # volume fractions
