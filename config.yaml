@@ -35,7 +35,8 @@ sweeps:
     gamma0: [0.05]              # strain amplitudes
     Sr: [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A
                                 #   (varied through A); >= 3 points each side of Sr_c for its fit
-    periods: 150                # oscillation periods per run (spurious contacts only after ~220)
+    periods: 80                 # oscillation periods per run (README: at 150, every phi = 0.5 run
+                                #   makes contacts from period ~83 on, attraction or not)
     seeds: [1]                  # packing seeds
   steady:                       # constant shear rate
     phi: [0.4]                  # volume fractions
