@@ -355,7 +355,7 @@ def microstructure_fits(micro: xr.Dataset, rheology: xr.Dataset) -> xr.Dataset:
         "fit_x_max": _scalar(x_max, "1", "largest Sr in the fits (Sr_c_used)"),
     }
     # carried for the report's table of when contacts appeared (tables.microstructure_table)
-    for name in ("contact_free_period", "contact_onset_period", "periods_run", "f_a_inf"):
+    for name in ("contact_free_period", "contact_onset_period", "periods_run"):
         if name in micro:
             data[name] = micro[name].copy()
     for prefix, values, what in (
