@@ -9,14 +9,9 @@ from sheared.sweeps import check_selection
 configfile: "config.yaml"
 
 
+CONFIG_SCHEMA = load_yaml(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
 # Stop before any job runs if a key is unknown, mistyped or out of range.
-config.update(
-    validate(
-        config,
-        load_yaml(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"),
-        source="workflow config",
-    )
-)
+config.update(validate(config, CONFIG_SCHEMA, source="workflow config"))
 # A figure whose run selection is empty would fail late; say so now.
 if problems := check_selection(config):
     raise ConfigError("workflow config: " + "; ".join(problems))

@@ -38,30 +38,30 @@ from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
 
-def spurious_contacts(
-    integrator: dict, densities: list[int], periods: int, gamma0: float = 0.05
+def long_absorbing_runs(
+    settings: list[tuple[dict, int]], periods: int, gamma0: float, dim: str
 ) -> dict:
-    """Long absorbing runs (Sr = inf, ``gamma0``) at each sampling density: any contact is
-    numerical, because the exact dynamics keeps every gap of the seed state. Eight periods
-    cannot show this: at 50 samples per period the first spurious contact comes after ~25
-    periods, at 100 after ~220, and the active fraction then grows."""
-    first = np.full(len(densities), np.nan)
-    final_active = np.full(len(densities), np.nan)
-    late_msd = np.full(len(densities), np.nan)
-    cpu = np.full(len(densities), np.nan)
-    for k, samples in enumerate(densities):
+    """Long absorbing runs (Sr = inf, ``gamma0``), one per (integrator, samples per period) of
+    ``settings``: any contact is numerical, because the exact dynamics keeps every gap of the
+    seed state. Eight periods cannot show this: at 50 samples per period the first spurious
+    contact comes after ~25 periods, at 100 after ~220, and the active fraction then grows.
+    Returns the results as dataset variables over ``dim`` (one entry per setting)."""
+    first = np.full(len(settings), np.nan)
+    final_active = np.full(len(settings), np.nan)
+    late_msd = np.full(len(settings), np.nan)
+    cpu = np.full(len(settings), np.nan)
+    for k, (integrator, samples) in enumerate(settings):
         cpu[k], ds = timed_run(seed_run_config("inf", gamma0, periods, integrator, samples))
         active, first[k] = active_per_period(ds)
         final_active[k] = active[-10:].mean()
         late_msd[k] = msd_per_period(ds)[-20:].mean()
         print(
-            f"absorbing, {periods} periods, {samples} samples: first contact {first[k]}, "
+            f"absorbing, {periods} periods, {samples} samples, CG "
+            f"{integrator['cg_tolerance']:g}: first contact {first[k]}, "
             f"f_a {final_active[k]:.4f}, late MSD {late_msd[k]:.2e}",
             flush=True,
         )
-    dim = "long_samples"
     return {
-        dim: (dim, densities, {"units": "1", "long_name": "samples per period of the long runs"}),
         "long_first_contact_period": (
             dim,
             first,
@@ -78,6 +78,16 @@ def spurious_contacts(
             {"units": "a_1^2", "long_name": "MSD per period over the last 20 periods"},
         ),
         "long_cpu_seconds": (dim, cpu, {"units": "s", "long_name": "CPU time of the long run"}),
+    }
+
+
+def spurious_contacts(integrator: dict, densities: list[int], periods: int) -> dict:
+    """:func:`long_absorbing_runs` at gamma0 = 0.05 for each sampling density, with the
+    density as the coordinate ``long_samples``."""
+    dim = "long_samples"
+    return {
+        dim: (dim, densities, {"units": "1", "long_name": "samples per period of the long runs"}),
+        **long_absorbing_runs([(integrator, n) for n in densities], periods, 0.05, dim),
     }
 
 

@@ -19,13 +19,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 import numpy as np
 import xarray as xr
 from _common import RESULTS, SEED_FILE_PHI40, machine, package_defaults, save_plot, warm_up
-from irreversibility_floor import spurious_contacts
+from irreversibility_floor import long_absorbing_runs
 
+from sheared.dimensionless import implicit_strain_per_step
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
@@ -55,20 +55,15 @@ def main() -> None:
     args = parser.parse_args()
     default, _ = package_defaults("implicit")
     warm_up()
-    rows = []
-    for samples, cg in args.settings:
-        found = spurious_contacts(
-            {**default, "cg_tolerance": cg}, [samples], args.periods, gamma0=args.gamma0
-        )
-        rows.append({k: v[1][0] for k, v in found.items() if k != "long_samples"})
     dim = "setting"
-    attrs = {k: v[2] for k, v in found.items() if k != "long_samples"}
-    # Strain per step at the peak rate (time unit 1/(gamma0 omega), so a period is
-    # 2 pi gamma0): the steps land on every sample, and dt_max caps them.
-    per_step = [min(default["dt_max"], 2.0 * math.pi * args.gamma0 / n) for n, _ in args.settings]
+    runs = [({**default, "cg_tolerance": cg}, n) for n, cg in args.settings]
+    found = long_absorbing_runs(runs, args.periods, args.gamma0, dim)
+    per_step = [
+        implicit_strain_per_step(args.gamma0, n, default["dt_max"]) for n, _ in args.settings
+    ]
     ds = xr.Dataset(
         {
-            **{k: (dim, [r[k] for r in rows], attrs[k]) for k in attrs},
+            **found,
             "samples_per_period": (
                 dim,
                 [n for n, _ in args.settings],

@@ -6,7 +6,12 @@ import math
 
 import pytest
 
-from sheared.dimensionless import code_parameters, hamaker_from_sr, sr_from_hamaker
+from sheared.dimensionless import (
+    code_parameters,
+    hamaker_from_sr,
+    implicit_strain_per_step,
+    sr_from_hamaker,
+)
 from sheared.simulation import load_run_config
 
 
@@ -43,3 +48,16 @@ def test_steady_rate_and_density():
     params = code_parameters(run)
     assert params.rate == 1.0 and params.omega == 0.0
     assert params.density == 0.01
+
+
+@pytest.mark.parametrize(
+    "gamma0,samples,dt_max,expected",
+    [
+        (0.05, 200, 0.0035, 2 * math.pi * 0.05 / 200),  # one step per sample: 0.157%
+        (0.05, 50, 0.0035, math.pi * 0.05 / 50),  # 0.628% intervals in two equal steps
+        (0.2, 200, 0.0016, 2 * math.pi * 0.2 / 200 / 4),  # 0.628% in four steps of 0.157%
+        (0.1, 200, 2 * math.pi * 0.1 / 200, 2 * math.pi * 0.1 / 200),  # cap met exactly
+    ],
+)
+def test_implicit_strain_per_step(gamma0, samples, dt_max, expected):
+    assert implicit_strain_per_step(gamma0, samples, dt_max) == pytest.approx(expected, rel=1e-12)

@@ -34,6 +34,15 @@ SR_DEFINITIONS = {
 }
 
 
+def implicit_strain_per_step(gamma0: float, samples_per_period: int, dt_max: float) -> float:
+    """Strain per step of the implicit integrator at the peak rate, in oscillation, where no
+    close pair shortens it: a sampling interval spans 2 pi gamma0 / samples of strain (time
+    unit 1/(gamma0 omega), so a period is 2 pi gamma0), and the schedule cuts it into the
+    fewest equal steps of at most ``dt_max`` (kernels/implicit.py)."""
+    interval = 2.0 * math.pi * gamma0 / samples_per_period
+    return interval / max(1, math.ceil(interval / dt_max * (1.0 - 1e-12)))
+
+
 def hamaker_from_sr(sr: float | str, protocol: str, eps2: float) -> float:
     """Hamaker constant A in code units (mu a_1^3 gdot_ref) for the given Sr; 0 for Sr = inf."""
     if sr == "inf" or (isinstance(sr, float) and math.isinf(sr)):

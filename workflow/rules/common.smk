@@ -91,7 +91,6 @@ PAPER_CONFIG = Path(workflow.basedir) / "workflow" / "configs" / "paper.yaml"
 
 
 def paper_config_json():
-    base = Path(workflow.basedir)
-    merged = merge_configs(load_yaml(base / "config.yaml"), load_yaml(PAPER_CONFIG))
-    schema = load_yaml(base / "workflow" / "schemas" / "config.schema.yaml")
-    return canonical_json(validate(merged, schema, source=str(PAPER_CONFIG)))
+    base = load_yaml(Path(workflow.basedir) / "config.yaml")
+    merged = merge_configs(base, load_yaml(PAPER_CONFIG))
+    return canonical_json(validate(merged, CONFIG_SCHEMA, source=str(PAPER_CONFIG)))

@@ -704,23 +704,31 @@ def _macro(name: str, body: str) -> str:
 TABLE_COLUMNS = (("claim", 0.33), ("published", 0.15), ("reproduced", 0.30), ("status", 0.13))
 
 
+def _tabular(columns: str, header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A ruled ``tabular`` of TeX cells, lines joined by ``%`` so that it fits in a macro."""
+    lines = [
+        rf"\begin{{tabular}}{{@{{}}{columns}@{{}}}}",
+        rf"\hline {' & '.join(header)}\tabularnewline \hline",
+        *(" & ".join(cells) + r"\tabularnewline" for cells in rows),
+        r"\hline",
+        r"\end{tabular}",
+    ]
+    return "%\n".join(lines)
+
+
 def claims_table_tex(claims: Sequence[Claim]) -> str:
     """A ``tabular`` of the claims (claim, published, reproduced value +- se, status), one row
     per claim, ragged-right ``p`` columns (no package beyond LaTeX itself needed)."""
     spec = "".join(rf"p{{{w}\linewidth}}" for _, w in TABLE_COLUMNS)
-    header = " & ".join(rf"\raggedright\textbf{{{name}}}" for name, _ in TABLE_COLUMNS)
-    lines = [
-        rf"\begin{{tabular}}{{@{{}}{spec}@{{}}}}",
-        rf"\hline {header}\tabularnewline \hline",
+    header = [rf"\raggedright\textbf{{{name}}}" for name, _ in TABLE_COLUMNS]
+    rows = [
+        [
+            rf"\raggedright {tex_text(cell)}"
+            for cell in (c.claim, c.published, c.reproduced, c.status)
+        ]
+        for c in claims
     ]
-    for c in claims:
-        cells = (c.claim, c.published, c.reproduced, c.status)
-        lines.append(
-            " & ".join(rf"\raggedright {tex_text(cell)}" for cell in cells) + r"\tabularnewline"
-        )
-    lines.append(r"\hline")
-    lines.append(r"\end{tabular}")
-    return "%\n".join(lines)
+    return _tabular(spec, header, rows)
 
 
 def claims_reasons_tex(claims: Sequence[Claim]) -> str:
@@ -746,13 +754,7 @@ def contact_onset_table_tex(
         return r"\mbox{n/a}"
     phis = sorted({phi for phi, _ in contact_onset})
     srs = sorted({sr for _, sr in contact_onset})
-    header = " & ".join(
-        [r"\textbf{Sr}", *(rf"\textbf{{phi = {tex_escape(_phi_pct(p))}}}" for p in phis)]
-    )
-    lines = [
-        rf"\begin{{tabular}}{{@{{}}l{'r' * len(phis)}@{{}}}}",
-        rf"\hline {header}\tabularnewline \hline",
-    ]
+    rows = []
     for sr in srs:
         cells = [f"{sr:g}"]
         for phi in phis:
@@ -764,22 +766,16 @@ def contact_onset_table_tex(
                 cells.append("from the start")
             else:
                 cells.append(f"none in {periods}" if _missing(onset) else f"{onset:.0f}")
-        lines.append(" & ".join(cells) + r"\tabularnewline")
-    lines += [r"\hline", r"\end{tabular}"]
-    return "%\n".join(lines)
+        rows.append(cells)
+    header = [r"\textbf{Sr}", *(rf"\textbf{{phi = {tex_escape(_phi_pct(p))}}}" for p in phis)]
+    return _tabular("l" + "r" * len(phis), header, rows)
 
 
 def sampling_table_tex(this: Sampling, reference: Sampling) -> str:
     """A ``tabular`` of this run's oscillatory sampling against the reference config's."""
-    lines = [
-        r"\begin{tabular}{@{}lll@{}}",
-        r"\hline \textbf{quantity} & \textbf{this run} & \textbf{paper config}\tabularnewline"
-        r" \hline",
-    ]
-    for cells in sampling_rows(this, reference):
-        lines.append(" & ".join(tex_text(c) for c in cells) + r"\tabularnewline")
-    lines += [r"\hline", r"\end{tabular}"]
-    return "%\n".join(lines)
+    header = [r"\textbf{quantity}", r"\textbf{this run}", r"\textbf{paper config}"]
+    rows = [[tex_text(c) for c in cells] for cells in sampling_rows(this, reference)]
+    return _tabular("lll", header, rows)
 
 
 def sampling_macros(sampling: tuple[Sampling, Sampling] | None) -> list[str]:

@@ -15,6 +15,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from sheared.dimensionless import implicit_strain_per_step
+
 
 @dataclass(frozen=True)
 class Sampling:
@@ -34,16 +36,12 @@ class Sampling:
 
     @property
     def largest_strain_per_step(self) -> float:
-        """Largest strain per implicit step at the peak rate over the amplitudes: a sampling
-        interval spans 2 pi gamma0 / samples of strain (time unit 1/(gamma0 omega)) and is cut
-        into the fewest equal steps of at most dt_max (the implicit schedule; the gap budget
-        may cut further where pairs are close)."""
-
-        def per_step(gamma0: float) -> float:
-            interval = 2.0 * math.pi * gamma0 / self.samples_per_period
-            return interval / math.ceil(interval / self.dt_max - 1e-12)
-
-        return max(per_step(g) for g in self.gamma0)
+        """Largest strain per implicit step at the peak rate over the amplitudes
+        (:func:`sheared.dimensionless.implicit_strain_per_step`; the gap budget may cut
+        further where pairs are close)."""
+        return max(
+            implicit_strain_per_step(g, self.samples_per_period, self.dt_max) for g in self.gamma0
+        )
 
     @property
     def particle_periods(self) -> int:
