@@ -72,6 +72,35 @@ def test_seed_file_round_trip(tmp_path):
     assert path.read_text().splitlines()[0] == "# np1 np2 vf lx ly lz vf1 vf2 disp"
 
 
+def test_seed_file_axes_follow_the_authors_convention(tmp_path):
+    """Known answer: the authors shear along file column 2 with the gradient along column 3
+    and the vorticity along column 1, so (x, y, z) = (column 2, column 3, column 1)."""
+    path = tmp_path / "three.dat"
+    box = 10.0
+    path.write_text(
+        "# np1 np2 vf lx ly lz vf1 vf2 disp\n"
+        f"# 2 1 {4 / 3 * np.pi * (2 + 1.4**3) / box**3!r} 10 10 10 0 0 0\n"
+        "1 2 3 1\n"
+        "4 5 6 1\n"
+        "7.5 8.25 -0.5 1.4\n"
+    )
+    packing = read_seed_file(path)
+    np.testing.assert_array_equal(
+        packing.positions, [[2.0, 3.0, 1.0], [5.0, 6.0, 4.0], [8.25, 9.5, 7.5]]
+    )
+    np.testing.assert_array_equal(packing.radii, [1.0, 1.0, 1.4])
+    # and the writer puts (z, x, y) in columns 1-3, so the authors' code would read it back
+    # with the same flow, gradient and vorticity
+    out = tmp_path / "out.dat"
+    write_seed_file(packing, out)
+    rows = [line.split() for line in out.read_text().splitlines()[2:]]
+    assert [[float(v) for v in row] for row in rows] == [
+        [1.0, 2.0, 3.0, 1.0],
+        [4.0, 5.0, 6.0, 1.0],
+        [7.5, 8.25, 9.5, 1.4],
+    ]
+
+
 @pytest.mark.parametrize(
     ("text", "match"),
     [

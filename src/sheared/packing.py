@@ -12,8 +12,14 @@ Seed-file format (the authors' and LF_DEM's text format)::
     x y z a
     ...
 
-Columns are read in file order as (flow, gradient, vorticity) = (x, y, z) of this project;
-the packings are isotropic, so any relabelling of axes gives a statistically equivalent state.
+Axis convention. The authors' code shears these files with the flow along file column 2, the
+velocity gradient along column 3 and the vorticity along column 1 (their initial velocity is
+``shear_rate * (column 3 - L/2)`` along column 2). This project's axes are x = flow, y = gradient,
+z = vorticity, so the reader takes (x, y, z) = (column 2, column 3, column 1) and the writer
+writes the inverse, (column 1, column 2, column 3) = (z, x, y): a file written here and read
+back gives the same positions bit for bit, and the authors' files are sheared in the plane in
+which the authors sheared them. Reading the columns in file order would shear the same spheres
+in another plane: a statistically equivalent state, but not the state the authors ran.
 """
 
 from __future__ import annotations
@@ -120,9 +126,18 @@ def random_packing(
 
 SEED_HEADER = "# np1 np2 vf lx ly lz vf1 vf2 disp"
 
+#: File column (0-based) holding each of this project's axes (flow x, gradient y, vorticity z).
+SEED_COLUMN_OF_AXIS = (1, 2, 0)
+#: This project's axis written to each file column: the inverse permutation of the above.
+SEED_AXIS_OF_COLUMN = tuple(SEED_COLUMN_OF_AXIS.index(column) for column in range(3))
+
 
 def read_seed_file(path: str | os.PathLike[str]) -> Packing:
-    """Read a packing in the authors' / LF_DEM text format (see module docstring)."""
+    """Read a packing in the authors' / LF_DEM text format, in the authors' axes.
+
+    Returns positions in this project's axes (x = flow = file column 2, y = gradient = column 3,
+    z = vorticity = column 1; see the module docstring), wrapped into [0, L), units of a_1.
+    """
     path = Path(path)
     try:
         lines = path.read_text().splitlines()
@@ -156,7 +171,7 @@ def read_seed_file(path: str | os.PathLike[str]) -> Packing:
         raise PackingError(
             f"{path}: header announces {np1} + {np2} particles, file has {data.shape[0]}"
         )
-    positions = np.mod(data[:, :3], lx)
+    positions = np.mod(data[:, list(SEED_COLUMN_OF_AXIS)], lx)
     packing = Packing(positions=positions, radii=data[:, 3].copy(), box_length=lx)
     if abs(packing.volume_fraction - vf) > 1e-3 * vf:
         raise PackingError(
@@ -166,7 +181,11 @@ def read_seed_file(path: str | os.PathLike[str]) -> Packing:
 
 
 def write_seed_file(packing: Packing, path: str | os.PathLike[str]) -> None:
-    """Write ``packing`` in the seed-file format (small spheres are those with the least radius)."""
+    """Write ``packing`` in the seed-file format, in the authors' axes (the inverse of the reader).
+
+    Small spheres are those with the least radius. Column 1 holds z (vorticity), column 2 x
+    (flow), column 3 y (gradient), so :func:`read_seed_file` returns the positions exactly.
+    """
     radii = packing.radii
     small = radii <= radii.min() * (1 + 1e-12)
     box = packing.box_length
@@ -178,9 +197,10 @@ def write_seed_file(packing: Packing, path: str | os.PathLike[str]) -> None:
         f"# {int(small.sum())} {int((~small).sum())} {vf1 + vf2:.17g} {box:.17g} {box:.17g} "
         f"{box:.17g} {vf1:.17g} {vf2:.17g} 0",
     ]
+    columns = packing.positions[:, list(SEED_AXIS_OF_COLUMN)]
     lines += [
-        f"{x:.17g} {y:.17g} {z:.17g} {a:.17g}"
-        for (x, y, z), a in zip(packing.positions, radii, strict=True)
+        f"{c1:.17g} {c2:.17g} {c3:.17g} {a:.17g}"
+        for (c1, c2, c3), a in zip(columns, radii, strict=True)
     ]
     from sheared.netcdf import atomic_path
 
