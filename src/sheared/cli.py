@@ -11,6 +11,7 @@ from pathlib import Path
 
 from sheared._version import full_version
 from sheared.analysis import cli as analysis_cli
+from sheared.analysis import workflow_cli as analysis_workflow_cli
 from sheared.config import ConfigError
 from sheared.errors import PackingError, SimulationError
 from sheared.experiments import cli as experiments_cli
@@ -142,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     experiments_cli.register(sub)
     analysis_cli.register(sub)
+    analysis_workflow_cli.register(sub)
     figures_cli.register(sub)
     report_cli.register(sub)
     return parser

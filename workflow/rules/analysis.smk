@@ -27,7 +27,7 @@ rule analyse_run:
 rule aggregate_viscosity:
     input:
         products=analyses(run_ids(config)),
-        code=TABLES_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         oscillatory=f"{TABLES_DIR}/oscillatory.nc",
         steady=f"{TABLES_DIR}/steady.nc",
@@ -49,7 +49,7 @@ rule aggregate_viscosity:
 rule aggregate_microstructure:
     input:
         products=analyses(microstructure_run_ids(config)),
-        code=TABLES_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{TABLES_DIR}/microstructure.nc",
     log:
@@ -69,7 +69,7 @@ rule aggregate_microstructure:
 rule stress_budget:
     input:
         products=analyses(budget_run_ids(config)),
-        code=TABLES_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{TABLES_DIR}/budget.nc",
     log:
@@ -90,7 +90,7 @@ rule fit_rheology:
     input:
         oscillatory=rules.aggregate_viscosity.output.oscillatory,
         steady=rules.aggregate_viscosity.output.steady,
-        code=FITS_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{FITS_DIR}/rheology.nc",
     params:
@@ -115,7 +115,7 @@ rule fit_microstructure:
     input:
         microstructure=rules.aggregate_microstructure.output[0],
         rheology=rules.fit_rheology.output[0],
-        code=FITS_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{FITS_DIR}/microstructure.nc",
     log:
@@ -137,7 +137,7 @@ rule hamaker:
     input:
         master_curve=rules.ingest_experiments.output.master_curve,
         rheology=rules.fit_rheology.output[0],
-        code=FITS_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{FITS_DIR}/hamaker.nc",
     params:
@@ -161,7 +161,7 @@ rule hamaker:
 rule phase_diagram:
     input:
         hamaker=rules.hamaker.output[0],
-        code=FITS_CODE,
+        code=WORKFLOW_ANALYSIS_CODE,
     output:
         f"{FITS_DIR}/phase_diagram.nc",
     log:

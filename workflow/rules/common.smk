@@ -2,8 +2,7 @@
 # inside shell commands.
 
 
-from importlib.util import find_spec
-
+from sheared.code_dependencies import module_files
 from sheared.config import load_yaml, merge_configs, validate
 from sheared.provenance import canonical_json, config_sha256
 
@@ -59,30 +58,28 @@ def _in_report(path, name):
     return report(path, caption=f"../report/{name}.rst", category="Figures", subcategory=name)
 
 
-def module_sources(*modules):
-    """Source files of the package modules a rule's products are computed by (the installed
-    package's own files). Listed as inputs, so that editing them reruns the rule: Snakemake
-    tracks only a rule's own code. Simulations do not list theirs (a refactoring of the
-    engine must not rerun every run); analyses, tables, fits and figures do."""
-    return [find_spec(m).origin for m in modules]
+def code_inputs(*roots):
+    """Source files of sheared's modules that a rule's command can run, from the import graph
+    of ``roots`` (the module holding the command's handler, or a script's path; see
+    sheared.code_dependencies). Listed as inputs, so that editing any of them reruns the rule:
+    Snakemake tracks only a rule's own shell command. Derived at DAG time, so no list goes
+    stale. Simulations and packings do not list theirs (a refactoring of the engine must not
+    rerun every run); every other computing rule does."""
+    return module_files(*roots)
 
 
-def figure_sources(*modules):
-    """Source files of the modules that draw a figure."""
-    return module_sources("sheared.figures.style", *modules)
+# The modules holding each stage's command (`sheared analyse`; `sheared aggregate|fit|hamaker|
+# phase-diagram`; `sheared ingest`; `sheared numbers|paper`).
+RUN_ANALYSIS_CODE = code_inputs("sheared.analysis.cli")
+WORKFLOW_ANALYSIS_CODE = code_inputs("sheared.analysis.workflow_cli")
+EXPERIMENTS_CODE = code_inputs("sheared.experiments.cli")
+REPORT_CODE = code_inputs("sheared.report.cli")
 
 
-# The analysis modules behind each stage (analysis.smk).
-RUN_ANALYSIS_CODE = module_sources(
-    *(
-        f"sheared.analysis.{m}"
-        for m in ("aggregate", "rheology", "diffusion", "activity", "clusters", "stats", "powerlaw")
-    )
-)
-TABLES_CODE = module_sources("sheared.analysis.tables")
-FITS_CODE = module_sources(
-    *(f"sheared.analysis.{m}" for m in ("pipeline", "fits", "hamaker", "phase_diagram"))
-)
+def figure_code(name):
+    """Code inputs of figure ``name``: its module is imported by name (sheared.figures.
+    figure_module), which no import statement shows, so it is a root beside the command's."""
+    return code_inputs("sheared.figures.cli", f"sheared.figures.{name}")
 
 
 # The paper-fidelity config (the embedded default overlaid with workflow/configs/paper.yaml,

@@ -15,6 +15,7 @@ rule ingest_experiments:
     input:
         manifest=EXPERIMENTS_MANIFEST,
         exports=listed_files(EXPERIMENTS_MANIFEST),
+        code=EXPERIMENTS_CODE,
     output:
         oscillatory=f"{EXPERIMENTS_DIR}/oscillatory.nc",
         master_curve=f"{EXPERIMENTS_DIR}/master_curve.nc",

@@ -1,6 +1,6 @@
-# Figures 1-5: PDF and PNG in results/figures/, drawn by `sheared figure figN`. The figure's
-# own module and the shared style are inputs, so editing a figure script redraws that figure
-# (and what depends on it) but never reruns a simulation or an analysis.
+# Figures 1-5: PDF and PNG in results/figures/, drawn by `sheared figure figN`. The code the
+# figure's command runs is an input (figure_code), so editing a figure script redraws that
+# figure (and what depends on it) but never reruns a simulation or an analysis.
 from sheared.sweeps import snapshot_run_id
 
 # Shared by the five rules (each adds its config hash and its name for the metadata).
@@ -15,7 +15,7 @@ rule fig1:
     input:
         oscillatory=rules.ingest_experiments.output.oscillatory,
         steady=rules.ingest_experiments.output.steady,
-        code=figure_sources("sheared.figures.fig1", "sheared.experiments.figures"),
+        code=figure_code("fig1"),
     output:
         figure_outputs("fig1"),
     params:
@@ -45,7 +45,7 @@ rule fig2:
         rheology=rules.fit_rheology.output[0],
         hamaker=rules.hamaker.output[0],
         master_curve=rules.ingest_experiments.output.master_curve,
-        code=figure_sources("sheared.figures.fig2"),
+        code=figure_code("fig2"),
     output:
         figure_outputs("fig2"),
     params:
@@ -73,7 +73,7 @@ rule fig2:
 rule fig3:
     input:
         budget=rules.stress_budget.output[0],
-        code=figure_sources("sheared.figures.fig3"),
+        code=figure_code("fig3"),
     output:
         figure_outputs("fig3"),
     params:
@@ -102,7 +102,7 @@ rule fig4:
         fits=rules.fit_microstructure.output[0],
         # Fig. 4d draws positions and contacts of one run, read from its run file.
         snapshot=f"{RESULTS}/runs/{snapshot_run_id(config)}.nc",
-        code=figure_sources("sheared.figures.fig4"),
+        code=figure_code("fig4"),
     output:
         figure_outputs("fig4"),
     params:
@@ -129,7 +129,7 @@ rule fig4:
 rule fig5:
     input:
         phase_diagram=rules.phase_diagram.output[0],
-        code=figure_sources("sheared.figures.fig5"),
+        code=figure_code("fig5"),
     output:
         figure_outputs("fig5"),
     params:

@@ -14,7 +14,7 @@ rule numbers:
         budget=rules.stress_budget.output[0],
         figures=rules.figures.input,
         # the claims' rules and tolerances: editing them re-decides the statuses
-        code=module_sources("sheared.report.numbers", "sheared.report.sampling"),
+        code=REPORT_CODE,
     output:
         tex=NUMBERS_TEX,
         claims=f"{RESULTS}/report/claims.csv",
@@ -49,6 +49,7 @@ rule paper:
         source=PAPER_SOURCE,
         numbers=rules.numbers.output.tex,
         figures=rules.figures.input,
+        code=REPORT_CODE,
     output:
         "paper/reproduction.pdf",
     params:

@@ -1,6 +1,8 @@
 """``sheared analyse RUN.nc -o OUT.nc``: the per-run analysis product.
 
-Wire into the main parser with ``sheared.analysis.cli.register(subparsers)``; the command writes
+Wire into the main parser with ``sheared.analysis.cli.register(subparsers)`` (the aggregation
+stages are :mod:`sheared.analysis.workflow_cli`, registered beside it: this module imports only
+what the per-run analysis runs, which the workflow's code inputs follow); the command writes
 :func:`sheared.analysis.aggregate.analyse_run` with the project's provenance attributes (the
 analysis settings as the product's config, plus ``source_runs``).
 """
@@ -12,7 +14,6 @@ import json
 import sys
 from pathlib import Path
 
-from sheared.analysis import workflow_cli
 from sheared.analysis._common import SOURCE_RUNS_ATTR, AnalysisError
 
 
@@ -72,6 +73,4 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--n-boot", type=int, default=200, help="bootstrap resamples for D")
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     p.set_defaults(func=_cmd_analyse)
-    # The aggregation stages of the workflow (aggregate, fit, hamaker, phase-diagram).
-    workflow_cli.register(subparsers)
     return p
