@@ -1,6 +1,6 @@
 """A synthetic sweep and every product the figures and the claims table read.
 
-The runs come from :mod:`sheared.analysis.synthetic` (prescribed stresses, random walks and
+The runs come from :mod:`synthetic_runs` (prescribed stresses, random walks and
 contacts, not simulations) with known trends: below ``SR_C`` the lubrication viscosity grows
 as ``Sr^-ALPHA[phi]``, the diffusivity as ``Sr^-0.5`` and more particles are in contact; above
 it everything is flat. The products are made with the package's own commands, in process.
@@ -12,9 +12,7 @@ import itertools
 from pathlib import Path
 
 import numpy as np
-
-from sheared.analysis.aggregate import analyse_run
-from sheared.analysis.synthetic import (
+from synthetic_runs import (
     bidisperse_radii,
     box_length_for,
     oscillatory_run,
@@ -22,6 +20,8 @@ from sheared.analysis.synthetic import (
     steady_run,
     write_run,
 )
+
+from sheared.analysis.run_analysis import analyse_run
 from sheared.cli import main
 from sheared.netcdf import write_dataset
 

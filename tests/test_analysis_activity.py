@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_runs import oscillatory_run
 
 from sheared.analysis import AnalysisError, active_fraction
-from sheared.analysis.synthetic import oscillatory_run
 
 N = 50
 

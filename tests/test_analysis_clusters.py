@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_runs import oscillatory_run
 
 from sheared.analysis import (
     AnalysisError,
@@ -13,7 +14,6 @@ from sheared.analysis import (
     clusters,
     size_distribution,
 )
-from sheared.analysis.synthetic import oscillatory_run
 
 
 def test_labels_of_a_known_graph():

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_runs import oscillatory_run, random_walk
 
 from sheared.analysis import AnalysisError, diffusivity, minimum_image, unwrap
 from sheared.analysis.diffusion import fit_range
-from sheared.analysis.synthetic import oscillatory_run, random_walk
 
 GAMMA0 = 0.05
 D_TRUE = np.array([0.3, 0.05, 0.1])  # a_1^2 per unit accumulated strain
@@ -102,7 +102,7 @@ def test_each_radius_scaling():
 
 
 def test_run_without_stroboscopic_data_is_a_clear_error(tmp_path):
-    from sheared.analysis.synthetic import write_run
+    from synthetic_runs import write_run
 
     path = write_run(oscillatory_run(stroboscopic=False), tmp_path / "nostrobe.nc")
     with pytest.raises(AnalysisError, match=r"nostrobe\.nc.*missing variable\(s\) positions"):

@@ -1,5 +1,7 @@
-"""End to end on synthetic run files: tables, budget, D^inf, fits, Sr_c, Hamaker, phase diagram,
-provenance (every product lists its run files with their config hashes) and the CLI."""
+"""End to end on synthetic run files, along the workflow's one path: per-run products, the
+tables over them, the budget, D^inf, the fits (Sr_c, alpha, beta), the Hamaker constant and
+the phase diagram, with provenance (every product lists its run files with their config
+hashes), and the ``analyse`` command."""
 
 from __future__ import annotations
 
@@ -9,22 +11,26 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from synthetic_runs import oscillatory_run, random_walk, steady_run, write_run
 
 from sheared.analysis import (
-    critical_rate,
+    analyse_run,
     diffusivity_inf,
-    hamaker_from_fits,
     normalised_diffusivity,
-    oscillatory_table,
-    phase_diagram,
-    power_law_fits,
     source_runs,
-    steady_table,
     stress_budget,
-    two_regime_fit,
 )
 from sheared.analysis.cli import register
-from sheared.analysis.synthetic import oscillatory_run, random_walk, steady_run, write_run
+from sheared.analysis.hamaker_product import hamaker_product
+from sheared.analysis.microstructure_fits import microstructure_fits
+from sheared.analysis.phase_diagram_product import phase_diagram_product
+from sheared.analysis.rheology import oscillatory_rheology
+from sheared.analysis.rheology_fits import rheology_fits
+from sheared.analysis.tables import (
+    microstructure_table,
+    oscillatory_viscosity_table,
+    steady_viscosity_table,
+)
 from sheared.netcdf import write_dataset
 
 SR = [1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]
@@ -33,8 +39,17 @@ SR_C = 100.0
 N, K, BOX, GAMMA0 = 200, 12, 14.0, 0.05
 
 
+def _rate_factor(phi, sr):
+    """|eta*| ~ Sr^-alpha below SR_C, a plateau above: every contribution scales alike."""
+    return (min(sr, SR_C) / SR_C) ** -PHI[phi]
+
+
+def _stk(phi, sr):
+    return (1 + 2.5 * phi) * _rate_factor(phi, sr)
+
+
 def _lub(phi, sr):
-    return 3.0 * (min(sr, SR_C) / SR_C) ** -PHI[phi]
+    return 3.0 * _rate_factor(phi, sr)
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +77,7 @@ def sweep(tmp_path_factory):
                 gamma0=GAMMA0,
                 n_periods=K,
                 samples_per_period=16,
-                eta_prime={"stk": 1 + 2.5 * phi, "lub": _lub(phi, sr)},
+                eta_prime={"stk": _stk(phi, sr), "lub": _lub(phi, sr), "ctt": 0.0, "vdw": 0.0},
                 eta_double_prime={"stk": 0.0, "lub": 0.0, "ctt": 0.0, "vdw": 0.0},
                 n_particles=N,
                 box_length=BOX,
@@ -88,34 +103,58 @@ def _records(paths):
 
 
 @pytest.fixture(scope="module")
-def table(sweep):
-    return oscillatory_table(sweep[0], n_boot=50)
+def products(sweep):
+    """The per-run products (``sheared analyse``) of the oscillatory and the steady runs."""
+    return [analyse_run(p, n_boot=50) for p in sweep[0]], [analyse_run(p) for p in sweep[1]]
 
 
-def test_table_carries_every_run_and_its_config_hash(sweep, table, tmp_path):
+@pytest.fixture(scope="module")
+def viscosity(products):
+    return oscillatory_viscosity_table(products[0])
+
+
+@pytest.fixture(scope="module")
+def micro(products):
+    return microstructure_table(products[0])
+
+
+@pytest.fixture(scope="module")
+def rheology(viscosity, products):
+    return rheology_fits(viscosity, steady_viscosity_table(products[1]), n_boot=100)
+
+
+def test_tables_carry_every_run_and_its_config_hash(sweep, viscosity, micro, tmp_path):
     expected = _records(sweep[0])
-    assert source_runs(table) == expected
     assert len({r["config_sha256"] for r in expected}) == len(expected)
-    assert table["source"].values.tolist() == [r["path"] for r in expected]
-    assert table["config_sha256"].values.tolist() == [r["config_sha256"] for r in expected]
-    write_dataset(table, tmp_path / "table.nc")  # netCDF-ready: metadata complete
+    for table in (viscosity, micro):
+        assert source_runs(table) == expected
+        assert table["source"].values.tolist() == [r["path"] for r in expected]
+        assert table["config_sha256"].values.tolist() == [r["config_sha256"] for r in expected]
+    write_dataset(viscosity, tmp_path / "table.nc")  # netCDF-ready: metadata complete
+    write_dataset(micro, tmp_path / "micro.nc")
 
 
-def test_table_values(table):
-    lub = table["eta_prime"].sel(contribution="lub").values
-    expected = [
-        _lub(phi, sr) for phi, sr in zip(table["phi"].values, table["Sr"].values, strict=True)
-    ]
-    np.testing.assert_allclose(lub, expected, rtol=1e-10)
-    stk = table["eta_prime"].sel(contribution="stk").values
-    np.testing.assert_allclose(stk, 1 + 2.5 * table["phi"].values, rtol=1e-10)
-    assert table["D"].dims == ("case", "xyz")
-    assert np.all(table["f_a_inf"].values >= 0.1 - 1e-12)
+def test_table_values(sweep, viscosity, micro):
+    cases = list(zip(viscosity["phi"].values, viscosity["Sr"].values, strict=True))
+    lub = viscosity["eta_prime"].sel(contribution="lub").values
+    np.testing.assert_allclose(lub, [_lub(phi, sr) for phi, sr in cases], rtol=1e-10)
+    stk = viscosity["eta_prime"].sel(contribution="stk").values
+    np.testing.assert_allclose(stk, [_stk(phi, sr) for phi, sr in cases], rtol=1e-10)
+    # the table holds each run's own rheology, unchanged
+    direct = oscillatory_rheology(sweep[0][3])
+    for name, source in (
+        ("eta_abs", "eta_abs_mean"),
+        ("eta_abs_se", "eta_abs_mean_se"),
+        ("eta_double_prime_ci95", "eta_double_prime_mean_ci95"),
+    ):
+        np.testing.assert_array_equal(viscosity[name].values[3], direct[source].values)
+    assert micro["D"].dims == ("case", "xyz")
+    assert np.all(micro["f_a_inf"].values >= 0.1 - 1e-12)
 
 
-def test_stress_budget_for_fig3(sweep, table, tmp_path):
-    ss = steady_table(sweep[1])
-    budget = stress_budget(table, ss)
+def test_stress_budget_for_fig3(sweep, viscosity, products, tmp_path):
+    ss = steady_viscosity_table(products[1])
+    budget = stress_budget(viscosity, ss)
     parts = budget["eta"].sel(contribution=["stk", "lub", "ctt", "vdw"]).sum("contribution")
     np.testing.assert_allclose(parts.values, budget["eta"].sel(contribution="total").values)
     assert budget["protocol"].values.tolist().count("steady") == 2
@@ -123,49 +162,48 @@ def test_stress_budget_for_fig3(sweep, table, tmp_path):
     write_dataset(budget, tmp_path / "budget.nc")
 
 
-def test_critical_rate_alpha_and_beta(sweep, table):
-    cr = critical_rate(table, [("eta_abs", {"contribution": "lub"})], by="phi", n_boot=100)
-    assert float(cr["Sr_c"]) == pytest.approx(SR_C, rel=1e-8)
-    np.testing.assert_allclose(cr["exponent"].values, [-PHI[0.4], -PHI[0.5]], atol=1e-9)
-    assert cr["quantity"].values.tolist() == ["eta_abs[phi=0.4]", "eta_abs[phi=0.5]"]
-    assert source_runs(cr) == _records(sweep[0])
-    alpha = power_law_fits(
-        table, "eta_abs", x_max=float(cr["Sr_c"]), select={"contribution": "lub"}
-    )
-    np.testing.assert_allclose(-alpha["exponent"].values, [PHI[0.4], PHI[0.5]], atol=1e-9)
-    assert alpha["phi"].values.tolist() == [0.4, 0.5]
-    beta = power_law_fits(table, "f_a_inf", x_max=float(cr["Sr_c"]), by=None)
-    assert float(beta["exponent"][0]) == pytest.approx(-0.4, abs=0.02)
-    assert source_runs(beta) == _records(sweep[0])
+def test_critical_rate_alpha_and_beta(sweep, rheology, micro):
+    assert int(rheology["Sr_c_fitted"]) == 1
+    assert float(rheology["Sr_c"]) == pytest.approx(SR_C, rel=1e-8)
+    np.testing.assert_allclose(rheology["onset_exponent"].values, [-PHI[0.4], -PHI[0.5]], atol=1e-9)
+    np.testing.assert_allclose(rheology["alpha"].values, [PHI[0.4], PHI[0.5]], atol=1e-9)
+    assert rheology["phi"].values.tolist() == [0.4, 0.5]
+    assert source_runs(rheology) == _records(sweep[0]) + _records(sweep[1])
+    fits = microstructure_fits(micro, rheology)
+    assert int(fits["beta_fitted"]) == 1
+    assert float(fits["beta"]) == pytest.approx(-0.4, abs=0.02)
+    assert source_runs(fits) == _records(sweep[0]) + _records(sweep[1])
 
 
-def test_diffusivity_normalisation_for_fig4a(sweep, table):
-    dinf = diffusivity_inf(table)
+def test_diffusivity_normalisation_for_fig4a(sweep, micro):
+    dinf = diffusivity_inf(micro)
     assert dinf["n_runs"].values.tolist() == [1, 1]
     assert dinf["Sr_min_used"].values.tolist() == [1000.0, 1000.0]
     np.testing.assert_allclose(dinf["D_inf"].values, 0.02, rtol=0.35)
-    norm = normalised_diffusivity(table, dinf)
-    at_inf = norm["D_norm"].values[table["Sr"].values == 1000.0]
+    norm = normalised_diffusivity(micro, dinf)
+    at_inf = norm["D_norm"].values[micro["Sr"].values == 1000.0]
     np.testing.assert_allclose(at_inf, 1.0, rtol=1e-12)
-    low = norm["D_norm"].sel(xyz="x").values[table["Sr"].values == 1.0]
+    low = norm["D_norm"].sel(xyz="x").values[micro["Sr"].values == 1.0]
     assert np.all(low > 5)  # D grows 10x from Sr = 100 to 1
     assert source_runs(norm) == _records(sweep[0])
 
 
-def test_hamaker_and_phase_diagram_keep_provenance(sweep, table, tmp_path):
-    cr = critical_rate(table, [("eta_abs", {"contribution": "lub"})], n_boot=50)
+def test_hamaker_and_phase_diagram_keep_provenance(sweep, rheology, tmp_path):
     rate = np.logspace(0.5, 3.5, 13)
-    exp_fit = two_regime_fit(
-        rate,
-        np.where(rate < 94, 30 * (rate / 94) ** -0.2, 30.0),
-        n_boot=50,
-        x_name="gamma0_omega",
+    master = xr.Dataset(
+        {
+            "eta_star_R": ("point", np.where(rate < 94, 30 * (rate / 94) ** -0.2, 30.0)),
+            "rate": ("point", rate),
+            "phi": ("point", np.full(rate.size, 0.4)),
+        }
     )
-    ham = hamaker_from_fits(exp_fit, cr)
+    ham = hamaker_product(master, rheology, n_boot=50)
+    assert float(ham["onset_rate"]) == pytest.approx(94.0, rel=1e-6)
     assert float(ham["hamaker_constant"]) == pytest.approx(4.068e-19, rel=1e-3)
-    assert source_runs(ham) == _records(sweep[0])
-    pd = phase_diagram([0.3, 0.4], [1.0, 10.0], [0.1, 1.0], sr_c=float(cr["Sr_c"]), sources=cr)
-    assert source_runs(pd) == _records(sweep[0])
+    runs = _records(sweep[0]) + _records(sweep[1])
+    assert source_runs(ham) == runs
+    pd = phase_diagram_product(ham, phi=(0.3, 0.4, 2), omega_tau_a=(1.0, 10.0, 2))
+    assert source_runs(pd) == runs
     write_dataset(ham, tmp_path / "hamaker.nc")
     write_dataset(pd, tmp_path / "phase.nc")
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic_runs import oscillatory_run, steady_run
 
 from sheared.analysis import (
     AnalysisError,
@@ -11,7 +12,6 @@ from sheared.analysis import (
     oscillatory_rheology,
     steady_rheology,
 )
-from sheared.analysis.synthetic import oscillatory_run, steady_run
 
 ETA_P = {"stk": 2.0, "lub": 3.7, "ctt": 0.25, "vdw": 0.002}
 ETA_PP = {"stk": 0.0, "lub": 0.04, "ctt": -0.01, "vdw": 0.003}
@@ -191,7 +191,7 @@ def test_protocol_mismatch_is_an_error():
 
 
 def test_missing_attribute_names_the_run_file(tmp_path):
-    from sheared.analysis.synthetic import write_run
+    from synthetic_runs import write_run
 
     run = oscillatory_run(n_periods=5, stroboscopic=False)
     del run.attrs["gamma0"]

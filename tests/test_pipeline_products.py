@@ -7,33 +7,19 @@ import json
 import numpy as np
 import pytest
 import xarray as xr
+from synthetic_runs import oscillatory_run, write_run
 
-from sheared.analysis import PAPER_SR_C, AnalysisError, hamaker_constant, oscillatory_table
-from sheared.analysis.aggregate import analyse_run
-from sheared.analysis.pipeline import (
-    hamaker_product,
-    loglog_slope,
-    microstructure_fits,
-    phase_diagram_product,
-    rheology_fits,
-)
-from sheared.analysis.synthetic import oscillatory_run, write_run
+from sheared.analysis import PAPER_SR_C, AnalysisError, analyse_run, hamaker_constant
+from sheared.analysis.hamaker_product import hamaker_product
+from sheared.analysis.microstructure_fits import microstructure_fits
+from sheared.analysis.phase_diagram_product import phase_diagram_product
+from sheared.analysis.rheology_fits import loglog_slope, rheology_fits
 from sheared.analysis.tables import (
     microstructure_table,
     oscillatory_viscosity_table,
     run_identity,
     steady_viscosity_table,
 )
-
-
-def test_table_from_products_equals_table_from_runs(products):
-    runs = sorted(products["runs_dir"].glob("osc_*.nc"))
-    direct = oscillatory_table([str(r) for r in runs], diffusion=False, activity=False)
-    stacked = oscillatory_viscosity_table([products["analyses_dir"] / r.name for r in runs])
-    for name in ("eta_prime", "eta_abs", "eta_abs_se", "eta_double_prime_ci95"):
-        np.testing.assert_allclose(stacked[name].values, direct[name].values, rtol=1e-12)
-    for coord in ("phi", "Sr", "gamma0", "label", "source", "config_sha256"):
-        assert list(stacked[coord].values) == list(direct[coord].values), coord
 
 
 def test_a_product_without_run_identity_is_named(tmp_path, products):

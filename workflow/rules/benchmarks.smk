@@ -1,46 +1,8 @@
 # Integrator benchmarks (not part of `all`): `snakemake --cores 1 benchmarks`.
 import os
-from collections import namedtuple
 
-# Each runs on one thread: timings compare integrators measured in the same job.
-
-Benchmark = namedtuple("Benchmark", "writes runtime mem_mb needs")
-BENCHMARKS_DIR = f"{RESULTS}/benchmarks"
-BENCHMARK_SCRIPTS = Path(workflow.basedir) / "benchmarks"
-# Every benchmark, once: the script benchmarks/<name>.py, the kinds of file it writes
-# (<name>.<ext> in results/benchmarks/), its runtime (minutes), memory (MB) and the other
-# benchmarks' results it reads.
-BENCHMARKS = {
-    "engine": Benchmark(("json",), 30, 2000, ()),
-    "steady_physics": Benchmark(("json",), 60, 2000, ()),
-    "work_precision": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    # the pre-sheared state work_precision.py leaves beside its results
-    "linear_solvers": Benchmark(("json",), 30, 2000, ("work_precision.nc",)),
-    "irreversibility_floor": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    "stability": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    "scaling": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    "attraction_onset": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
-    # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
-    "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
-}
-
-
-def benchmarks_writing(*exts):
-    """Wildcard constraint: the benchmarks whose files are exactly ``exts``."""
-    return "|".join(name for name, b in BENCHMARKS.items() if b.writes == exts)
-
-
-def benchmark_script(wildcards):
-    return str(BENCHMARK_SCRIPTS / f"{wildcards.name}.py")
-
-
-def benchmark_inputs(wildcards):
-    """The script, the code it runs (sheared.code_dependencies) and the results it reads."""
-    script = benchmark_script(wildcards)
-    needs = [f"{BENCHMARKS_DIR}/{f}" for f in BENCHMARKS[wildcards.name].needs]
-    return {"script": script, "code": code_inputs(script), "needs": needs}
-
+# Each runs on one thread: timings compare integrators measured in the same job. The benchmarks
+# are listed once, in BENCHMARKS (common.smk).
 
 # Shared by the three rules below, which differ only in the files their scripts write.
 BENCHMARK_RULE = dict(

@@ -2,6 +2,8 @@
 # inside shell commands.
 
 
+from collections import namedtuple
+
 from sheared.code_dependencies import module_files
 from sheared.config import load_yaml, merge_configs, validate
 from sheared.provenance import canonical_json, config_sha256
@@ -80,6 +82,45 @@ def figure_code(name):
     """Code inputs of figure ``name``: its module is imported by name (sheared.figures.
     figure_module), which no import statement shows, so it is a root beside the command's."""
     return code_inputs("sheared.figures.cli", f"sheared.figures.{name}")
+
+
+# Benchmarks (workflow/rules/benchmarks.smk).
+Benchmark = namedtuple("Benchmark", "writes runtime mem_mb needs")
+BENCHMARKS_DIR = f"{RESULTS}/benchmarks"
+BENCHMARK_SCRIPTS = Path(workflow.basedir) / "benchmarks"
+# Every benchmark, once: the script benchmarks/<name>.py, the kinds of file it writes
+# (<name>.<ext> in results/benchmarks/), its runtime (minutes), memory (MB) and the other
+# benchmarks' results it reads.
+BENCHMARKS = {
+    "engine": Benchmark(("json",), 30, 2000, ()),
+    "steady_physics": Benchmark(("json",), 60, 2000, ()),
+    "work_precision": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    # the pre-sheared state work_precision.py leaves beside its results
+    "linear_solvers": Benchmark(("json",), 30, 2000, ("work_precision.nc",)),
+    "irreversibility_floor": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    "stability": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    "scaling": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    "attraction_onset": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
+    # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
+    "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
+}
+
+
+def benchmarks_writing(*exts):
+    """Wildcard constraint: the benchmarks whose files are exactly ``exts``."""
+    return "|".join(name for name, b in BENCHMARKS.items() if b.writes == exts)
+
+
+def benchmark_script(wildcards):
+    return str(BENCHMARK_SCRIPTS / f"{wildcards.name}.py")
+
+
+def benchmark_inputs(wildcards):
+    """The script, the code it runs (sheared.code_dependencies) and the results it reads."""
+    script = benchmark_script(wildcards)
+    needs = [f"{BENCHMARKS_DIR}/{f}" for f in BENCHMARKS[wildcards.name].needs]
+    return {"script": script, "code": code_inputs(script), "needs": needs}
 
 
 # The paper-fidelity config (the embedded default overlaid with workflow/configs/paper.yaml,

@@ -10,21 +10,12 @@ naming the run file and what was missing. Conventions are documented in each mod
 
 from sheared.analysis._common import AnalysisError, open_run, source_runs
 from sheared.analysis.activity import active_flags, active_fraction
-from sheared.analysis.aggregate import (
-    analyse_run,
-    critical_rate,
-    diffusivity_inf,
-    normalised_diffusivity,
-    oscillatory_table,
-    power_law_fits,
-    steady_table,
-    stress_budget,
-)
 from sheared.analysis.clusters import cluster_labels, cluster_snapshot, clusters, size_distribution
 from sheared.analysis.diffusion import diffusivity, stroboscopic_displacements
 from sheared.analysis.fits import power_law_fit, two_regime_fit
 from sheared.analysis.geometry import close_pairs, minimum_image, pair_vectors, unwrap
 from sheared.analysis.hamaker import hamaker_constant, hamaker_from_fits, shear_rate_number, tau_a
+from sheared.analysis.microstructure_fits import diffusivity_inf, normalised_diffusivity
 from sheared.analysis.parameters import (
     PAPER_SR_C,
     PAPER_SUSPENSION,
@@ -40,7 +31,9 @@ from sheared.analysis.phase_diagram import (
 )
 from sheared.analysis.powerlaw import fit_discrete_power_law
 from sheared.analysis.rheology import oscillatory_periods, oscillatory_rheology, steady_rheology
+from sheared.analysis.run_analysis import analyse_run
 from sheared.analysis.stats import batch_means, mser_truncation
+from sheared.analysis.tables import stress_budget
 
 __all__ = [
     "PAPER_SR_C",
@@ -59,7 +52,6 @@ __all__ = [
     "clusters",
     "critical_amplitude_attraction",
     "critical_amplitude_collisions",
-    "critical_rate",
     "diffusivity",
     "diffusivity_inf",
     "fit_discrete_power_law",
@@ -72,16 +64,13 @@ __all__ = [
     "open_run",
     "oscillatory_periods",
     "oscillatory_rheology",
-    "oscillatory_table",
     "pair_vectors",
     "phase_diagram",
     "power_law_fit",
-    "power_law_fits",
     "shear_rate_number",
     "size_distribution",
     "source_runs",
     "steady_rheology",
-    "steady_table",
     "stress_budget",
     "stroboscopic_displacements",
     "tau_a",

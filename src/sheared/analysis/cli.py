@@ -3,7 +3,7 @@
 Wire into the main parser with ``sheared.analysis.cli.register(subparsers)`` (the aggregation
 stages are :mod:`sheared.analysis.workflow_cli`, registered beside it: this module imports only
 what the per-run analysis runs, which the workflow's code inputs follow); the command writes
-:func:`sheared.analysis.aggregate.analyse_run` with the project's provenance attributes (the
+:func:`sheared.analysis.run_analysis.analyse_run` with the project's provenance attributes (the
 analysis settings as the product's config, plus ``source_runs``).
 """
 
@@ -18,7 +18,7 @@ from sheared.analysis._common import SOURCE_RUNS_ATTR, AnalysisError
 
 
 def _cmd_analyse(args: argparse.Namespace) -> int:
-    from sheared.analysis.aggregate import analyse_run
+    from sheared.analysis.run_analysis import analyse_run
     from sheared.netcdf import write_dataset
     from sheared.provenance import global_attributes
 

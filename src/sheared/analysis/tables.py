@@ -1,19 +1,18 @@
 """Tables over runs, stacked from the per-run products of ``sheared analyse``.
 
 The workflow analyses every run once (rule ``analyse_run``); the aggregates only stack those
-products. The tables have the layout of :func:`sheared.analysis.aggregate.oscillatory_table`
-and :func:`~sheared.analysis.aggregate.steady_table` (dimension ``case`` with coordinates
-``label``, ``source`` = the run file, ``config_sha256`` = the run's config hash, ``phi``,
-``Sr`` and, for oscillatory runs, ``gamma0``), so ``stress_budget``, ``power_law_fits``,
-``critical_rate`` and ``diffusivity_inf`` of :mod:`sheared.analysis.aggregate` take them
-unchanged.
+products. A table has dimension ``case`` with coordinates ``label``, ``source`` = the run
+file, ``config_sha256`` = the run's config hash, ``phi``, ``Sr`` and, for oscillatory runs,
+``gamma0``; the fits (:mod:`sheared.analysis.rheology_fits`,
+:mod:`~sheared.analysis.microstructure_fits`) read them.
 
 * :func:`oscillatory_viscosity_table`: ``eta_prime``, ``eta_double_prime``, ``eta_abs`` per
   contribution with ``_se`` and ``_ci95`` (units mu).
 * :func:`steady_viscosity_table`: ``eta_r``, ``N1``, ``N2``, ``Pi`` per contribution.
 * :func:`microstructure_table`: ``D`` (a_1^2 per unit strain), ``f_a_inf``, ``f_a_disp_inf``
   with errors, the mean clustered fraction and the cluster sizes pooled over runs (Fig. 4).
-* :func:`budget_table`: the stress budget (Fig. 3) of the runs given.
+* :func:`budget_table`: the stress budget (Fig. 3) of the runs given (:func:`stress_budget`
+  of the two viscosity tables).
 
 A product whose run identity (the ``run_*`` attributes written by ``analyse_run``) or whose
 needed variables are missing is an :class:`~sheared.analysis.AnalysisError` naming the file.
@@ -40,7 +39,6 @@ from sheared.analysis._common import (
     finish,
     variable,
 )
-from sheared.analysis.aggregate import stress_budget
 
 ProductLike = xr.Dataset | str | os.PathLike[str]
 
@@ -98,7 +96,6 @@ def _run_record(ds: xr.Dataset) -> dict[str, str]:
 
 
 def _label(ident: dict[str, Any]) -> str:
-    # Same wording as aggregate._case_label, so tables from runs and from products agree.
     parts = ["OS" if ident["protocol"] == "oscillatory" else "SS"]
     parts += [f"phi={ident['phi']:g}", f"Sr={ident['Sr']:g}"]
     if ident["protocol"] == "oscillatory":
@@ -325,9 +322,96 @@ def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
     )
 
 
+def stress_budget(
+    oscillatory: xr.Dataset | None = None, steady: xr.Dataset | None = None
+) -> xr.Dataset:
+    """Fig. 3: relative-viscosity parts ``stk, lub, ctt, vdw`` (and total) per case.
+
+    Takes the tables of :func:`oscillatory_viscosity_table` and/or
+    :func:`steady_viscosity_table`. ``eta`` is ``eta'`` for oscillatory cases and ``eta_r``
+    for steady ones; ``share`` is each part over the total.
+    """
+    parts = []
+    for table, key, proto in (
+        (oscillatory, "eta_prime", "oscillatory"),
+        (steady, "eta_r", "steady"),
+    ):
+        if table is None:
+            continue
+        n = table.sizes["case"]
+        parts.append(
+            xr.Dataset(
+                {
+                    "eta": (("case", "contribution"), table[key].values),
+                    "eta_se": (("case", "contribution"), table[f"{key}_se"].values),
+                },
+                coords={
+                    "contribution": table["contribution"].values,
+                    "label": ("case", table["label"].values),
+                    "source": ("case", table["source"].values),
+                    "config_sha256": ("case", table["config_sha256"].values),
+                    "protocol": ("case", [proto] * n),
+                    "phi": ("case", table["phi"].values),
+                    "Sr": ("case", table["Sr"].values),
+                },
+            )
+        )
+    if not parts:
+        raise AnalysisError("stress budget: no table given")
+    merged = xr.concat(parts, dim="case")
+    total = merged["eta"].sel(contribution="total").values
+    if np.any(total == 0):
+        raise AnalysisError("stress budget: a case has zero total viscosity")
+    out = xr.Dataset(
+        {
+            "eta": variable(
+                merged["eta"].values,
+                ("case", "contribution"),
+                units="mu",
+                long_name="relative viscosity part (eta' in OS, eta_r in SS)",
+            ),
+            "eta_se": variable(
+                merged["eta_se"].values,
+                ("case", "contribution"),
+                units="mu",
+                long_name="standard error of the part",
+            ),
+            "share": variable(
+                merged["eta"].values / total[:, None],
+                ("case", "contribution"),
+                units="1",
+                long_name="part over the total",
+            ),
+        },
+        coords={
+            "case": coordinate(
+                np.arange(merged.sizes["case"]), "case", units="1", long_name="case"
+            ),
+            "contribution": ("contribution", [str(c) for c in merged["contribution"].values]),
+            **{
+                name: coordinate(merged[name].values, "case", units="1", long_name=text)
+                for name, text in (
+                    ("label", "case label"),
+                    ("source", "run file"),
+                    ("config_sha256", "sha256 of the run's config"),
+                    ("protocol", "shear protocol"),
+                    ("phi", "volume fraction"),
+                    ("Sr", "characteristic rate Sr"),
+                )
+            },
+        },
+    )
+    return finish(
+        out,
+        *[t for t in (oscillatory, steady) if t is not None],
+        title="stress budget (Fig. 3)",
+        convention="OS: eta' per contribution (in phase with the rate); SS: eta_r",
+    )
+
+
 def budget_table(products: Sequence[ProductLike]) -> xr.Dataset:
     """The stress budget (Fig. 3) of the given runs: ``eta'`` per contribution for oscillatory
-    cases, ``eta_r`` for steady ones (:func:`sheared.analysis.aggregate.stress_budget`)."""
+    cases, ``eta_r`` for steady ones (:func:`stress_budget`)."""
     loaded = [open_product(p) for p in products]
     osc = [ds for ds in loaded if run_identity(ds)["protocol"] == "oscillatory"]
     steady = [ds for ds in loaded if run_identity(ds)["protocol"] == "steady"]

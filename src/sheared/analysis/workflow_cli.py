@@ -2,10 +2,13 @@
 
 * ``sheared aggregate viscosity|microstructure|budget PRODUCTS... -o OUT``: tables over runs
   from the per-run products of ``sheared analyse`` (:mod:`sheared.analysis.tables`);
-* ``sheared fit rheology|microstructure``: Sr_c, alpha, the steady slope; D/D^inf, beta, P(n)
-  (:mod:`sheared.analysis.pipeline`);
-* ``sheared hamaker``: the Hamaker constant from the experimental master curve and Sr_c;
-* ``sheared phase-diagram``: Fig. 5's critical amplitudes, regimes and reversible window.
+* ``sheared fit rheology|microstructure``: Sr_c, alpha, the steady slope
+  (:mod:`sheared.analysis.rheology_fits`); D/D^inf, beta, P(n)
+  (:mod:`sheared.analysis.microstructure_fits`);
+* ``sheared hamaker``: the Hamaker constant from the experimental master curve and Sr_c
+  (:mod:`sheared.analysis.hamaker_product`);
+* ``sheared phase-diagram``: Fig. 5's critical amplitudes, regimes and reversible window
+  (:mod:`sheared.analysis.phase_diagram_product`).
 
 Every output is netCDF with the provenance attributes of
 :func:`sheared.provenance.global_attributes`; its ``config_json`` holds the command's settings
@@ -21,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from sheared.analysis._common import SOURCE_RUNS_ATTR, AnalysisError
-from sheared.analysis.pipeline import (
+from sheared.analysis.phase_diagram_product import (
     GAMMA0_GRID,
     OMEGA_TAU_A_GRID,
     PHI_GRID,
@@ -79,16 +82,18 @@ def _cmd_aggregate(args: argparse.Namespace) -> int:
 
 
 def _cmd_fit(args: argparse.Namespace) -> int:
-    from sheared.analysis import pipeline
-
     if args.kind == "rheology":
-        product = pipeline.rheology_fits(
+        from sheared.analysis.rheology_fits import rheology_fits
+
+        product = rheology_fits(
             _load(args.oscillatory), _load(args.steady), n_boot=args.n_boot, seed=args.seed
         )
         inputs = [args.oscillatory, args.steady]
         settings = {"n_boot": args.n_boot, "seed": args.seed}
     else:
-        product = pipeline.microstructure_fits(_load(args.microstructure), _load(args.rheology))
+        from sheared.analysis.microstructure_fits import microstructure_fits
+
+        product = microstructure_fits(_load(args.microstructure), _load(args.rheology))
         inputs, settings = [args.microstructure, args.rheology], {}
     _write(product, args.output, settings, inputs)
     for name in ("Sr_c", "Sr_c_used", "beta", "pn_exponent", "dnorm_slope"):
@@ -101,7 +106,7 @@ def _cmd_fit(args: argparse.Namespace) -> int:
 
 
 def _cmd_hamaker(args: argparse.Namespace) -> int:
-    from sheared.analysis.pipeline import hamaker_product
+    from sheared.analysis.hamaker_product import hamaker_product
 
     product = hamaker_product(
         _load(args.master_curve), _load(args.rheology), n_boot=args.n_boot, seed=args.seed
@@ -121,7 +126,7 @@ def _cmd_hamaker(args: argparse.Namespace) -> int:
 
 
 def _cmd_phase_diagram(args: argparse.Namespace) -> int:
-    from sheared.analysis.pipeline import phase_diagram_product
+    from sheared.analysis.phase_diagram_product import phase_diagram_product
 
     settings = {
         "phi": args.phi,

@@ -1,10 +1,10 @@
-"""Synthetic run files in the exact layout of ``docs/run_file.md``, for tests and demos.
+"""Synthetic run files in the exact layout of ``docs/run_file.md``, for the tests.
 
 These are *not* simulations: the stresses are prescribed sinusoids (or constants), positions
 are prescribed random walks, contacts and activity flags are whatever the caller passes. They
-let the analysis be checked against known answers and let downstream code (figures, workflow)
-be developed before the engine exists. Every file carries the provenance attributes of
-:func:`sheared.provenance.global_attributes`, with ``"synthetic": true`` in its config.
+let the analysis, the figures and the workflow be checked against known answers. Every file
+carries the provenance attributes of :func:`sheared.provenance.global_attributes`, with
+``"synthetic": true`` in its config.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 import xarray as xr
 
 from sheared.analysis._common import AXES, COMPONENTS, CONTRIBUTIONS
+from sheared.dimensionless import SR_DEFINITIONS, hamaker_from_sr
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
 
@@ -75,7 +76,7 @@ def _provenance(config: Mapping[str, Any], run_attrs: Mapping[str, Any]) -> dict
     attrs = global_attributes(
         config,
         f"synthetic {config['protocol']} run (test data, not a simulation)",
-        action="sheared.analysis.synthetic",
+        action="tests/synthetic_runs.py",
     )
     attrs.update(run_attrs)
     return attrs
@@ -261,13 +262,6 @@ def _run_attrs(
     seed: int,
     **extra: float,
 ) -> dict[str, Any]:
-    # Code units: gdot_ref = 1, so A = 6 eps^2 / Sr (oscillatory) or 12 pi eps^2 / Sr (steady).
-    factor = 6.0 if protocol == "oscillatory" else 12.0 * np.pi
-    definition = (
-        "Sr = 6 mu eps^2 a gamma0 omega / A"
-        if protocol == "oscillatory"
-        else "Sr = 12 pi mu eps^2 a gdot / A"
-    )
     return {
         "run_file_version": 1,
         "protocol": protocol,
@@ -275,8 +269,8 @@ def _run_attrs(
         "N": int(n),
         "box_length": float(box),
         "Sr": float(sr),
-        "Sr_definition": definition,
-        "hamaker": float(factor * eps2 / sr),
+        "Sr_definition": SR_DEFINITIONS[protocol],
+        "hamaker": hamaker_from_sr(float(sr), protocol, float(eps2)),
         "k_n": 1e4,
         "k_t": 1e4 * 2.0 / 7.0,
         "mu_c": 0.5,
