@@ -101,11 +101,6 @@ def validate(
     return filled
 
 
-def validate_file(path: str | os.PathLike[str], schema: Mapping[str, Any]) -> Any:
-    """Load a YAML file and validate it (see :func:`validate`)."""
-    return validate(load_yaml(path), schema, source=str(path))
-
-
 def _key_path(path: Any) -> str:
     out = ""
     for part in path:

@@ -18,7 +18,6 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
-PROTOCOL_DIRS = {"oscillatory": "osc", "steady": "steady"}
 _NUMBER = r"[0-9.eE+-]+"
 RUN_ID_PATTERNS = {
     "oscillatory": re.compile(

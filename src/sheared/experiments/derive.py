@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from sheared.analysis.parameters import PAPER_SR_C, PAPER_SUSPENSION, Suspension
 from sheared.experiments import (
     DEFAULT_LAST_FRACTION,
     DEFAULT_MIN_POINTS,
@@ -719,8 +720,8 @@ def steady_dataset(series: Sequence[Series]) -> xr.Dataset:
 def fit_onset(
     master: xr.Dataset,
     *,
-    sr_c: float = 100.0,
-    eps2: float = 1.0e-5,
+    sr_c: float = PAPER_SR_C,
+    eps2: float = PAPER_SUSPENSION.eps2_over_a2,
     n_grid: int = 1200,
 ) -> dict[str, Any]:
     """Fit the onset rate of the master curve and the Hamaker constant it implies.
@@ -732,7 +733,9 @@ def fit_onset(
     squares stays within s^2 of its minimum (s^2 the residual variance).
 
     The Hamaker constant follows from Sr_c = 6 eta0 eps^2 a r_c / A (with eps^2 = ``eps2`` a^2):
-    ``A = 6 eta0 eps2 a^3 r_c / sr_c``, using the mean eta0 and particle radius of the series.
+    ``A = 6 eta0 eps^2 a r_c / sr_c`` (:attr:`sheared.analysis.parameters.Suspension.
+    viscous_scale_j_s`), using the mean eta0 and particle radius of the series; the defaults
+    are the paper's Sr_c and eps^2 / a^2 (:mod:`sheared.analysis.parameters`).
 
     Returns
     -------
@@ -770,7 +773,8 @@ def fit_onset(
     lo, hi = float(np.exp(inside.min())), float(np.exp(inside.max()))
     eta0 = float(np.mean(master["eta0"].values[ok]))
     radius = float(np.mean(master["particle_radius"].values[ok]))
-    scale = 6.0 * eta0 * eps2 * radius**3 / sr_c
+    suspension = Suspension(radius_m=radius, eta0_pa_s=eta0, eps2_over_a2=eps2)
+    scale = suspension.viscous_scale_j_s / sr_c
     return {
         "rate_c": rate_c,
         "rate_c_low": lo,

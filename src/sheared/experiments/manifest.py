@@ -261,8 +261,3 @@ def _with_lines(message: str, lines: Mapping[KeyPath, int]) -> str:
                 row += f" (line {lines[path]})"
         out.append(row)
     return "\n".join(out)
-
-
-def entry_matches(entry: ExportEntry, name: str) -> bool:
-    """Whether a step called ``name`` is selected by ``entry`` (all steps when none listed)."""
-    return not entry.steps or name in entry.steps

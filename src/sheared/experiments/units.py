@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -191,8 +190,3 @@ def _parse_atom(token: str, original: str) -> tuple[float, dict[str, int], Dims,
 def _si_string(exps: dict[str, int]) -> str:
     words = [s if p == 1 else f"{s}{p}" for s, p in exps.items() if p != 0]
     return " ".join(words) or "1"
-
-
-def same_dims(unit: Unit, allowed: Sequence[Dims]) -> bool:
-    """Whether ``unit`` has one of the ``allowed`` dimensions."""
-    return unit.dims in allowed
