@@ -132,10 +132,11 @@ def msd_per_period(ds: Any) -> Any:
 
 
 def active_per_period(ds: Any) -> tuple[Any, float]:
-    """(fraction of particles with a contact in each period, first such period counted from 1,
-    NaN if none)."""
-    import numpy as np
+    """(fraction of particles with a contact in each period, the contact onset: the first
+    period with a contact after a contact-free one, counted from 1, NaN if none), by the
+    analysis' definition (:func:`sheared.analysis.activity.contact_onset`)."""
+    from sheared.analysis.activity import contact_onset
 
     fraction = ds.active.values.astype(bool).mean(axis=1)
-    first = 1.0 + float(np.argmax(fraction > 0)) if fraction.any() else float("nan")
-    return fraction, first
+    _, onset, _ = contact_onset(fraction)
+    return fraction, onset

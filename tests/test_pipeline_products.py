@@ -151,7 +151,7 @@ def test_phase_diagram_reference_numbers(products):
 
 
 def test_contact_onset_is_the_first_contact_after_a_contact_free_period():
-    from sheared.analysis.tables import contact_onset
+    from sheared.analysis.activity import contact_onset
 
     # the packing's contact closes in period 2; attraction makes a new one in period 4
     assert contact_onset(np.array([0.004, 0.0, 0.0, 0.004, 0.0])) == (2.0, 4.0, 5)

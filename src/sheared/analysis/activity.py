@@ -15,6 +15,8 @@ batch-means average of ``f_a(k)`` after the transient cut by MSER on ``f_a(k)``
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import xarray as xr
 
@@ -137,3 +139,20 @@ def active_fraction(
         transient_rule="MSER on f_a per period",
         block_rule="batch means, block size max(1, n // 10), Student t 95% interval",
     )
+
+
+def contact_onset(f_a: np.ndarray) -> tuple[float, float, int]:
+    """(first contact-free period, first period with a contact after it, periods in the
+    series); periods counted from 1, NaN where there is none.
+
+    A run can start with contacts that its first strain closes and reopens (the packing's
+    closest pairs); the onset is the first contact once the run has been free of contacts,
+    which is what attraction, or integration error, makes later.
+    """
+    f_a = np.asarray(f_a, dtype=float)
+    free = np.flatnonzero(f_a == 0)
+    if not free.size:
+        return math.nan, math.nan, int(f_a.size)
+    after = np.flatnonzero(f_a[free[0] :] > 0)
+    onset = float(free[0] + after[0] + 1) if after.size else math.nan
+    return float(free[0] + 1), onset, int(f_a.size)

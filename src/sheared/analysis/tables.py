@@ -21,7 +21,6 @@ needed variables are missing is an :class:`~sheared.analysis.AnalysisError` nami
 from __future__ import annotations
 
 import json
-import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -39,6 +38,7 @@ from sheared.analysis._common import (
     finish,
     variable,
 )
+from sheared.analysis.activity import contact_onset
 
 ProductLike = xr.Dataset | str | os.PathLike[str]
 
@@ -233,30 +233,14 @@ def steady_viscosity_table(products: Sequence[ProductLike]) -> xr.Dataset:
     return finish(xr.Dataset(data, coords=coords), loaded, title="steady-shear runs: rheology")
 
 
-def contact_onset(f_a: np.ndarray) -> tuple[float, float, int]:
-    """(first contact-free period, first period with a contact after it, periods in the
-    series); periods counted from 1, NaN where there is none.
-
-    A run can start with contacts that its first strain closes and reopens (the packing's
-    closest pairs); the onset is the first contact once the run has been free of contacts,
-    which is what attraction, or integration error, makes later.
-    """
-    f_a = np.asarray(f_a, dtype=float)
-    free = np.flatnonzero(f_a == 0)
-    if not free.size:
-        return math.nan, math.nan, int(f_a.size)
-    after = np.flatnonzero(f_a[free[0] :] > 0)
-    onset = float(free[0] + after[0] + 1) if after.size else math.nan
-    return float(free[0] + 1), onset, int(f_a.size)
-
-
 def microstructure_table(products: Sequence[ProductLike]) -> xr.Dataset:
     """Diffusivities, active fractions and pooled cluster sizes of oscillatory runs (Fig. 4).
 
     Variables: ``D``, ``D_se`` (case, xyz) in a_1^2 per unit accumulated strain;
     ``f_a_inf``, ``f_a_inf_se`` (contact definition) and ``f_a_disp_inf``,
     ``f_a_disp_inf_se`` (displacement definition); ``contact_free_period`` and
-    ``contact_onset_period`` (case, :func:`contact_onset`), ``periods_run``;
+    ``contact_onset_period`` (case,
+    :func:`sheared.analysis.activity.contact_onset`), ``periods_run``;
     ``clustered_fraction`` (case, the mean over
     the analysed frames); over dimension ``cluster``: ``cluster_size`` and ``cluster_case``
     (every cluster of two or more particles, pooled over frames and runs).
