@@ -1,0 +1,171 @@
+"""Editing a module of the package reruns exactly the rules whose commands run it.
+
+Dry runs in a scratch working directory whose outputs are faked up to date, with an editable
+copy of the package imported instead of the installed one (``PYTHONPATH``). Each case edits
+one module and reads what ``snakemake -n`` schedules; the edit is then undone (text and
+modification time), so the cases share one faked directory. The code inputs come from the
+import graph (sheared.code_dependencies), not from lists: the modules the hand-written lists
+missed (analysis/parameters.py, _common.py, geometry.py) are among the cases.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+from test_workflow_dag import ALL_STAGES, CI_CONFIG, REPO, fake_outputs, planned, snakemake
+
+from sheared.code_dependencies import module_files
+
+#: What the analysis stages of the workflow (`sheared aggregate|fit|hamaker|phase-diagram`)
+#: rerun, with everything downstream of them.
+FITS_AND_DOWNSTREAM = {
+    "aggregate_viscosity",
+    "aggregate_microstructure",
+    "stress_budget",
+    "fit_rheology",
+    "fit_microstructure",
+    "hamaker",
+    "phase_diagram",
+    "fig2",
+    "fig3",
+    "fig4",
+    "fig5",
+    "numbers",
+    "all",
+}
+NEVER = {"packing", "simulate", "record_config"}
+
+#: module edited -> rules a dry run of the default target schedules (spec, written by hand;
+#: the slow test below covers every module).
+CASES = {
+    # eta0, eps^2, Sr_c: the Hamaker constant, the fits and the experiments' onset check
+    "analysis/parameters.py": ALL_STAGES - NEVER - {"analyse_run"},
+    # used by the per-run analysis and by the tables
+    "analysis/geometry.py": ALL_STAGES - NEVER - {"ingest_experiments", "fig1"},
+    "analysis/_common.py": ALL_STAGES - NEVER - {"ingest_experiments", "fig1"},
+    "analysis/hamaker_product.py": FITS_AND_DOWNSTREAM,
+    "experiments/trios.py": {
+        "ingest_experiments",
+        "fig1",
+        "hamaker",
+        "phase_diagram",
+        "fig2",
+        "fig5",
+        "numbers",
+        "all",
+    },
+    "figures/fig5.py": {"fig5", "numbers", "all"},
+    "report/numbers.py": {"numbers", "all"},
+    # the engine: a refactoring must not rerun every run
+    "kernels/forces.py": set(),
+}
+
+
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory) -> tuple[Path, Path, dict[str, str]]:
+    """(working directory, config, environment): the CI config's outputs faked up to date."""
+    cwd = tmp_path_factory.mktemp("code_inputs")
+    config = cwd / "ci.yaml"
+    shutil.copy(CI_CONFIG, config)
+    src = cwd / "src"
+    shutil.copytree(
+        REPO / "src" / "sheared", src / "sheared", ignore=shutil.ignore_patterns("__pycache__")
+    )
+    env = {"PYTHONPATH": str(src)}
+    fake_outputs(cwd, config, env=env)
+    return cwd, config, env
+
+
+@contextmanager
+def edited(path: Path) -> Iterator[None]:
+    """Append a comment to ``path`` (newer than every output), then restore text and times."""
+    text, stat = path.read_text(), path.stat()
+    try:
+        path.write_text(text + "\n# an edit\n")
+        later = time.time() + 5
+        os.utime(path, (later, later))
+        yield
+    finally:
+        path.write_text(text)
+        os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+
+
+def scheduled(module: str, scratch: tuple[Path, Path, dict[str, str]]) -> set[str]:
+    cwd, config, env = scratch
+    with edited(cwd / "src" / "sheared" / module):
+        rules, runs = planned("--configfile", str(config), cwd=cwd, env=env)
+    assert not runs or "simulate" in rules
+    return set(rules)
+
+
+@pytest.mark.parametrize("module", sorted(CASES))
+def test_editing_a_module_reruns_the_rules_that_run_it(module, scratch):
+    assert scheduled(module, scratch) == CASES[module]
+
+
+# Each computing rule and the modules its command starts from (as in workflow/rules/*.smk).
+COMMAND_ROOTS = {
+    "analyse_run": ("sheared.analysis.cli",),
+    **{
+        rule: ("sheared.analysis.workflow_cli",)
+        for rule in (
+            "aggregate_viscosity",
+            "aggregate_microstructure",
+            "stress_budget",
+            "fit_rheology",
+            "fit_microstructure",
+            "hamaker",
+            "phase_diagram",
+        )
+    },
+    "ingest_experiments": ("sheared.experiments.cli",),
+    **{f"fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
+    "numbers": ("sheared.report.cli",),
+}
+
+
+def _downstream(cwd: Path, config: Path, env: dict[str, str]) -> dict[str, set[str]]:
+    """rule -> the rules that consume its outputs, directly or not (from --rulegraph)."""
+    dot = snakemake("--configfile", str(config), "--rulegraph", cwd=cwd, env=env).stdout
+    names = dict(re.findall(r"^\s*(\d+)\[label = \"(\w+)\"", dot, flags=re.M))
+    consumers: dict[str, set[str]] = {name: set() for name in names.values()}
+    for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, flags=re.M):
+        consumers[names[a]].add(names[b])
+    closed = {}
+    for rule in consumers:
+        todo, seen = [rule], set()
+        while todo:
+            for nxt in consumers[todo.pop()] - seen:
+                seen.add(nxt)
+                todo.append(nxt)
+        closed[rule] = seen
+    return closed
+
+
+@pytest.mark.slow
+def test_every_module_reruns_exactly_the_rules_whose_commands_import_it(scratch):
+    """Every module of the package, one dry run each (about 3 s apiece)."""
+    cwd, config, env = scratch
+    package = cwd / "src" / "sheared"
+    downstream = _downstream(cwd, config, env)
+    runs_it = {
+        rule: {
+            Path(f).relative_to(package).as_posix()
+            for f in module_files(*roots, package_dir=package)
+        }
+        for rule, roots in COMMAND_ROOTS.items()
+    }
+    modules = sorted(p.relative_to(package).as_posix() for p in package.rglob("*.py"))
+    for module in modules:
+        direct = {rule for rule, files in runs_it.items() if module in files}
+        expected = direct.union(*(downstream[r] for r in direct)) if direct else set()
+        assert scheduled(module, scratch) == expected, module
+    rules, _ = planned("--configfile", str(config), cwd=cwd, env=env)
+    assert not rules, f"the edits were not undone: {rules}"
