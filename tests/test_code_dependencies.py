@@ -115,9 +115,9 @@ def test_a_script_counts_its_neighbours_and_the_package_modules_they_import(pack
 
 
 def test_bad_roots_are_named(package):
-    with pytest.raises(ValueError, match="sheared.nothing: not a module of the sheared package"):
+    with pytest.raises(ValueError, match=r"sheared\.nothing: not a module of the sheared package"):
         module_files("sheared.nothing", package_dir=package)
-    with pytest.raises(FileNotFoundError, match="missing.py: script not found"):
+    with pytest.raises(FileNotFoundError, match=r"missing\.py: script not found"):
         module_files(package / "missing.py", package_dir=package)
 
 

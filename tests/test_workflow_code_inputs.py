@@ -23,9 +23,8 @@ from test_workflow_dag import ALL_STAGES, CI_CONFIG, REPO, fake_outputs, planned
 
 from sheared.code_dependencies import module_files
 
-#: What the analysis stages of the workflow (`sheared aggregate|fit|hamaker|phase-diagram`)
-#: rerun, with everything downstream of them.
-FITS_AND_DOWNSTREAM = {
+#: The rules of the analysis stages (`sheared aggregate|fit|hamaker|phase-diagram`).
+WORKFLOW_CLI_RULES = (
     "aggregate_viscosity",
     "aggregate_microstructure",
     "stress_budget",
@@ -33,13 +32,9 @@ FITS_AND_DOWNSTREAM = {
     "fit_microstructure",
     "hamaker",
     "phase_diagram",
-    "fig2",
-    "fig3",
-    "fig4",
-    "fig5",
-    "numbers",
-    "all",
-}
+)
+#: They and everything downstream of them.
+FITS_AND_DOWNSTREAM = {*WORKFLOW_CLI_RULES, "fig2", "fig3", "fig4", "fig5", "numbers", "all"}
 NEVER = {"packing", "simulate", "record_config"}
 
 #: module edited -> rules a dry run of the default target schedules (spec, written by hand;
@@ -113,18 +108,7 @@ def test_editing_a_module_reruns_the_rules_that_run_it(module, scratch):
 # Each computing rule and the modules its command starts from (as in workflow/rules/*.smk).
 COMMAND_ROOTS = {
     "analyse_run": ("sheared.analysis.cli",),
-    **{
-        rule: ("sheared.analysis.workflow_cli",)
-        for rule in (
-            "aggregate_viscosity",
-            "aggregate_microstructure",
-            "stress_budget",
-            "fit_rheology",
-            "fit_microstructure",
-            "hamaker",
-            "phase_diagram",
-        )
-    },
+    **{rule: ("sheared.analysis.workflow_cli",) for rule in WORKFLOW_CLI_RULES},
     "ingest_experiments": ("sheared.experiments.cli",),
     **{f"fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
     "numbers": ("sheared.report.cli",),
