@@ -1,9 +1,18 @@
 # sheared: reproduction workflow for Ge, Martone, Brandt & Minale, PRF 6, L101301 (2021).
 # Rules stay thin: each calls the `sheared` command line, which holds the logic.
+import time
 from pathlib import Path
+
+from snakemake.utils import min_version
 
 from sheared.config import ConfigError, load_yaml, validate
 from sheared.sweeps import check_selection
+from sheared.workflow_summary import error_summary, success_summary
+
+
+min_version("9.0")
+
+WORKFLOW_STARTED = time.time()
 
 
 configfile: "config.yaml"
@@ -38,3 +47,23 @@ rule all:
         rules.figures.input,
         rules.numbers.output,
     default_target: True
+
+
+# What the console says at the end (the text is made by sheared.workflow_summary): where the
+# figures, the claims table and the report are, the claims table and the wall time; or which
+# job failed and where its log is. Per-job progress stays in the logs (results/logs/).
+onsuccess:
+    print(
+        success_summary(
+            figures_dir=FIGURES_DIR,
+            claims_csv=rules.numbers.output.claims,
+            numbers_tex=rules.numbers.output.tex,
+            report_pdf=rules.paper.output[0],
+            logs_dir=f"{RESULTS}/logs",
+            started=WORKFLOW_STARTED,
+        )
+    )
+
+
+onerror:
+    print(error_summary(log, logs_dir=f"{RESULTS}/logs", started=WORKFLOW_STARTED))
