@@ -5,29 +5,27 @@
 
 results_dir: results            # every product goes below this folder (never committed)
 
-run_defaults:                   # model and numerics shared by every run of the sweeps
-  N: 500                        # spheres per run
-  size_ratio: 1.4               # a_2 / a_1
-  volume_ratio: 1.0             # phi_2 / phi_1 (1 = equal volumes: 366 small + 134 large at N = 500)
-  packing_min_gap: 0.01         # smallest gap of the initial packings (authors' seeds: 0.012)
-  mu_c: 0.5                     # Coulomb friction coefficient (0 = frictionless)
-  stiffness: 106103.29          # k_n / (6 pi mu a_1 gdot_ref); authors: k_n = 1e4 at gdot_ref = 0.005
-  kt_over_kn: 0.2857142857142857  # k_t / k_n = 2/7
-  h_inner: 0.001                # inner lubrication cutoff (gap / a_1)
-  h_outer: 0.2                  # outer lubrication and van der Waals cutoff (gap / a_1)
-  eps2: 1.0e-5                  # van der Waals regularisation eps^2 / a_1^2
-  integrator:                   # time integration of every run
-    scheme: implicit            # implicit (overdamped, adaptive) or verlet (explicit reference)
-    tolerance: 0.5              # implicit: displacement budget per step (fraction of a_1 and gap);
-                                #   with CG 1e-5 and dt_max 0.0035 the cheapest setting within 1% of
-                                #   eta' that keeps the irreversibility floor (docs/integrators.md)
-    cg_tolerance: 1.0e-5        # implicit: relative residual of the CG solves
-    dt_max: 0.0035              # implicit: largest step (1/gdot_ref = strain at the peak rate)
-    dt: 1.0e-6                  # verlet: fixed step (1/gdot_ref), the authors' dt*gdot
-    St: 0.005                   # verlet: Stokes number
-  samples_per_period: 50        # stress samples per oscillation period; the implicit steps land
-                                #   on each one and are at most dt_max (docs/integrators.md)
-  samples_per_strain: 100       # stress samples per unit strain (steady)
+run_defaults: {}                # model and numerics shared by every run of the sweeps. Each key
+                                #   takes the run schema's default (src/sheared/schemas/run.schema.yaml,
+                                #   written there once); set one here to change it for every run.
+                                #   `sheared check-config config.yaml` prints the values in force:
+# N                             spheres per run (366 small + 134 large at 500)
+# size_ratio                    a_2 / a_1
+# volume_ratio                  phi_2 / phi_1 (1 = equal volumes)
+# packing_min_gap               smallest gap of the initial packings (authors' seeds: 0.012)
+# mu_c                          Coulomb friction coefficient (0 = frictionless)
+# stiffness                     k_n / (6 pi mu a_1 gdot_ref); authors: k_n = 1e4 at gdot_ref = 0.005
+# kt_over_kn                    k_t / k_n
+# h_inner, h_outer              lubrication cutoffs (gap / a_1); h_outer also cuts van der Waals
+# eps2                          van der Waals regularisation eps^2 / a_1^2
+# integrator:                   time integration (docs/integrators.md, docs/parameters.md)
+#   scheme                      implicit (overdamped, the default) or verlet (explicit reference)
+#   tolerance, cg_tolerance     implicit: displacement budget per step; CG relative residual
+#   dt_max                      implicit: largest step (1/gdot_ref = strain at the peak rate)
+#   dt, St                      verlet: fixed step (1/gdot_ref) and Stokes number
+# samples_per_period            stress samples per oscillation period
+# samples_per_strain            stress samples per unit strain (steady)
+# checkpoint:                   optional: every_seconds (default 600) or every_samples
 
 sweeps:
   oscillatory:                  # gamma(t) = gamma0 sin(omega t); one run per combination

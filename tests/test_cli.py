@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
 
@@ -9,7 +11,8 @@ import pytest
 import xarray as xr
 
 from sheared import __version__
-from sheared.cli import main
+from sheared.cli import flatten_settings, main, unflatten_settings
+from sheared.config import ConfigError
 
 
 def test_version_flag(capsys):
@@ -50,3 +53,70 @@ def test_record_config_writes_provenance(tmp_path):
 def test_record_config_rejects_bad_json(tmp_path, capsys):
     assert main(["record-config", "--config-json", "{a", "-o", str(tmp_path / "x.nc")]) == 2
     assert "--config-json: not valid JSON" in capsys.readouterr().err
+
+
+NESTED = {
+    "results_dir": "results",
+    "run_defaults": {"N": 500, "eps2": 1e-5, "integrator": {"scheme": "implicit"}},
+    "sweeps": {"oscillatory": {"Sr": [0.1, 1000.0]}, "steady": {}},
+    "flag": True,
+}
+
+
+def test_settings_round_trip_and_name_their_keys():
+    settings = flatten_settings(NESTED)
+    assert 'run_defaults.integrator.scheme="implicit"' in settings
+    assert "sweeps.oscillatory.Sr=[0.1,1000.0]" in settings
+    assert "sweeps.steady={}" in settings
+    assert settings == sorted(settings)
+    assert unflatten_settings(settings) == NESTED
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        (["a"], "is not KEY=JSON"),
+        (["a={x"], "a: not valid JSON"),
+        (["a=1", "a.b=2"], "is both a value and a section"),
+        (["a=1", "a=2"], "a given twice"),
+    ],
+)
+def test_bad_settings_are_named(settings, message):
+    with pytest.raises(ConfigError, match=message):
+        unflatten_settings(settings)
+
+
+def test_record_config_from_settings_hashes_like_the_config(tmp_path):
+    from sheared.provenance import config_sha256
+
+    out = tmp_path / "config.nc"
+    argv = ["record-config", "--settings", *flatten_settings(NESTED), "-o", str(out)]
+    assert main(argv) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["config_sha256"] == config_sha256(NESTED)
+
+
+def test_closed_pipe_ends_quietly_like_a_unix_tool(repo_root):
+    """`sheared check-config config.yaml | head`: no BrokenPipeError traceback, exit 141."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader has gone, as `head` has after its lines
+    try:
+        result = subprocess.run(
+            [sys.executable, "-m", "sheared", "check-config", "config.yaml"],
+            cwd=repo_root,
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
+    finally:
+        os.close(write_end)
+    assert "Traceback" not in result.stderr and "BrokenPipe" not in result.stderr, result.stderr
+    assert result.returncode == 128 + signal.SIGPIPE
+
+
+def test_simulate_help_names_the_default_scheme(capsys):
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "default integrator.scheme is 'implicit'" in out

@@ -2,18 +2,31 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from typing import Any
 
 import jsonschema
 import pytest
 
-from sheared.config import ConfigError, load_yaml, validate
+from sheared.config import (
+    ConfigError,
+    ConfigWarning,
+    load_schema,
+    load_yaml,
+    package_schema,
+    validate,
+)
+from sheared.simulation import load_run_config
+
+#: Workflow keys without a default: absent unless the user sets them.
+OPTIONAL = {"run_defaults.checkpoint"}
 
 
 @pytest.fixture(scope="module")
 def workflow_schema(repo_root):
-    return load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+    """The workflow schema with its references to the run schema resolved."""
+    return load_schema(repo_root / "workflow" / "schemas" / "config.schema.yaml")
 
 
 def leaf_properties(schema: dict[str, Any], path: str = "") -> Iterator[tuple[str, dict]]:
@@ -49,7 +62,7 @@ def test_every_key_typed_described_defaulted_and_constrained(workflow_schema):
     problems = []
     for path, sub in leaf_properties(workflow_schema):
         for needed in ("type", "description", "default"):
-            if needed not in sub:
+            if needed not in sub and not (needed == "default" and path in OPTIONAL):
                 problems.append(f"{path}: no {needed}")
         if not is_constrained(sub):
             problems.append(f"{path}: no range, enum or pattern")
@@ -68,12 +81,81 @@ def test_default_config_file_is_valid_and_complete(repo_root, workflow_schema):
     raw = load_yaml(repo_root / "config.yaml")
     resolved = validate(raw, workflow_schema, source="config.yaml")
     assert resolved == validate(resolved, workflow_schema)
-    # every schema key appears in the shipped default config, so each is commented there
+    # Every schema key appears in the shipped default config, so each is commented there: the
+    # run defaults by name in comments (their values are the run schema's), the rest as keys.
+    text = (repo_root / "config.yaml").read_text()
+    comments = " ".join(line.split("#", 1)[1] for line in text.splitlines() if "#" in line)
     for path, _ in leaf_properties(workflow_schema):
+        if path.startswith("run_defaults."):
+            words = comments.replace(",", " ").replace(":", " ").split()
+            assert path.rsplit(".", 1)[1] in words, f"config.yaml lacks {path}"
+            continue
         node: Any = raw
         for part in path.split("."):
             assert part in node, f"config.yaml lacks {path}"
             node = node[part]
+
+
+def test_run_defaults_are_written_once_in_the_run_schema(repo_root):
+    """The workflow schema's run defaults are $refs into the run schema, never values of its
+    own, and config.yaml sets none of them."""
+    raw = load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+    run_defaults = raw["properties"]["run_defaults"]
+    leaves = [
+        (name, node)
+        for name, node in run_defaults["properties"].items()
+        if "properties" not in node
+    ]
+    leaves += [
+        (f"{name}.{sub}", leaf)
+        for name, node in run_defaults["properties"].items()
+        for sub, leaf in node.get("properties", {}).items()
+    ]
+    assert len(leaves) >= 17
+    for name, node in leaves:
+        assert node["$ref"].startswith("sheared:run.schema.yaml#/properties/"), name
+        assert "default" not in node, name
+    assert load_yaml(repo_root / "config.yaml")["run_defaults"] == {}
+    resolved = validate({}, load_schema(repo_root / "workflow" / "schemas" / "config.schema.yaml"))
+    run_schema = package_schema("run")["properties"]
+    assert resolved["run_defaults"]["integrator"]["scheme"] == "implicit"
+    assert resolved["run_defaults"]["N"] == run_schema["N"]["default"]
+    assert (
+        resolved["run_defaults"]["packing_min_gap"]
+        == (run_schema["initial"]["properties"]["min_gap"]["default"])
+    )
+
+
+def test_unknown_package_reference_is_named():
+    with pytest.raises(ConfigError, match="'nope' not found"):
+        validate({}, {"properties": {"a": {"$ref": "sheared:run.schema.yaml#/properties/nope"}}})
+
+
+@pytest.mark.parametrize(
+    ("raw", "key", "value"),
+    [
+        ({"run_defaults": {"eps2": "1e-6"}}, "run_defaults.eps2", 1e-6),
+        ({"run_defaults": {"N": "50"}}, "run_defaults.N", 50),
+        ({"sweeps": {"oscillatory": {"Sr": [1.0, "1e3"]}}}, "sweeps.oscillatory.Sr[1]", 1000.0),
+    ],
+)
+def test_numeric_strings_are_read_as_numbers_with_a_warning(workflow_schema, raw, key, value):
+    with pytest.warns(ConfigWarning, match=rf"key '{re.escape(key)}' = '[0-9e.-]+' is a string"):
+        resolved = validate(raw, workflow_schema, source="my.yaml")
+    node: Any = resolved
+    for part in re.split(r"\.|\[", key):
+        node = node[int(part[:-1])] if part.endswith("]") else node[part]
+    assert node == value and type(node) is type(value)
+
+
+def test_run_schema_reads_numeric_strings_too():
+    with pytest.warns(ConfigWarning, match="key 'integrator.cg_tolerance'"):
+        run = load_run_config({"integrator": {"cg_tolerance": "1e-7"}})
+    assert run["integrator"]["cg_tolerance"] == 1e-7
+    # Sr admits the string "inf": it stays a string; a non-number stays an error
+    assert load_run_config({"Sr": "inf"})["Sr"] == "inf"
+    with pytest.raises(ConfigError, match=r"key 'N' = '1\.5'"):
+        load_run_config({"N": "1.5"})
 
 
 def test_shipped_default_config_keys_all_carry_a_comment(repo_root):
@@ -89,7 +171,7 @@ def test_shipped_default_config_keys_all_carry_a_comment(repo_root):
         ({"sweeps": {"oscillatory": {"phii": [0.4]}}}, "unknown key 'sweeps.oscillatory.phii'"),
         ({"sweeps": {"oscillatory": {"phii": [0.4]}}}, "did you mean 'phi'"),
         ({"run_defaults": {"mu_c": "high"}}, "key 'run_defaults.mu_c' = 'high'"),
-        ({"run_defaults": {"N": 1}}, "integer in [2, 100000]"),
+        ({"run_defaults": {"N": 1}}, "integer in [2, 1000000]"),
         ({"sweeps": {"steady": {"phi": [0.4, 0.7]}}}, "key 'sweeps.steady.phi[1]' = 0.7"),
         ({"figures": {"formats": ["gif"]}}, "one of 'pdf', 'png', 'svg'"),
         ({"colour": "blue"}, "unknown key 'colour'"),

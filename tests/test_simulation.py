@@ -30,7 +30,7 @@ def base_config(seed_file, packing, **overrides):
         "N": packing.n_particles,
         "initial": {"packing": "file", "file": str(seed_file)},
         "progress": False,
-        "integrator": {"St": 0.01, "dt": 1e-3},
+        "integrator": {"scheme": "verlet", "St": 0.01, "dt": 1e-3},
         "Sr": "inf",
     }
     for key, value in overrides.items():
@@ -113,7 +113,7 @@ def test_free_particles_follow_oscillatory_flow_up_to_inertial_lag(tmp_path):
             gamma0=0.05,
             length={"periods": 1},
             sampling={"per_period": 16},
-            integrator={"St": st, "dt": 1e-4},
+            integrator={"scheme": "verlet", "St": st, "dt": 1e-4},
         ),
         out,
     )
@@ -148,7 +148,7 @@ def test_two_sphere_squeeze_under_attraction_matches_overdamped_rate(tmp_path):
         mu_c=0.0,
         length={"strain": strain},
         sampling={"per_strain": 500},
-        integrator={"St": 1e-4, "dt": 2e-7},
+        integrator={"scheme": "verlet", "St": 1e-4, "dt": 2e-7},
     )
     simulate(config, out)
     hamaker = 12 * math.pi * eps2 / sr
@@ -181,7 +181,7 @@ def small_run(tmp_path, **overrides):
         Sr=5.0,
         length={"periods": 2},
         sampling={"per_period": 20},
-        integrator={"St": 0.05, "dt": 2e-5},
+        integrator={"scheme": "verlet", "St": 0.05, "dt": 2e-5},
     )
     config.update(overrides)
     return config
@@ -212,7 +212,7 @@ def test_checkpoint_of_another_config_is_refused(tmp_path):
 
 
 def test_unstable_step_stops_with_step_time_and_pair(tmp_path):
-    config = small_run(tmp_path, integrator={"St": 0.05, "dt": 2e-3})
+    config = small_run(tmp_path, integrator={"scheme": "verlet", "St": 0.05, "dt": 2e-3})
     with pytest.raises(SimulationError, match=r"particles \d+ and \d+ .* at step \d+ \(t = "):
         simulate(config, tmp_path / "bad.nc")
     assert not (tmp_path / "bad.nc").exists()

@@ -21,7 +21,15 @@ FIELDS = ("key", "claim", "published", "reproduced", "value", "uncertainty", "st
 CLAIMS = [
     ("sr_c", "Sr_c of the rate dependence", "~100", "1.0 +- 1.1", "1.0", "1.1", "not reproduced"),
     ("beta", "exponent beta of <f_a>", "-0.40", "-1.2 +- 0.45", "-1.2", "0.45", "not testable"),
-    ("ss_flat", "steady eta_R rate independent", "flat", "slope 0.01 +- 0.02", "", "", "reproduced"),
+    (
+        "ss_flat",
+        "steady eta_R rate independent",
+        "flat",
+        "slope 0.01 +- 0.02",
+        "",
+        "",
+        "reproduced",
+    ),
 ]
 
 
@@ -47,7 +55,9 @@ def test_claims_lines_one_per_claim_aligned():
     assert len(lines) == 1 + len(CLAIMS)
     assert lines[0].split() == ["claim", "published", "reproduced", "status"]
     # the status column starts at the same place on every line
-    starts = {line.index(status) for line, status in zip(lines[1:], (r[6] for r in CLAIMS))}
+    starts = {
+        line.index(status) for line, status in zip(lines[1:], (r[6] for r in CLAIMS), strict=True)
+    }
     assert len(starts) == 1
     assert status_counts(rows) == "1 not reproduced, 1 not testable, 1 reproduced"
 

@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from sheared._version import full_version
 from sheared.analysis import cli as analysis_cli
@@ -25,7 +28,12 @@ def _cmd_record_config(args: argparse.Namespace) -> int:
     from sheared.netcdf import write_dataset
     from sheared.provenance import global_attributes
 
-    config = _json_argument(args.config_json, "--config-json")
+    if (args.config_json is None) == (not args.settings):
+        raise ConfigError("give either --config-json or --settings KEY=JSON ..., not both")
+    if args.config_json is not None:
+        config = _json_argument(args.config_json, "--config-json")
+    else:
+        config = unflatten_settings(args.settings)
     ds = xr.Dataset(attrs=global_attributes(config, "sheared workflow configuration record"))
     write_dataset(ds, args.output)
     print(f"wrote {args.output} (config sha256 {ds.attrs['config_sha256']})")
@@ -51,11 +59,15 @@ def _json_argument(text: str, option: str):
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from sheared.simulation import simulate
+    from sheared.simulation import checkpoint_path, simulate
 
     if (args.run_config is None) == (args.config_json is None):
         raise ConfigError("give either a run config file or --config-json, not both")
     source = args.run_config or _json_argument(args.config_json, "--config-json")
+    checkpoint = checkpoint_path(args.output)
+    if checkpoint.exists():
+        # Said before the run starts, so that the log of a resumed run shows it.
+        print(f"resuming from checkpoint {checkpoint}", flush=True)
     out = simulate(source, args.output)
     print(f"wrote {out}")
     return 0
@@ -97,7 +109,16 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"sheared {full_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    p = sub.add_parser("simulate", help="run one simulation from a run config")
+    p = sub.add_parser(
+        "simulate",
+        help="run one simulation from a run config",
+        description="Run one simulation from a run config (src/sheared/schemas/run.schema.yaml;"
+        " missing keys take the schema's defaults). The default integrator.scheme is"
+        " 'implicit', the overdamped scheme the project recommends and the workflow uses;"
+        " 'verlet' (the authors' small-inertia explicit scheme, set St and dt) is about 100"
+        " times slower at the same accuracy. A run checkpoints to OUTPUT.checkpoint.npz and"
+        " resumes from it when the same command is run again.",
+    )
     p.add_argument(
         "run_config", type=Path, nargs="?", help="run config YAML (schemas/run.schema.yaml)"
     )
@@ -137,7 +158,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "record-config", help="write the resolved workflow config as a netCDF record"
     )
-    p.add_argument("--config-json", required=True, help="the resolved config as JSON text")
+    p.add_argument("--config-json", help="the resolved config as JSON text")
+    p.add_argument(
+        "--settings",
+        nargs="+",
+        metavar="KEY=JSON",
+        help="the resolved config as one dotted key and its JSON value per setting (as the"
+        " workflow passes it, so that Snakemake's rerun reason names the changed keys)",
+    )
     p.add_argument("-o", "--output", type=Path, required=True, help="netCDF file to write")
     p.set_defaults(func=_cmd_record_config)
 
@@ -149,15 +177,72 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def flatten_settings(config: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """``['a.b=JSON', ...]``: one dotted key and its canonical JSON value per leaf of the
+    nested mappings of ``config`` (lists are leaves), sorted by key.
+
+    The workflow passes its config to ``record-config`` this way, one Snakemake param per
+    setting: Snakemake's reason for rerunning a job whose params changed lists the params that
+    differ, so it names the changed keys instead of printing two whole configs.
+    """
+    from sheared.provenance import canonical_json
+
+    out: list[str] = []
+    for key in sorted(config):
+        if "." in str(key) or "=" in str(key):
+            raise ConfigError(f"config key {prefix}{key!r}: '.' and '=' cannot be flattened")
+        value = config[key]
+        if isinstance(value, Mapping) and value:
+            out += flatten_settings(value, f"{prefix}{key}.")
+        else:
+            out.append(f"{prefix}{key}={canonical_json(value)}")
+    return out
+
+
+def unflatten_settings(settings: Sequence[str]) -> dict[str, Any]:
+    """The nested config of :func:`flatten_settings`'s ``KEY=JSON`` strings."""
+    config: dict[str, Any] = {}
+    for item in settings:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"--settings: {item!r} is not KEY=JSON")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ConfigError(f"--settings: {key}: not valid JSON: {exc}") from exc
+        *parents, leaf = key.split(".")
+        node = config
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"--settings: {key}: {part!r} is both a value and a section")
+        if leaf in node:
+            raise ConfigError(f"--settings: {key} given twice")
+        node[leaf] = value
+    return config
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit status."""
+    """Entry point; returns the process exit status.
+
+    A closed output pipe (``sheared check-config config.yaml | head``) ends the command
+    quietly with the status of a process killed by SIGPIPE (141), as Unix tools do.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
     try:
-        return args.func(args)
+        status = args.func(args)
+        # Flush inside the try: a pipe closed by the reader fails here, not at exit.
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        # Python's own exit would flush stdout again and fail again; point it at /dev/null.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     except (ConfigError, PackingError) as exc:
         print(f"sheared {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -10,7 +10,10 @@ from __future__ import annotations
 
 import copy
 import difflib
+import functools
+import math
 import os
+import warnings
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -22,6 +25,17 @@ import yaml
 
 class ConfigError(ValueError):
     """A configuration does not satisfy its schema, or cannot be read."""
+
+
+class ConfigWarning(UserWarning):
+    """A configuration value was accepted after a conversion the user should know about."""
+
+
+#: Prefix of the ``$ref`` of a schema node defined in a package schema:
+#: ``sheared:run.schema.yaml#/properties/N`` is node ``/properties/N`` of
+#: ``src/sheared/schemas/run.schema.yaml``. The workflow schema takes its run defaults this way,
+#: so that each default is written once, in the run schema.
+PACKAGE_REF = "sheared:"
 
 
 def load_yaml(path: str | os.PathLike[str]) -> Any:
@@ -41,8 +55,106 @@ def load_yaml(path: str | os.PathLike[str]) -> Any:
 
 def package_schema(name: str) -> dict[str, Any]:
     """Load a schema shipped inside the package (``sheared/schemas/<name>.schema.yaml``)."""
+    return copy.deepcopy(_package_schema(name))
+
+
+@functools.cache
+def _package_schema(name: str) -> dict[str, Any]:
     text = resources.files("sheared").joinpath("schemas", f"{name}.schema.yaml").read_text()
     return yaml.safe_load(text)
+
+
+def resolve_refs(schema: Any) -> Any:
+    """A copy of ``schema`` with every ``$ref`` to a package schema replaced by the node it
+    points to (see :data:`PACKAGE_REF`). Keywords beside the ``$ref`` (a workflow-specific
+    ``description``, say) override the referenced node's. Other references are left alone.
+    """
+    if isinstance(schema, list):
+        return [resolve_refs(item) for item in schema]
+    if not isinstance(schema, Mapping):
+        return schema
+    ref = schema.get("$ref")
+    if isinstance(ref, str) and ref.startswith(PACKAGE_REF):
+        node = resolve_refs(_package_node(ref))
+        node.update({k: resolve_refs(v) for k, v in schema.items() if k != "$ref"})
+        return node
+    return {key: resolve_refs(value) for key, value in schema.items()}
+
+
+def _package_node(ref: str) -> dict[str, Any]:
+    file_name, _, pointer = ref[len(PACKAGE_REF) :].partition("#")
+    if not file_name.endswith(".schema.yaml"):
+        raise ConfigError(f"schema $ref {ref!r}: expected sheared:<name>.schema.yaml#/pointer")
+    try:
+        node: Any = package_schema(file_name.removesuffix(".schema.yaml"))
+    except FileNotFoundError as exc:
+        raise ConfigError(f"schema $ref {ref!r}: no such package schema") from exc
+    for part in [p for p in pointer.split("/") if p]:
+        part = part.replace("~1", "/").replace("~0", "~")
+        if not isinstance(node, Mapping) or part not in node:
+            raise ConfigError(f"schema $ref {ref!r}: {part!r} not found")
+        node = node[part]
+    return copy.deepcopy(dict(node))
+
+
+def load_schema(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Load a schema file (YAML) with its package references resolved (:func:`resolve_refs`)."""
+    return resolve_refs(load_yaml(path))
+
+
+def accept_numeric_strings(instance: Any, schema: Mapping[str, Any], *, source: str) -> Any:
+    """A copy of ``instance`` in which strings that parse as finite numbers are numbers, where
+    the schema wants a number or an integer and no string. PyYAML reads ``1e-6`` (no decimal
+    point) as a string; each conversion warns (:class:`ConfigWarning`), naming the key."""
+    result = copy.deepcopy(instance)
+    return _coerce(result, resolve_refs(schema), [], source)
+
+
+def _wants_number(schema: Mapping[str, Any]) -> str | None:
+    kinds = schema.get("type")
+    kinds = [kinds] if isinstance(kinds, str) else list(kinds or [])
+    if "string" in kinds or "enum" in schema:
+        return None
+    if "number" in kinds:
+        return "number"
+    if "integer" in kinds:
+        return "integer"
+    return None
+
+
+def _coerce(instance: Any, schema: Mapping[str, Any], path: list[Any], source: str) -> Any:
+    if isinstance(instance, dict):
+        for key, sub in schema.get("properties", {}).items():
+            if key in instance:
+                instance[key] = _coerce(instance[key], sub, [*path, key], source)
+        return instance
+    if isinstance(instance, list):
+        items = schema.get("items")
+        if isinstance(items, Mapping):
+            return [_coerce(v, items, [*path, i], source) for i, v in enumerate(instance)]
+        return instance
+    kind = _wants_number(schema)
+    if kind is None or not isinstance(instance, str):
+        return instance
+    try:
+        number = float(instance.strip())
+    except ValueError:
+        return instance  # left for the validator to report
+    if not math.isfinite(number):
+        return instance
+    if kind == "integer":
+        if not number.is_integer():
+            return instance
+        value: int | float = int(number)
+    else:
+        value = number
+    warnings.warn(
+        f"{source}: key '{_key_path(path)}' = {instance!r} is a string (YAML reads a number only"
+        f" with a decimal point, e.g. 1.0e-6); read as the number {value!r}",
+        ConfigWarning,
+        stacklevel=4,
+    )
+    return value
 
 
 def merge_configs(base: Mapping[str, Any], override: Mapping[str, Any] | None) -> dict[str, Any]:
@@ -84,6 +196,10 @@ def validate(
 ) -> Any:
     """Validate ``instance`` against ``schema`` and return it with defaults filled in.
 
+    ``schema`` may take nodes from the package schemas by ``$ref`` (:func:`resolve_refs`).
+    Numeric strings are read as numbers where a number is expected, with a warning
+    (:func:`accept_numeric_strings`).
+
     Raises
     ------
     ConfigError
@@ -91,6 +207,8 @@ def validate(
     """
     if instance is None:
         instance = {}
+    schema = resolve_refs(schema)
+    instance = accept_numeric_strings(instance, schema, source=source)
     filled = fill_defaults(instance, schema) if defaults else copy.deepcopy(instance)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(filled), key=lambda e: list(map(str, e.absolute_path)))

@@ -4,6 +4,7 @@
 
 from collections import namedtuple
 
+from sheared.cli import flatten_settings
 from sheared.code_dependencies import module_files
 from sheared.config import load_yaml, merge_configs, validate
 from sheared.provenance import canonical_json, config_sha256
@@ -12,6 +13,11 @@ from sheared.provenance import canonical_json, config_sha256
 def config_json(section=None):
     """Canonical JSON of the validated config (or one section), for params:."""
     return canonical_json(config if section is None else config[section])
+
+
+def config_settings():
+    """The validated config as KEY=JSON strings, one per setting (sheared.cli.flatten_settings)."""
+    return flatten_settings(config)
 
 
 def config_json_of(value):

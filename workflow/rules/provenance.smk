@@ -1,8 +1,11 @@
+# The resolved workflow config as a netCDF record (results/provenance/config.nc).
 rule record_config:
     output:
         f"{RESULTS}/provenance/config.nc",
+    # One param per setting ("run_defaults.N=500", ...): when the config changes, Snakemake's
+    # rerun reason lists the settings that differ, not two whole configs.
     params:
-        config=config_json(),
+        *config_settings(),
     log:
         f"{RESULTS}/logs/record_config.log",
     benchmark:
@@ -14,4 +17,4 @@ rule record_config:
     conda:
         SHEARED_ENV
     shell:
-        "sheared record-config --config-json {params.config:q} -o {output:q} > {log:q} 2>&1"
+        "sheared record-config --settings {params:q} -o {output:q} > {log:q} 2>&1"

@@ -17,128 +17,55 @@ properties:
   run_defaults:
     type: object
     additionalProperties: false
-    description: Model and numerical parameters shared by every simulation of the sweeps.
+    description: >
+      Model and numerical parameters shared by every simulation of the sweeps. Each setting is
+      the run schema's (src/sheared/schemas/run.schema.yaml, by $ref): its type, range and
+      default are written there once.
     default: {}
     properties:
-      N:
-        type: integer
-        minimum: 2
-        maximum: 100000
-        description: Number of spheres per run.
-        default: 500
-      size_ratio:
-        type: number
-        minimum: 1.0
-        maximum: 10.0
-        description: Radius ratio a_2/a_1 of the bidisperse packing.
-        default: 1.4
-      volume_ratio:
-        type: number
-        minimum: 0.0
-        maximum: 100.0
-        description: Volume-fraction ratio phi_2/phi_1 of large to small spheres (1 = equal volumes).
-        default: 1.0
+      N: {$ref: "sheared:run.schema.yaml#/properties/N"}
+      size_ratio: {$ref: "sheared:run.schema.yaml#/properties/size_ratio"}
+      volume_ratio: {$ref: "sheared:run.schema.yaml#/properties/volume_ratio"}
       packing_min_gap:
-        type: number
-        minimum: 0.0
-        maximum: 0.5
+        $ref: "sheared:run.schema.yaml#/properties/initial/properties/min_gap"
         description: >
-          Smallest surface gap (a_1) of the random initial packings. The authors' seeds have none
-          below 0.012; 1e-3 leaves hundreds of pairs inside the attraction range eps = 3.2e-3.
-        default: 0.01
-      mu_c:
-        type: number
-        minimum: 0.0
-        maximum: 10.0
-        description: Coulomb friction coefficient (0 = frictionless).
-        default: 0.5
-      stiffness:
-        type: number
-        exclusiveMinimum: 0.0
-        maximum: 1.0e+12
-        description: >
-          Normal contact stiffness relative to the viscous force scale,
-          k_n / (6 pi mu a_1 gdot_ref). The authors' k_n = 1e4 at gdot_ref = 0.005 gives 1.061e5.
-        default: 106103.29
-      kt_over_kn:
-        type: number
-        minimum: 0.0
-        maximum: 10.0
-        description: Tangential to normal contact stiffness ratio k_t/k_n.
-        default: 0.2857142857142857
-      h_inner:
-        type: number
-        exclusiveMinimum: 0.0
-        maximum: 0.1
-        description: Inner lubrication cutoff (gap, units of a_1) below which the resistance saturates.
-        default: 0.001
-      h_outer:
-        type: number
-        exclusiveMinimum: 0.0
-        maximum: 1.0
-        description: Outer cutoff (gap, units of a_1) of lubrication and van der Waals attraction.
-        default: 0.2
-      eps2:
-        type: number
-        exclusiveMinimum: 0.0
-        maximum: 0.01
-        description: Square of the van der Waals regularisation length eps, in units of a_1^2.
-        default: 1.0e-5
+          Smallest surface gap (a_1) of the random initial packings (the run schema's
+          initial.min_gap). The authors' seeds have none below 0.012; 1e-3 leaves hundreds of
+          pairs inside the attraction range eps = 3.2e-3.
+      mu_c: {$ref: "sheared:run.schema.yaml#/properties/mu_c"}
+      stiffness: {$ref: "sheared:run.schema.yaml#/properties/stiffness"}
+      kt_over_kn: {$ref: "sheared:run.schema.yaml#/properties/kt_over_kn"}
+      h_inner: {$ref: "sheared:run.schema.yaml#/properties/h_inner"}
+      h_outer: {$ref: "sheared:run.schema.yaml#/properties/h_outer"}
+      eps2: {$ref: "sheared:run.schema.yaml#/properties/eps2"}
       integrator:
         type: object
         additionalProperties: false
-        description: Time integration of every run (see the run schema for the full list).
+        description: Time integration of every run (the run schema's integrator).
         default: {}
         properties:
-          scheme:
-            type: string
-            enum: [implicit, verlet]
-            description: >
-              implicit = overdamped scheme with implicit contact springs and adaptive steps
-              (the workhorse); verlet = the small-inertia explicit reference scheme.
-            default: implicit
-          tolerance:
-            type: number
-            exclusiveMinimum: 0.0
-            maximum: 1.0
-            description: Displacement budget per step of the implicit scheme (fraction of a_1 and of the gap).
-            default: 0.5
-          cg_tolerance:
-            type: number
-            exclusiveMinimum: 0.0
-            maximum: 0.01
-            description: Relative residual of the conjugate-gradient solves of the implicit scheme.
-            default: 1.0e-5
-          dt_max:
-            type: number
-            exclusiveMinimum: 0.0
-            maximum: 1.0
-            description: Largest step of the implicit scheme, units of 1/gdot_ref.
-            default: 0.0035
-          dt:
-            type: number
-            exclusiveMinimum: 0.0
-            maximum: 0.1
-            description: Fixed step of the verlet scheme, units of 1/gdot_ref.
-            default: 1.0e-6
-          St:
-            type: number
-            exclusiveMinimum: 0.0
-            maximum: 1.0
-            description: Stokes number of the verlet scheme.
-            default: 0.005
+          scheme: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/scheme"}
+          tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/tolerance"}
+          cg_tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/cg_tolerance"}
+          dt_max: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt_max"}
+          dt: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt"}
+          St: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/St"}
       samples_per_period:
-        type: integer
-        minimum: 8
-        maximum: 100000
-        description: Stress samples per oscillation period.
-        default: 50
+        $ref: "sheared:run.schema.yaml#/properties/sampling/properties/per_period"
+        description: Stress samples per oscillation period (the run schema's sampling.per_period).
       samples_per_strain:
-        type: integer
-        minimum: 1
-        maximum: 100000
-        description: Stress samples per unit strain in steady shear.
-        default: 100
+        $ref: "sheared:run.schema.yaml#/properties/sampling/properties/per_strain"
+        description: Stress samples per unit strain in steady shear (the run schema's sampling.per_strain).
+      checkpoint:
+        description: >
+          Checkpointing of every simulation (the run schema's checkpoint). Not set by default,
+          and then each run checkpoints every 600 s of wall time. Setting it changes the runs'
+          params, so Snakemake reruns them.
+        type: object
+        additionalProperties: false
+        properties:
+          every_seconds: {$ref: "sheared:run.schema.yaml#/properties/checkpoint/properties/every_seconds"}
+          every_samples: {$ref: "sheared:run.schema.yaml#/properties/checkpoint/properties/every_samples"}
 
   sweeps:
     type: object

@@ -110,12 +110,14 @@ properties:
     properties:
       scheme:
         type: string
-        enum: [verlet, implicit]
+        enum: [implicit, verlet]
         description: >
-          verlet = the small-inertia explicit reference scheme of model.md §1.1 (fixed dt);
-          implicit = the overdamped (St -> 0) scheme with implicit contact springs and
-          adaptive steps (dt_max, dt_min, tolerance, cg_tolerance).
-        default: verlet
+          implicit (the default, and the workflow's) = the overdamped (St -> 0) scheme with
+          implicit contact springs and equal steps of at most dt_max per sampling interval
+          (dt_max, dt_min, tolerance, cg_tolerance); verlet = the small-inertia explicit
+          reference scheme of docs/model.md (fixed dt, Stokes number St), about 100 times
+          slower at the same error (README, "Measured speed and accuracy").
+        default: implicit
       St:
         type: number
         exclusiveMinimum: 0.0
