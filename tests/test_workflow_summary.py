@@ -142,6 +142,7 @@ def test_failed_jobs_and_error_summary_name_the_failed_log(tmp_path):
     main_log = tmp_path / "main.log"
     main_log.write_text(MAIN_LOG.format(log=job_log))
     assert failed_jobs(main_log) == [("simulate", [str(job_log)]), ("record_config", [])]
+    assert failed_jobs([str(main_log)]) == failed_jobs(main_log)  # Snakemake 9 passes a list
     text = error_summary(main_log, logs_dir=tmp_path / "results" / "logs", started=0.0, now=61)
     assert f"rule simulate failed; its log: {job_log.resolve()}" in text
     assert "    | simulate: 20%" in text  # the progress line's last state only

@@ -117,13 +117,28 @@ def success_summary(
     return "\n".join(lines)
 
 
-def failed_jobs(main_log: str | os.PathLike[str] | None) -> list[tuple[str, list[str]]]:
-    """(rule, log paths) of every failed job recorded in Snakemake's main log, in order;
-    empty if the log is missing or names none."""
-    if not main_log or not Path(main_log).is_file():
+MainLog = str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None
+
+
+def _main_logs(main_log: MainLog) -> list[Path]:
+    """Snakemake hands the handlers its main log as a path or (Snakemake 9) a list of them."""
+    if not main_log:
         return []
+    if isinstance(main_log, str | os.PathLike):
+        return [Path(main_log)]
+    return [Path(p) for p in main_log]
+
+
+def failed_jobs(main_log: MainLog) -> list[tuple[str, list[str]]]:
+    """(rule, log paths) of every failed job recorded in Snakemake's main log (a path, or a
+    list of paths as Snakemake 9 passes it), in order; empty if the log is missing or names
+    none."""
+    lines: list[str] = []
+    for path in _main_logs(main_log):
+        if path.is_file():
+            lines += path.read_text(encoding="utf-8", errors="replace").splitlines()
     failures: list[tuple[str, list[str]]] = []
-    for line in Path(main_log).read_text(encoding="utf-8", errors="replace").splitlines():
+    for line in lines:
         if match := _ERROR_BLOCK.match(line):
             failures.append((match["rule"], []))
         elif failures and not failures[-1][1] and (match := _LOG_LINE.match(line)):
@@ -151,7 +166,7 @@ def recent_logs(logs_dir: str | os.PathLike[str], since: float) -> list[Path]:
 
 
 def error_summary(
-    main_log: str | os.PathLike[str] | None,
+    main_log: MainLog,
     *,
     logs_dir: str | os.PathLike[str],
     started: float,
@@ -176,8 +191,8 @@ def error_summary(
         if recent:
             lines.append("job logs written by this run, newest first:")
             lines += [f"    {p.resolve()}" for p in recent]
-    if main_log:
-        lines.append(f"Snakemake's own log: {Path(main_log).resolve()}")
+    for path in _main_logs(main_log):
+        lines.append(f"Snakemake's own log: {path.resolve()}")
     lines.append("After fixing the cause, rerun the same command: finished jobs are kept and")
     lines.append("interrupted simulations resume from their checkpoints (README, 'After an")
     lines.append("interruption').")
