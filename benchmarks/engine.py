@@ -7,7 +7,7 @@ what a disabled interaction costs.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/engine.py [--samples 20]
 Writes results/benchmarks/engine.json. Reference: the authors' Fortran code takes about
-2.3-2.9 ms per step on one core of this machine type (shared/spec/performance.md).
+2.3-2.9 ms per step on one core of this machine type (the project's performance target).
 """
 
 from __future__ import annotations

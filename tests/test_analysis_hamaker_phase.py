@@ -69,7 +69,7 @@ def test_hamaker_from_two_fits():
 
 
 def test_tau_a_and_sr_definitions():
-    assert tau_a(4e-19) == pytest.approx(1.08, abs=0.005)  # reproduction.md
+    assert tau_a(4e-19) == pytest.approx(1.08, abs=0.005)  # docs/claims.md
     # Sr = gamma0 omega tau_a (oscillatory), 2 pi gdot tau_a in steady shear
     assert shear_rate_number(10.0, 4e-19) == pytest.approx(10 * tau_a(4e-19))
     assert shear_rate_number(10.0, 4e-19, protocol="steady") == pytest.approx(
@@ -92,7 +92,7 @@ def test_attraction_threshold_example_of_the_paper():
     w = omega_tau_a(5.0, 4.07e-19)
     g = critical_amplitude_attraction(w, sr_c=100.0)
     assert float(g[0]) == pytest.approx(18.8, abs=0.05)
-    # reproduction.md: A = 4e-19 J gives 18.5
+    # docs/claims.md: A = 4e-19 J gives 18.5
     assert float(critical_amplitude_attraction(omega_tau_a(5.0, 4e-19))[0]) == pytest.approx(
         18.5, abs=0.05
     )

@@ -115,9 +115,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="Run one simulation from a run config (src/sheared/schemas/run.schema.yaml;"
         " missing keys take the schema's defaults). The default integrator.scheme is"
         " 'implicit', the overdamped scheme the project recommends and the workflow uses;"
-        " 'verlet' (the authors' small-inertia explicit scheme, set St and dt) is about 100"
-        " times slower at the same accuracy. A run checkpoints to OUTPUT.checkpoint.npz and"
-        " resumes from it when the same command is run again.",
+        " 'verlet' (the authors' small-inertia explicit scheme, set St and dt) costs, at the"
+        " same accuracy, about 90 times more in oscillation and 25 times more in steady"
+        " shear (docs/parameters.md: setting St and dt). A run checkpoints to"
+        " OUTPUT.checkpoint.npz and resumes from it when the same command is run again.",
     )
     p.add_argument(
         "run_config", type=Path, nargs="?", help="run config YAML (schemas/run.schema.yaml)"

@@ -1,6 +1,6 @@
 """Fraction of active particles per period and its long-time mean <f_a^inf>.
 
-Two definitions (reproduction.md):
+Two definitions (docs/claims.md):
 
 * ``"contact"`` (primary, used for Fig. 4b): a particle is active in period ``k`` when it had at
   least one contact (``h < 0``) at any step of the period: the run's ``active`` flags.

@@ -1,4 +1,4 @@
-"""Stroboscopic mean-square displacements and effective diffusivities (reproduction.md).
+"""Stroboscopic mean-square displacements and effective diffusivities (docs/claims.md).
 
 Definition: ``D_i = <(Delta_i / a)^2> / (2 gamma_tot)`` with ``Delta_i`` the displacement along
 ``i`` between stroboscopic frames (zero box strain, once per period) and

@@ -1,4 +1,4 @@
-"""Power-law fits in log-log space and the critical rate Sr_c (reproduction.md).
+"""Power-law fits in log-log space and the critical rate Sr_c (docs/claims.md).
 
 **Power law.** ``log10 y = log10 c + p log10 x`` by ordinary least squares over the points with
 ``x_min <= x <= x_max``; standard errors ``sqrt(diag(s^2 (X^T X)^-1))`` with the residual

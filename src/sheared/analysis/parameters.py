@@ -3,7 +3,8 @@
 Functions that need them take them as arguments with these values as documented defaults;
 no number below is typed into a formula anywhere else.
 
-Sources: the seed paper (``../shared/seed``) and ``../shared/spec/reproduction.md``:
+Sources: the seed paper (Ge, Martone, Brandt & Minale, PRF 6, L101301, 2021; ``docs/claims.md``
+says where in it each value is given):
 hollow glass beads of mean diameter 15.4 um (``a = 7.7 um``) in polyisobutene of viscosity
 ``eta0 = 15.8 Pa s`` (21.2 C); van der Waals regularisation ``eps^2 = 1e-5 a^2``;
 ``Sr_c ~ 100``; Pine et al. (2005) critical amplitude ``C phi^-1.93`` (the paper corrects the

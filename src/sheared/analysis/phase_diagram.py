@@ -1,4 +1,4 @@
-"""The irreversibility phase diagram of Fig. 5 (reproduction.md, Definitions).
+"""The irreversibility phase diagram of Fig. 5 (docs/claims.md, definitions).
 
 * Collision threshold (Pine et al. 2005, exponent sign corrected by the paper):
   ``gamma0_phi^c = C phi^-1.93`` with ``C`` fixed by ``gamma0_phi^c(0.40) = 0.82``.

@@ -11,7 +11,7 @@ numerically in ``s`` (bounded Brent search on ``(1, 20]``). The standard error i
 the estimate by central differences; the 95 % interval is ``s +- 1.96 se``.
 
 ``n_min`` is stated, not hidden: it defaults to 2 (clusters are pairs or larger, as in
-reproduction.md). ``n_min="ks"`` chooses it as in Clauset et al.: the candidate minimising the
+docs/claims.md). ``n_min="ks"`` chooses it as in Clauset et al.: the candidate minimising the
 Kolmogorov–Smirnov distance between the data above it and the fitted model, among candidates
 leaving at least ``min_tail`` observations.
 """

@@ -115,8 +115,9 @@ properties:
           implicit (the default, and the workflow's) = the overdamped (St -> 0) scheme with
           implicit contact springs and equal steps of at most dt_max per sampling interval
           (dt_max, dt_min, tolerance, cg_tolerance); verlet = the small-inertia explicit
-          reference scheme of docs/model.md (fixed dt, Stokes number St), about 100 times
-          slower at the same error (README, "Measured speed and accuracy").
+          reference scheme of docs/model.md (fixed dt, Stokes number St), at the same error
+          about 90 times slower in oscillation and 25 times in steady shear (README,
+          "Measured speed and accuracy").
         default: implicit
       St:
         type: number
