@@ -19,7 +19,7 @@ from pathlib import Path
 #: Claims-table columns shown on the console (the CSV holds more: value, rule, reason, ...).
 CONSOLE_COLUMNS = ("claim", "published", "reproduced", "status")
 #: Widest a console column gets; longer cells are cut with an ellipsis.
-MAX_WIDTH = {"claim": 48, "published": 22, "reproduced": 26, "status": 16}
+MAX_WIDTH = {"claim": 42, "published": 21, "reproduced": 40, "status": 16}
 #: Lines of a failed job's log shown under its name.
 LOG_TAIL_LINES = 8
 
