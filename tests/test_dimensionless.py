@@ -61,3 +61,24 @@ def test_steady_rate_and_density():
 )
 def test_implicit_strain_per_step(gamma0, samples, dt_max, expected):
     assert implicit_strain_per_step(gamma0, samples, dt_max) == pytest.approx(expected, rel=1e-12)
+
+
+def _doc_examples(repo_root):
+    """The YAML run configs of docs/parameters.md's worked examples."""
+    import yaml
+
+    text = (repo_root / "docs" / "parameters.md").read_text()
+    blocks = text.split("```yaml\n")[1:]
+    return [yaml.safe_load(block.split("```", 1)[0]) for block in blocks]
+
+
+def test_documented_verlet_examples_match_the_authors_code_units(repo_root):
+    """docs/parameters.md: the authors' rho = mu = a = 1, dt = 2e-4, k_n = 1e4, A = 7e-8 at
+    gdot_ref = 0.005 (oscillatory) and 0.01 (steady), in units of gdot_ref."""
+    examples = {ex["protocol"]: ex for ex in _doc_examples(repo_root)}
+    for protocol, gdot_ref in (("oscillatory", 0.005), ("steady", 0.01)):
+        params = code_parameters(load_run_config(examples[protocol]))
+        assert params.density == pytest.approx(1.0 * gdot_ref)  # St = rho gdot a^2 / mu
+        assert params.dt_max == pytest.approx(2e-4 * gdot_ref)
+        assert params.k_n * gdot_ref == pytest.approx(1e4, rel=1e-6)
+        assert params.hamaker * gdot_ref == pytest.approx(7e-8, rel=1e-3)

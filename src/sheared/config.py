@@ -31,6 +31,19 @@ class ConfigWarning(UserWarning):
     """A configuration value was accepted after a conversion the user should know about."""
 
 
+_format_warning = warnings.formatwarning
+
+
+def _format_config_warning(message, category, filename, lineno, line=None):
+    # The message names the file and key; the Python source line would only distract.
+    if issubclass(category, ConfigWarning):
+        return f"warning: {message}\n"
+    return _format_warning(message, category, filename, lineno, line)
+
+
+warnings.formatwarning = _format_config_warning
+
+
 #: Prefix of the ``$ref`` of a schema node defined in a package schema:
 #: ``sheared:run.schema.yaml#/properties/N`` is node ``/properties/N`` of
 #: ``src/sheared/schemas/run.schema.yaml``. The workflow schema takes its run defaults this way,
