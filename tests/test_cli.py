@@ -120,3 +120,17 @@ def test_simulate_help_names_the_default_scheme(capsys):
         main(["simulate", "--help"])
     out = " ".join(capsys.readouterr().out.split())
     assert "default integrator.scheme is 'implicit'" in out
+
+
+@pytest.mark.parametrize(
+    "override", [None, "workflow/configs/ci.yaml", "workflow/configs/paper.yaml"]
+)
+def test_shipped_configs_round_trip_through_settings(repo_root, override):
+    """record_config rebuilds the workflow config from its settings: the hash must not move."""
+    from sheared.config import load_schema, load_yaml, merge_configs, validate
+
+    config = load_yaml(repo_root / "config.yaml")
+    if override:
+        config = merge_configs(config, load_yaml(repo_root / override))
+    resolved = validate(config, load_schema(repo_root / "workflow/schemas/config.schema.yaml"))
+    assert unflatten_settings(flatten_settings(resolved)) == resolved
