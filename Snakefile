@@ -5,7 +5,7 @@ from pathlib import Path
 
 from snakemake.utils import min_version
 
-from sheared.config import ConfigError, load_yaml, validate
+from sheared.config import ConfigError, load_schema, validate
 from sheared.sweeps import check_selection
 from sheared.workflow_summary import error_summary, success_summary
 
@@ -18,7 +18,7 @@ WORKFLOW_STARTED = time.time()
 configfile: "config.yaml"
 
 
-CONFIG_SCHEMA = load_yaml(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
+CONFIG_SCHEMA = load_schema(Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
 # Stop before any job runs if a key is unknown, mistyped or out of range.
 config.update(validate(config, CONFIG_SCHEMA, source="workflow config"))
 # A figure whose run selection is empty would fail late; say so now.
