@@ -11,8 +11,8 @@ import pytest
 import xarray as xr
 
 from sheared import __version__
-from sheared.cli import flatten_settings, main, unflatten_settings
-from sheared.config import ConfigError
+from sheared.cli import main
+from sheared.config import ConfigError, flatten_settings, unflatten_settings
 
 
 def test_version_flag(capsys):

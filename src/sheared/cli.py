@@ -8,14 +8,13 @@ import json
 import os
 import signal
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 from sheared._version import full_version
 from sheared.analysis import cli as analysis_cli
 from sheared.analysis import workflow_cli as analysis_workflow_cli
-from sheared.config import ConfigError
+from sheared.config import ConfigError, unflatten_settings
 from sheared.errors import PackingError, SimulationError
 from sheared.experiments import cli as experiments_cli
 from sheared.figures import cli as figures_cli
@@ -176,51 +175,6 @@ def build_parser() -> argparse.ArgumentParser:
     figures_cli.register(sub)
     report_cli.register(sub)
     return parser
-
-
-def flatten_settings(config: Mapping[str, Any], prefix: str = "") -> list[str]:
-    """``['a.b=JSON', ...]``: one dotted key and its canonical JSON value per leaf of the
-    nested mappings of ``config`` (lists are leaves), sorted by key.
-
-    The workflow passes its config to ``record-config`` this way, one Snakemake param per
-    setting: Snakemake's reason for rerunning a job whose params changed lists the params that
-    differ, so it names the changed keys instead of printing two whole configs.
-    """
-    from sheared.provenance import canonical_json
-
-    out: list[str] = []
-    for key in sorted(config):
-        if "." in str(key) or "=" in str(key):
-            raise ConfigError(f"config key {prefix}{key!r}: '.' and '=' cannot be flattened")
-        value = config[key]
-        if isinstance(value, Mapping) and value:
-            out += flatten_settings(value, f"{prefix}{key}.")
-        else:
-            out.append(f"{prefix}{key}={canonical_json(value)}")
-    return out
-
-
-def unflatten_settings(settings: Sequence[str]) -> dict[str, Any]:
-    """The nested config of :func:`flatten_settings`'s ``KEY=JSON`` strings."""
-    config: dict[str, Any] = {}
-    for item in settings:
-        key, sep, text = item.partition("=")
-        if not sep or not key:
-            raise ConfigError(f"--settings: {item!r} is not KEY=JSON")
-        try:
-            value = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ConfigError(f"--settings: {key}: not valid JSON: {exc}") from exc
-        *parents, leaf = key.split(".")
-        node = config
-        for part in parents:
-            node = node.setdefault(part, {})
-            if not isinstance(node, dict):
-                raise ConfigError(f"--settings: {key}: {part!r} is both a value and a section")
-        if leaf in node:
-            raise ConfigError(f"--settings: {key} given twice")
-        node[leaf] = value
-    return config
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -11,10 +11,11 @@ from __future__ import annotations
 import copy
 import difflib
 import functools
+import json
 import math
 import os
 import warnings
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -286,3 +287,48 @@ def _describe(error: jsonschema.ValidationError, root: Mapping[str, Any]) -> str
         return f"key '{key}': {error.message}"
     allowed = allowed_text(error.schema)
     return f"key '{key}' = {error.instance!r}: {error.message} (allowed: {allowed})"
+
+
+def flatten_settings(config: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """``['a.b=JSON', ...]``: one dotted key and its canonical JSON value per leaf of the
+    nested mappings of ``config`` (lists are leaves), sorted by key.
+
+    The workflow passes its config to ``record-config`` this way, one Snakemake param per
+    setting: Snakemake's reason for rerunning a job whose params changed lists the params that
+    differ, so it names the changed keys instead of printing two whole configs.
+    """
+    from sheared.provenance import canonical_json
+
+    out: list[str] = []
+    for key in sorted(config):
+        if "." in str(key) or "=" in str(key):
+            raise ConfigError(f"config key {prefix}{key!r}: '.' and '=' cannot be flattened")
+        value = config[key]
+        if isinstance(value, Mapping) and value:
+            out += flatten_settings(value, f"{prefix}{key}.")
+        else:
+            out.append(f"{prefix}{key}={canonical_json(value)}")
+    return out
+
+
+def unflatten_settings(settings: Sequence[str]) -> dict[str, Any]:
+    """The nested config of :func:`flatten_settings`'s ``KEY=JSON`` strings."""
+    config: dict[str, Any] = {}
+    for item in settings:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"--settings: {item!r} is not KEY=JSON")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ConfigError(f"--settings: {key}: not valid JSON: {exc}") from exc
+        *parents, leaf = key.split(".")
+        node = config
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ConfigError(f"--settings: {key}: {part!r} is both a value and a section")
+        if leaf in node:
+            raise ConfigError(f"--settings: {key} given twice")
+        node[leaf] = value
+    return config

@@ -4,9 +4,8 @@
 
 from collections import namedtuple
 
-from sheared.cli import flatten_settings
 from sheared.code_dependencies import module_files
-from sheared.config import load_yaml, merge_configs, validate
+from sheared.config import flatten_settings, load_yaml, merge_configs, validate
 from sheared.provenance import canonical_json, config_sha256
 
 
@@ -16,7 +15,7 @@ def config_json(section=None):
 
 
 def config_settings():
-    """The validated config as KEY=JSON strings, one per setting (sheared.cli.flatten_settings)."""
+    """The validated config as KEY=JSON strings, one per setting (sheared.config.flatten_settings)."""
     return flatten_settings(config)
 
 
