@@ -85,8 +85,8 @@ def test_killed_run_resumes_from_its_checkpoint(repo_root, tmp_path):
         while not checkpoint.exists():
             assert first.poll() is None, "the run ended before it could be interrupted"
             assert time.monotonic() < deadline, "no checkpoint written within 240 s"
-            time.sleep(0.2)
-        time.sleep(1.0)  # a few more checkpoints, so the kill lands mid-way
+            time.sleep(0.1)
+        # Kill at once: on a quiet machine the whole run takes only seconds.
     finally:
         os.killpg(first.pid, signal.SIGKILL)  # as a crash or `kill -9` would
         first.wait()

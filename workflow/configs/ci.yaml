@@ -1,5 +1,5 @@
 # Tiny end-to-end config for CI: the whole DAG (all five figures and paper/numbers.tex) in
-# about two minutes on two cores. Apply on top of the defaults with
+# about six minutes on two busy cores (README, quick start). Apply on top of the defaults with
 #   snakemake --cores 2 --configfile workflow/configs/ci.yaml --directory "$(mktemp -d)"
 # Its numbers are NOT expected to reproduce the paper (50 spheres, 8 periods): it checks that
 # every stage runs; the claims table reports what such a run can and cannot decide.
