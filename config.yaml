@@ -59,3 +59,6 @@ analysis:                       # aggregation over runs and the fits of Figs. 2-
 figures:
   formats: [pdf, png]           # written for every figure
   dpi: 200                      # PNG resolution
+  pn_fit:                       # Fig. 4c draws the P(n) power law only if it rests on
+    min_decades: 1.0            #   cluster sizes spanning at least this many decades in n
+    min_sizes: 4                #   and at least this many distinct sizes

@@ -9,24 +9,26 @@ from dataclasses import replace
 
 import pytest
 
-from sheared.report.numbers import (
+from sheared.report.claims import (
     NOT_REPRODUCED,
     NOT_TESTABLE,
     REPRODUCED,
     Claim,
-    Results,
     compare,
     evaluate_claims,
     format_uncertainty,
     format_value,
+    threshold,
+)
+from sheared.report.claims_csv import write_claims_csv
+from sheared.report.numbers import (
     number_name,
     numbers_tex,
     tex_escape,
     tex_number,
     tex_text,
-    threshold,
-    write_claims_csv,
 )
+from sheared.report.results import Results
 
 
 def paper_like(**changes) -> Results:
@@ -239,7 +241,7 @@ def test_numbers_cli_on_the_synthetic_sweep(products, tmp_path, capsys):
 
 
 def test_per_phi_notes_read_as_words():
-    from sheared.report.numbers import note_text
+    from sheared.report.results import note_text
 
     assert note_text('{"0.4": "too few points", "0.5": "no fit"}') == (
         "phi 0.4: too few points; phi 0.5: no fit"

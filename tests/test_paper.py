@@ -14,14 +14,11 @@ import pytest
 
 from sheared.cli import main
 from sheared.config import load_yaml
+from sheared.report.claims import evaluate_claims
 from sheared.report.cli import _summary
 from sheared.report.latex import DEBIAN_PACKAGES, INSTALL_HINT, LatexError, build_pdf
-from sheared.report.numbers import (
-    TABLE_COLUMNS,
-    Results,
-    evaluate_claims,
-    numbers_tex,
-)
+from sheared.report.numbers import TABLE_COLUMNS, numbers_tex
+from sheared.report.results import Results
 
 #: Every macro numbers.tex defines starts with one of these (checked below), so a macro of the
 #: report with one of them must come from the generator.

@@ -9,7 +9,9 @@ import re
 import pytest
 
 from sheared.config import load_yaml, merge_configs, validate
-from sheared.report.numbers import Results, evaluate_claims, numbers_tex
+from sheared.report.claims import evaluate_claims
+from sheared.report.numbers import numbers_tex
+from sheared.report.results import Results
 from sheared.report.sampling import error_factor, sampling_rows, sweep_sampling
 
 

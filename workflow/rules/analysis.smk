@@ -1,7 +1,7 @@
 # Analysis: one product per run, the tables over runs, the fits, the Hamaker constant and the
 # phase diagram. Each aggregate lists exactly the runs its consumers need, so a target schedules
 # only those (Fig. 3 needs the runs at analysis.budget_phi, Fig. 4 the microstructure runs).
-from sheared.sweeps import budget_run_ids, microstructure_run_ids, run_ids
+from sheared.sweeps import budget_run_ids, microstructure_run_ids, run_ids, snapshot_run_id
 
 
 rule analyse_run:
@@ -176,3 +176,24 @@ rule phase_diagram:
         SHEARED_ENV
     shell:
         "sheared phase-diagram --hamaker {input.hamaker:q} -o {output:q} > {log:q} 2>&1"
+
+
+# Fig. 4d's clusters: one run (sheared.sweeps.snapshot_run_id) at its last frame.
+rule cluster_snapshot:
+    input:
+        run=f"{RESULTS}/runs/{snapshot_run_id(config)}.nc",
+        code=WORKFLOW_ANALYSIS_CODE,
+    output:
+        f"{ANALYSIS_DIR}/cluster_snapshot.nc",
+    log:
+        f"{RESULTS}/logs/cluster_snapshot.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/cluster_snapshot.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared cluster-snapshot {input.run:q} -o {output:q} > {log:q} 2>&1"

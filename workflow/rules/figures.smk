@@ -1,31 +1,88 @@
-# Figures 1-5: PDF and PNG in results/figures/, drawn by `sheared figure figN`. The code the
-# figure's command runs is an input (figure_code), so editing a figure script redraws that
-# figure (and what depends on it) but never reruns a simulation or an analysis.
-from sheared.sweeps import snapshot_run_id
+# Figures: one rule, `figure`, draws every figure listed in sheared.figures.FIGURES as PDF and
+# PNG in results/figures/, by `sheared figure {fig}`. Its inputs are the products the figure's
+# module declares (INPUTS: option -> product key), mapped to files by FIGURE_PRODUCTS below;
+# its settings are the config's figures.<key> for the module's CONFIG_OPTIONS. The module and
+# the shared style are inputs too, so editing a figure script redraws that figure (and what
+# depends on it) but never reruns a simulation or an analysis. To add a figure, write its
+# module and add its name to FIGURES: nothing here changes unless it reads a new product.
+import json
+import shlex
 
-# Shared by the five rules (each adds its config hash and its name for the metadata).
-FIGURE_PARAMS = dict(
-    stem=lambda wildcards, output: str(Path(output[0]).with_suffix("")),
-    formats=" ".join(FIGURE_FORMATS),
-    dpi=config["figures"]["dpi"],
-)
+from sheared.figures import FIGURES, PRODUCTS, figure_config_options, figure_inputs
 
 
-rule fig1:
+# Every product a figure may read (keys of sheared.figures.PRODUCTS) -> its file.
+FIGURE_PRODUCTS = {
+    "experiments_oscillatory": rules.ingest_experiments.output.oscillatory,
+    "experiments_steady": rules.ingest_experiments.output.steady,
+    "master_curve": rules.ingest_experiments.output.master_curve,
+    "oscillatory_table": rules.aggregate_viscosity.output.oscillatory,
+    "steady_table": rules.aggregate_viscosity.output.steady,
+    "budget": rules.stress_budget.output[0],
+    "microstructure_table": rules.aggregate_microstructure.output[0],
+    "rheology_fits": rules.fit_rheology.output[0],
+    "microstructure_fits": rules.fit_microstructure.output[0],
+    "cluster_snapshot": rules.cluster_snapshot.output[0],
+    "hamaker": rules.hamaker.output[0],
+    "phase_diagram": rules.phase_diagram.output[0],
+}
+if unmapped := sorted(set(PRODUCTS) - set(FIGURE_PRODUCTS)):
+    raise ValueError(f"figures.smk: no file for the figure products {unmapped}")
+
+
+def figure_files(name):
+    """The files of figure `name` (a name or "{fig}"), one per configured format, each in the
+    Snakemake report with the caption workflow/report/<name>.rst (through params.caption)."""
+    caption = "../report/figure.rst"
+    paths = [f"{FIGURES_DIR}/{name}.{ext}" for ext in FIGURE_FORMATS]
+    return [report(p, caption=caption, category="Figures", subcategory=name) for p in paths]
+
+
+def figure_caption(wildcards):
+    return (Path(workflow.basedir) / "workflow" / "report" / f"{wildcards.fig}.rst").read_text()
+
+
+def figure_input_files(wildcards):
+    """The products figure {fig} reads (option -> file) and its drawing code."""
+    files = {opt: FIGURE_PRODUCTS[key] for opt, key in figure_inputs(wildcards.fig).items()}
+    files["code"] = figure_code(wildcards.fig)
+    return files
+
+
+def figure_product_options(wildcards):
+    """The product options of `sheared figure {fig}`: --name file, in INPUTS order."""
+    return " ".join(
+        f"--{opt.replace('_', '-')} {shlex.quote(FIGURE_PRODUCTS[key])}"
+        for opt, key in figure_inputs(wildcards.fig).items()
+    )
+
+
+def figure_settings_json(wildcards):
+    """The figure's settings from the config's figures section (its CONFIG_OPTIONS)."""
+    return json.dumps(
+        {k: config["figures"][k] for k in figure_config_options(wildcards.fig)}, sort_keys=True
+    )
+
+
+rule figure:
     input:
-        oscillatory=rules.ingest_experiments.output.oscillatory,
-        steady=rules.ingest_experiments.output.steady,
-        code=figure_code("fig1"),
+        unpack(figure_input_files),
     output:
-        figure_outputs("fig1"),
+        figure_files("{fig}"),
+    wildcard_constraints:
+        fig="|".join(FIGURES),
     params:
-        **FIGURE_PARAMS,
-        sha=figure_config_sha256("fig1"),
-        rule_name="fig1",
+        products=figure_product_options,
+        settings=figure_settings_json,
+        stem=lambda wildcards, output: str(Path(output[0]).with_suffix("")),
+        formats=" ".join(FIGURE_FORMATS),
+        dpi=config["figures"]["dpi"],
+        sha=lambda wildcards: figure_config_sha256(wildcards.fig),
+        caption=figure_caption,
     log:
-        f"{RESULTS}/logs/fig1.log",
+        f"{RESULTS}/logs/figure/{{fig}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/rules/fig1.tsv"
+        f"{RESULTS}/benchmarks/rules/figure/{{fig}}.tsv"
     threads: 1
     resources:
         mem_mb=1000,
@@ -33,29 +90,24 @@ rule fig1:
     conda:
         SHEARED_ENV
     shell:
-        "sheared figure fig1 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
-        " --config-sha256 {params.sha} > {log:q} 2>&1"
+        "sheared figure {wildcards.fig} {params.products} --options-json {params.settings:q}"
+        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi}"
+        " --rule figure:{wildcards.fig} --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
-rule fig2:
+# All figures on one page, for the report and the README.
+rule contact_sheet:
     input:
-        oscillatory=rules.aggregate_viscosity.output.oscillatory,
-        steady=rules.aggregate_viscosity.output.steady,
-        rheology=rules.fit_rheology.output[0],
-        hamaker=rules.hamaker.output[0],
-        master_curve=rules.ingest_experiments.output.master_curve,
-        code=figure_code("fig2"),
+        pngs=expand(f"{FIGURES_DIR}/{{fig}}.png", fig=FIGURES),
+        code=code_inputs("sheared.figures.cli", "sheared.figures.contact_sheet"),
     output:
-        figure_outputs("fig2"),
+        f"{FIGURES_DIR}/contact_sheet.png",
     params:
-        **FIGURE_PARAMS,
-        sha=figure_config_sha256("fig2"),
-        rule_name="fig2",
+        sha=figure_config_sha256("contact_sheet"),
     log:
-        f"{RESULTS}/logs/fig2.log",
+        f"{RESULTS}/logs/contact_sheet.log",
     benchmark:
-        f"{RESULTS}/benchmarks/rules/fig2.tsv"
+        f"{RESULTS}/benchmarks/rules/contact_sheet.tsv"
     threads: 1
     resources:
         mem_mb=1000,
@@ -63,95 +115,11 @@ rule fig2:
     conda:
         SHEARED_ENV
     shell:
-        "sheared figure fig2 --oscillatory {input.oscillatory:q} --steady {input.steady:q}"
-        " --rheology {input.rheology:q} --hamaker {input.hamaker:q}"
-        " --master-curve {input.master_curve:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
-        " --config-sha256 {params.sha} > {log:q} 2>&1"
-
-
-rule fig3:
-    input:
-        budget=rules.stress_budget.output[0],
-        code=figure_code("fig3"),
-    output:
-        figure_outputs("fig3"),
-    params:
-        **FIGURE_PARAMS,
-        sha=figure_config_sha256("fig3"),
-        rule_name="fig3",
-    log:
-        f"{RESULTS}/logs/fig3.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/rules/fig3.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    conda:
-        SHEARED_ENV
-    shell:
-        "sheared figure fig3 --budget {input.budget:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
-        " --config-sha256 {params.sha} > {log:q} 2>&1"
-
-
-rule fig4:
-    input:
-        microstructure=rules.aggregate_microstructure.output[0],
-        fits=rules.fit_microstructure.output[0],
-        # Fig. 4d draws positions and contacts of one run, read from its run file.
-        snapshot=f"{RESULTS}/runs/{snapshot_run_id(config)}.nc",
-        code=figure_code("fig4"),
-    output:
-        figure_outputs("fig4"),
-    params:
-        **FIGURE_PARAMS,
-        sha=figure_config_sha256("fig4"),
-        rule_name="fig4",
-    log:
-        f"{RESULTS}/logs/fig4.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/rules/fig4.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    conda:
-        SHEARED_ENV
-    shell:
-        "sheared figure fig4 --microstructure {input.microstructure:q} --fits {input.fits:q}"
-        " --snapshot {input.snapshot:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
-        " --config-sha256 {params.sha} > {log:q} 2>&1"
-
-
-rule fig5:
-    input:
-        phase_diagram=rules.phase_diagram.output[0],
-        code=figure_code("fig5"),
-    output:
-        figure_outputs("fig5"),
-    params:
-        **FIGURE_PARAMS,
-        sha=figure_config_sha256("fig5"),
-        rule_name="fig5",
-    log:
-        f"{RESULTS}/logs/fig5.log",
-    benchmark:
-        f"{RESULTS}/benchmarks/rules/fig5.tsv"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    conda:
-        SHEARED_ENV
-    shell:
-        "sheared figure fig5 --phase-diagram {input.phase_diagram:q}"
-        " -o {params.stem:q} --formats {params.formats} --dpi {params.dpi} --rule {params.rule_name}"
+        "sheared figure contact-sheet {input.pngs:q} -o {output:q} --rule contact_sheet"
         " --config-sha256 {params.sha} > {log:q} 2>&1"
 
 
 rule figures:
     input:
-        [figure_outputs(f"fig{k}") for k in range(1, 6)],
+        [figure_files(name) for name in FIGURES],
+        rules.contact_sheet.output if "png" in FIGURE_FORMATS else [],

@@ -1,5 +1,5 @@
 # The numbers of the report: the claims table (published vs reproduced, with statuses decided
-# by sheared.report.numbers) and paper/numbers.tex, then the LaTeX report itself.
+# by sheared.report.claims) and paper/numbers.tex, then the LaTeX report itself.
 
 NUMBERS_TEX = "paper/numbers.tex"
 PAPER_SOURCE = str(Path(workflow.basedir) / "paper" / "reproduction.tex")

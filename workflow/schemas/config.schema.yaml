@@ -304,3 +304,21 @@ properties:
         maximum: 1200
         description: Resolution of raster (PNG) output.
         default: 200
+      pn_fit:
+        type: object
+        additionalProperties: false
+        description: >-
+          When Fig. 4c draws the fitted P(n) power law; otherwise the panel says that there
+          are too few clusters to fit.
+        default: {}
+        properties:
+          min_decades:
+            type: number
+            minimum: 0
+            description: Fewest decades in n the cluster sizes must span (log10 n_max/n_min).
+            default: 1.0
+          min_sizes:
+            type: integer
+            minimum: 2
+            description: Fewest distinct cluster sizes.
+            default: 4

@@ -8,7 +8,8 @@
 * ``sheared hamaker``: the Hamaker constant from the experimental master curve and Sr_c
   (:mod:`sheared.analysis.hamaker_product`);
 * ``sheared phase-diagram``: Fig. 5's critical amplitudes, regimes and reversible window
-  (:mod:`sheared.analysis.phase_diagram_product`).
+  (:mod:`sheared.analysis.phase_diagram_product`);
+* ``sheared cluster-snapshot``: Fig. 4d's clusters of one run (:mod:`sheared.analysis.snapshot`).
 
 Every output is netCDF with the provenance attributes of
 :func:`sheared.provenance.global_attributes`; its ``config_json`` holds the command's settings
@@ -155,6 +156,14 @@ def _cmd_phase_diagram(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_cluster_snapshot(args: argparse.Namespace) -> int:
+    from sheared.analysis.snapshot import cluster_snapshot_product
+
+    product = cluster_snapshot_product(args.run, frame=args.frame)
+    _write(product, args.output, {"frame": args.frame}, [args.run])
+    return 0
+
+
 def _guard(func):
     """Bad input ends the command with status 2 and the reason on stderr."""
 
@@ -169,7 +178,7 @@ def _guard(func):
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``aggregate``, ``fit``, ``hamaker`` and ``phase-diagram`` to the subparsers."""
+    """Add ``aggregate``, ``fit``, ``hamaker``, ``phase-diagram`` and ``cluster-snapshot``."""
     p = sub.add_parser("aggregate", help="tables over runs from per-run analysis products")
     kinds = p.add_subparsers(dest="kind", metavar="TABLE", required=True)
     q = kinds.add_parser("viscosity", help="oscillatory and steady viscosity tables")
@@ -235,3 +244,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--output", type=Path, required=True)
     p.set_defaults(func=_guard(_cmd_phase_diagram))
+
+    p = sub.add_parser("cluster-snapshot", help="clusters of one run at one frame (Fig. 4d)")
+    p.add_argument("run", type=Path, help="run file with stroboscopic positions and contacts")
+    p.add_argument("--frame", type=int, default=-1, help="stroboscopic frame (-1: the last)")
+    p.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_cluster_snapshot))

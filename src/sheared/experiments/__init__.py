@@ -7,7 +7,7 @@ derived datasets.
 * :mod:`~sheared.experiments.manifest` loads and checks ``data/experiments/manifest.yaml``;
 * :mod:`~sheared.experiments.derive` makes the oscillatory, master-curve and steady-shear
   products (``sheared ingest``);
-* :mod:`~sheared.experiments.figures` plots Fig. 1 from them (``sheared plot-experiments``).
+* Fig. 1 is drawn from them by :mod:`sheared.figures.fig1` (``sheared figure fig1``).
 
 The defaults below are shared by the modules and the command line; they live here so that
 registering the subcommands imports nothing heavy.

@@ -1,4 +1,4 @@
-"""Subcommands of the ingestion: ``sheared ingest`` and ``sheared plot-experiments``.
+"""The ingestion subcommand ``sheared ingest`` (Fig. 1 is ``sheared figure fig1``).
 
 Registered on the main parser by :func:`register`; heavy imports happen only when a subcommand
 runs, so ``sheared --help`` stays fast.
@@ -16,7 +16,7 @@ from sheared.experiments.errors import ExperimentDataError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the ingestion subcommands to the ``sheared`` parser's subparsers."""
+    """Add ``ingest`` to the ``sheared`` parser's subparsers."""
     p = sub.add_parser(
         "ingest",
         help="read the rheometer exports of a manifest and write the derived netCDF products",
@@ -45,25 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="relative tolerance of the identity checks on load (default: %(default)s)",
     )
     p.set_defaults(func=_cmd_ingest)
-
-    p = sub.add_parser(
-        "plot-experiments",
-        help="plot Fig. 1 (steady shear; eta'_R, eta''_R against gamma_tot) from ingested data",
-    )
-    p.add_argument("--input-dir", type=Path, required=True, help="folder of the ingest products")
-    p.add_argument("--phi", type=float, default=0.4, help="volume fraction shown (default: 0.4)")
-    p.add_argument(
-        "--gamma0",
-        type=float,
-        nargs=2,
-        default=(0.01, 0.1),
-        metavar=("B", "C"),
-        help="strain amplitudes of panels b and c (default: 0.01 0.1)",
-    )
-    p.add_argument("-o", "--output", type=Path, required=True, help="figure path without extension")
-    p.add_argument("--formats", nargs="+", default=["pdf", "png"], help="file formats")
-    p.add_argument("--dpi", type=int, default=200, help="PNG resolution")
-    p.set_defaults(func=_cmd_plot)
 
 
 def _report_warnings(caught: list[warnings.WarningMessage]) -> None:
@@ -110,20 +91,4 @@ def _cmd_ingest(args: argparse.Namespace) -> int:
             f"{onset['hamaker']:.3g} J at Sr_c = {onset['sr_c']:g}"
             + (f" ({label}: this checks the pipeline, not the physics)" if label else "")
         )
-    return 0
-
-
-def _cmd_plot(args: argparse.Namespace) -> int:
-    from sheared.experiments.figures import plot_fig1
-
-    paths = plot_fig1(
-        args.input_dir,
-        args.output,
-        phi=args.phi,
-        gamma0=tuple(args.gamma0),
-        formats=args.formats,
-        dpi=args.dpi,
-    )
-    for path in paths:
-        print(f"wrote {path}")
     return 0

@@ -1,32 +1,21 @@
-"""``sheared figure figN``: draw one of the paper's figures from the workflow's products.
+"""``sheared figure figN``: draw one of the paper's figures from the workflow's products;
+``sheared figure contact-sheet``: all of them on one page.
 
-Registered on the main parser by :func:`register`; matplotlib is imported only when a figure is
-drawn, so ``sheared --help`` stays fast.
+Registered on the main parser by :func:`register`. The options of ``figN`` are its module's
+``INPUTS`` (:mod:`sheared.figures`); matplotlib is imported only when a figure is drawn, so
+``sheared --help`` stays fast. Each drawing is checked by :mod:`sheared.figures.layout`: the
+problems are printed, and with ``--strict-layout`` they fail the command (exit status 3)
+after the files are written, so they can be looked at.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
-from sheared.figures import FIGURES, figure_module
-
-_DESCRIPTIONS = {
-    "fig1": "experiments: steady eta_R and N1 (a); eta'_R, eta''_R vs gamma_tot (b, c)",
-    "fig2": "|eta*_R| vs Sr: simulations, experiments on Sr, power-law fits; SS inset",
-    "fig3": "stress budget (stk, lub, ctt, vdw) of ten OS and SS cases at one phi",
-    "fig4": "D_x/D_x^inf (a), <f_a^inf> (b), P(n) (c) vs Sr; 3-D cluster snapshot (d)",
-    "fig5": "critical amplitudes (a), irreversibility map (b), reversible window (c)",
-}
-#: Input options of each figure (kept here so that --help imports no figure module).
-_INPUTS = {
-    "fig1": ("oscillatory", "steady"),
-    "fig2": ("oscillatory", "steady", "rheology", "hamaker", "master_curve"),
-    "fig3": ("budget",),
-    "fig4": ("microstructure", "fits", "snapshot"),
-    "fig5": ("phase_diagram",),
-}
+from sheared.figures import FIGURES, PRODUCTS, figure_config_options, figure_module
 
 
 def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -34,10 +23,16 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("figure", help="draw one of the paper's figures (PDF + PNG)")
     figs = p.add_subparsers(dest="figure", metavar="FIGURE", required=True)
     for name in FIGURES:
-        q = figs.add_parser(name, help=_DESCRIPTIONS[name])
-        for key in _INPUTS[name]:
+        module = figure_module(name)
+        q = figs.add_parser(name, help=module.DESCRIPTION, description=module.DESCRIPTION)
+        for key, product in module.INPUTS.items():
             q.add_argument(
-                f"--{key.replace('_', '-')}", dest=key, type=Path, required=True, metavar="NC"
+                f"--{key.replace('_', '-')}",
+                dest=key,
+                type=Path,
+                required=True,
+                metavar="NC",
+                help=PRODUCTS[product],
             )
         q.add_argument("-o", "--output", type=Path, required=True, help="path without extension")
         q.add_argument("--formats", nargs="+", default=["pdf", "png"], help="file formats")
@@ -46,12 +41,31 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         q.add_argument(
             "--config-sha256", default="unknown", help="workflow config hash, for the metadata"
         )
+        options = figure_config_options(name)
+        q.add_argument(
+            "--options-json",
+            default="{}",
+            help="JSON object of the figure's settings from the config's figures section"
+            + (f" (keys: {', '.join(options)})" if options else " (none for this figure)"),
+        )
+        q.add_argument(
+            "--strict-layout", action="store_true", help="exit 3 if the layout check fails"
+        )
         q.set_defaults(func=_cmd_figure)
+    q = figs.add_parser("contact-sheet", help="all figures' PNGs on one page")
+    q.add_argument("pngs", type=Path, nargs="+", help="figure PNGs, in reading order")
+    q.add_argument("-o", "--output", type=Path, required=True, help="contact sheet PNG")
+    q.add_argument("--columns", type=int, default=3, help="figures per row")
+    q.add_argument("--dpi", type=int, default=150, help="resolution of the sheet")
+    q.add_argument("--rule", default="sheared figure contact-sheet", help="for the metadata")
+    q.add_argument("--config-sha256", default="unknown", help="workflow config hash")
+    q.set_defaults(func=_cmd_contact_sheet)
     return p
 
 
 def _cmd_figure(args: argparse.Namespace) -> int:
     from sheared.figures import make_figure
+    from sheared.figures.layout import format_problems
 
     module = figure_module(args.figure)
     inputs = {key: getattr(args, key) for key in module.INPUTS}
@@ -59,7 +73,12 @@ def _cmd_figure(args: argparse.Namespace) -> int:
     if missing:
         print(f"sheared figure {args.figure}: error: missing input {missing}", file=sys.stderr)
         return 2
-    paths = make_figure(
+    try:
+        options = json.loads(args.options_json)
+    except json.JSONDecodeError as exc:
+        print(f"sheared figure {args.figure}: error: --options-json: {exc}", file=sys.stderr)
+        return 2
+    paths, problems = make_figure(
         args.figure,
         inputs,
         args.output,
@@ -67,7 +86,28 @@ def _cmd_figure(args: argparse.Namespace) -> int:
         config_sha256=args.config_sha256,
         formats=args.formats,
         dpi=args.dpi,
+        options=options,
     )
     for path in paths:
         print(f"wrote {path}")
+    print(format_problems(args.figure, problems), file=sys.stderr if problems else sys.stdout)
+    return 3 if problems and args.strict_layout else 0
+
+
+def _cmd_contact_sheet(args: argparse.Namespace) -> int:
+    from sheared.figures.contact_sheet import contact_sheet
+
+    missing = [str(p) for p in args.pngs if not p.is_file()]
+    if missing:
+        print(f"sheared figure contact-sheet: error: missing {missing}", file=sys.stderr)
+        return 2
+    path = contact_sheet(
+        args.pngs,
+        args.output,
+        columns=args.columns,
+        dpi=args.dpi,
+        rule=args.rule,
+        config_sha256=args.config_sha256,
+    )
+    print(f"wrote {path}")
     return 0

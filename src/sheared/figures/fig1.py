@@ -1,24 +1,27 @@
-"""Fig. 1: the experiments at phi = 40 % (drawn by :mod:`sheared.experiments.figures`).
+"""Fig. 1: the experiments at phi = 40 %.
 
-(a) steady-shear eta_R against the shear rate, inset N1; (b, c) eta'_R and eta''_R against the
-accumulated strain at gamma0 = 1 % and 10 %, one curve per omega. Every panel carries the
-synthetic-data label when the ingested products are synthetic.
+(a) steady-shear ``eta_R`` against the shear rate; (b) the first normal-stress difference
+``N1`` against the shear rate (the paper's inset, drawn as its own panel so that its axis
+can be read); (c, d) ``eta'_R`` and ``eta''_R`` against the accumulated strain
+``gamma_tot`` at ``gamma0`` = 1 % and 10 %, one colour per omega, ``eta'_R`` filled circles
+and ``eta''_R`` open squares. Every panel carries the synthetic-data label when the ingested
+products are synthetic.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from pathlib import Path
 
-from sheared.figures.style import use_style
+import numpy as np
 
-#: Input products: option name -> what it is.
-INPUTS = {
-    "oscillatory": "ingested oscillatory.nc (sheared ingest)",
-    "steady": "ingested steady.nc, in the same folder",
-}
-DESCRIPTION = "experiments: steady eta_R and N1 (a); eta'_R, eta''_R vs gamma_tot (b, c)"
+from sheared.figures.style import mark_synthetic, note, panel_title, plain_log_ticks
+
+INPUTS = {"oscillatory": "experiments_oscillatory", "steady": "experiments_steady"}
+CONFIG_OPTIONS: tuple[str, ...] = ()
+DESCRIPTION = "experiments: steady eta_R (a) and N1 (b); eta'_R, eta''_R vs gamma_tot (c, d)"
+#: Colours of the angular frequencies of panels (c, d), by rank.
+OMEGA_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02")
 
 
 def build(
@@ -28,14 +31,86 @@ def build(
     phi: float = 0.4,
     gamma0: Sequence[float] = (0.01, 0.1),
 ):
-    """The Fig. 1 figure from the two ingested products (which must share a folder, the
-    layout ``sheared ingest`` writes)."""
-    from sheared.experiments.figures import build_fig1
+    """The Fig. 1 figure from the ingested oscillatory and steady-shear products."""
+    import matplotlib.pyplot as plt
+    import xarray as xr
 
-    folder = Path(oscillatory).parent
-    if Path(steady).resolve() != (folder / "steady.nc").resolve() or Path(oscillatory).name != (
-        "oscillatory.nc"
+    ss = xr.load_dataset(steady)
+    osc = xr.load_dataset(oscillatory)
+    fig, axes = plt.subplots(2, 2, figsize=(6.4, 5.0), layout="constrained")
+    ax_a, ax_b, *ax_t = axes.flat
+
+    label_ss = str(ss.attrs.get("data_label", ""))
+    sel = np.isclose(ss["phi"].values, phi)
+    rate, eta_r, n1 = (ss[v].values[sel] for v in ("shear_rate", "eta_R", "N1"))
+    for ax, values, ylabel in (
+        (ax_a, eta_r, r"$\eta_R$ (relative to $\eta_0$)"),
+        (ax_b, n1, r"$N_1$ (Pa)"),
     ):
-        raise ValueError("fig1 reads oscillatory.nc and steady.nc from one ingest folder")
-    with use_style():
-        return build_fig1(folder, phi=phi, gamma0=gamma0)
+        ax.set_xscale("log")
+        ax.set_xlabel(r"shear rate $\dot\gamma$ (1/s)")
+        ax.set_ylabel(ylabel)
+        if values.size:
+            ax.plot(rate, values, "o", color="k", ms=3.5)
+            ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
+            lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
+            if lo >= 0:
+                # a viscosity: from zero, the label in the empty band below the points
+                ax.set_ylim(0.0, 1.15 * hi)
+            else:
+                # N1 < 0 grows in magnitude with the rate: the label goes below zero on the
+                # left, where the points are still near zero
+                span = max(hi - lo, 1e-12)
+                ax.set_ylim(lo - 0.3 * span, max(0.0, hi) + 0.1 * span)
+            plain_log_ticks(ax)
+        else:
+            note(ax, f"no steady-shear data at phi = {phi:g}")
+        mark_synthetic(ax, label_ss)
+    panel_title(ax_a, "a", f"steady shear, $\\phi$ = {100 * phi:g}%")
+    panel_title(ax_b, "b", f"first normal-stress difference, $\\phi$ = {100 * phi:g}%")
+
+    label_osc = str(osc.attrs.get("data_label", ""))
+    kinds = osc["series_kind"].values
+    for ax, g0, letter in zip(ax_t, gamma0, "cd", strict=True):
+        chosen = [
+            int(i)
+            for i in osc["series"].values
+            if kinds[i] == "time_sweep"
+            and np.isclose(osc["series_phi"].values[i], phi)
+            and np.isclose(osc["series_gamma0"].values[i], g0, rtol=1e-6)
+        ]
+        chosen.sort(key=lambda i: float(osc["series_omega"].values[i]))
+        for k, i in enumerate(chosen):
+            pts = osc["series_id"].values == i
+            omega = float(osc["series_omega"].values[i])
+            g = osc["gamma_tot"].values[pts]
+            colour = OMEGA_COLOURS[k % len(OMEGA_COLOURS)]
+            ax.plot(g, osc["eta_prime_R"].values[pts], "o-", ms=2.5, lw=0.7, color=colour)
+            ax.plot(
+                g,
+                osc["eta_double_prime_R"].values[pts],
+                "s--",
+                ms=2.5,
+                lw=0.7,
+                mfc="white",
+                color=colour,
+            )
+            ax.plot([], [], "o", color=colour, label=f"$\\omega$ = {omega:g} rad/s")
+        ax.plot([], [], "ko-", ms=2.5, lw=0.7, label=r"$\eta'_R$")
+        ax.plot([], [], "ks--", ms=2.5, lw=0.7, mfc="white", label=r"$\eta''_R$")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"accumulated strain $\gamma_{tot} = 4\gamma_0 n_{cyc}$")
+        ax.set_ylabel(r"$\eta'_R$, $\eta''_R$ (relative to $\eta_0$)")
+        panel_title(ax, letter, f"$\\gamma_0$ = {100 * g0:g}%, $\\phi$ = {100 * phi:g}%")
+        if chosen:
+            # eta'_R and eta''_R lie decades apart: the legend and the label go outside the
+            # data, above and below them, with the axis extended to make room.
+            lo, hi = ax.get_ylim()
+            ax.set_ylim(lo / 30.0, hi * 30.0)
+            ax.legend(loc="upper center", ncols=2, fontsize=5.5, columnspacing=1.0)
+            plain_log_ticks(ax)
+        else:
+            note(ax, "no time sweep")
+        mark_synthetic(ax, label_osc, width=60)
+    return fig

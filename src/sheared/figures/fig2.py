@@ -14,13 +14,14 @@
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 import xarray as xr
 
 from sheared.figures.style import (
-    mark_synthetic,
     note,
+    panel_title,
     phi_colour,
     phi_marker,
     plain_log_ticks,
@@ -28,23 +29,18 @@ from sheared.figures.style import (
 )
 
 INPUTS = {
-    "oscillatory": "oscillatory viscosity table (sheared aggregate viscosity)",
-    "steady": "steady viscosity table (sheared aggregate viscosity)",
-    "rheology": "rheology fits (sheared fit rheology)",
-    "hamaker": "Hamaker product (sheared hamaker)",
-    "master_curve": "experimental master curve (sheared ingest)",
+    "oscillatory": "oscillatory_table",
+    "steady": "steady_table",
+    "rheology": "rheology_fits",
+    "hamaker": "hamaker",
+    "master_curve": "master_curve",
 }
+CONFIG_OPTIONS: tuple[str, ...] = ()
 DESCRIPTION = "|eta*_R| vs Sr: simulations, experiments on Sr, power-law fits; SS inset"
 
 
 def _load(path: str | os.PathLike[str]) -> xr.Dataset:
     return xr.load_dataset(path)
-
-
-def _slope_label(ax, x: np.ndarray, y: np.ndarray, slope: float, colour: str) -> None:
-    """Print the slope next to the middle of a fit line."""
-    k = x.size // 2
-    ax.text(x[k], y[k] * 1.12, f"{slope:.2g}", color=colour, fontsize=6.5, ha="center")
 
 
 def build(
@@ -67,8 +63,15 @@ def build(
     sr_c = float(fits["Sr_c_used"])
     fitted = bool(int(fits["Sr_c_fitted"]))
 
+    data_label = ""
     with use_style():
-        fig, ax = plt.subplots(figsize=(5.2, 3.9), layout="constrained")
+        fig = plt.figure(figsize=(6.6, 3.9), layout="constrained")
+        grid = fig.add_gridspec(2, 2, width_ratios=(2.3, 1.0), height_ratios=(1.0, 1.25))
+        ax = fig.add_subplot(grid[:, 0])
+        inset = fig.add_subplot(grid[0, 1])
+        key = fig.add_subplot(grid[1, 1])
+        key.set_axis_off()
+
         eta = osc["eta_abs"].sel(contribution="total").values
         eta_se = osc["eta_abs_se"].sel(contribution="total").values
         gammas = sorted(set(osc["gamma0"].values.tolist()))
@@ -94,12 +97,19 @@ def build(
             k = sim_phi.index(phi)
             if int(fits["alpha_fitted"].values[k]):
                 alpha = float(fits["alpha"].values[k])
+                alpha_se = float(fits["alpha_se"].values[k])
                 c = float(fits["alpha_log10_prefactor"].values[k])
+                # over the Sr of the points the fit rests on (Sr <= Sr_c), no further
                 sr_fit = osc["Sr"].values[(osc["phi"].values == phi) & (osc["Sr"].values <= sr_c)]
-                xs = np.geomspace(sr_fit.min(), sr_c, 20)
-                ys = 10.0**c * xs**-alpha
-                ax.plot(xs, ys, "--", color=colour, lw=0.9)
-                _slope_label(ax, xs, ys, -alpha, colour)
+                xs = np.geomspace(sr_fit.min(), sr_fit.max(), 20)
+                ax.plot(
+                    xs,
+                    10.0**c * xs**-alpha,
+                    "--",
+                    color=colour,
+                    lw=1.1,
+                    label=f"fit sim. {100 * phi:g}%: slope {-alpha:.2g} ± {alpha_se:.1g}",
+                )
 
         if int(ham["hamaker_ok"]):
             t_a = float(ham["tau_a"])
@@ -122,41 +132,46 @@ def build(
                 q = [i for i, p in enumerate(ham["exp_phi"].values.tolist()) if np.isclose(p, phi)]
                 if q:
                     slope = float(ham["exp_exponent"].values[q[0]])
+                    slope_se = float(ham["exp_exponent_se"].values[q[0]])
                     plateau = float(ham["exp_plateau"].values[q[0]])
                     x_c = float(ham["onset_rate"]) * t_a  # = Sr_c by the construction of A
-                    xs = np.geomspace(sr_exp[sel].min(), x_c, 20)
-                    ys = plateau * (xs / x_c) ** slope
-                    ax.plot(xs, ys, "--", color=colour, lw=0.7, alpha=0.8)
-                    _slope_label(ax, xs, ys * 0.75, slope, colour)
-            # Top left: above the experimental points, left of the inset.
-            label = str(ham.attrs.get("data_label", ""))
-            mark_synthetic(ax, f"experiments: {label}" if label else "", y=0.98, width=34, va="top")
+                    below = sr_exp[sel][sr_exp[sel] <= x_c]
+                    if below.size >= 2:
+                        xs = np.geomspace(below.min(), below.max(), 20)
+                        ax.plot(
+                            xs,
+                            plateau * (xs / x_c) ** slope,
+                            "-.",
+                            color=colour,
+                            lw=0.7,
+                            label=f"fit exp. {100 * phi:g}%: slope {slope:.2g} ± {slope_se:.1g}",
+                        )
+            data_label = str(ham.attrs.get("data_label", ""))
         else:
             note(ax, "experiments not placed on Sr: no Hamaker constant (onset not fitted)", y=0.1)
 
-        ax.axvline(sr_c, color="0.4", ls=":", lw=0.8)
-        ax.text(
+        ax.axvline(
             sr_c,
-            0.45,
-            f"Sr$_c$ = {sr_c:.3g}" + ("" if fitted else " (paper value; no fit)"),
-            transform=ax.get_xaxis_transform(),
-            va="center",
-            ha="right",
-            rotation=90,
-            fontsize=6.5,
-            color="0.3",
+            color="0.4",
+            ls=":",
+            lw=0.9,
+            zorder=0,
+            label=f"Sr$_c$ = {sr_c:.3g}" + (" (fitted)" if fitted else " (paper value; no fit)"),
         )
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"Sr $= 6\eta_0\epsilon^2 a\gamma_0\omega/A$")
         ax.set_ylabel(r"$|\eta^*_R|$ (relative to $\eta_0$)")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
-        # Headroom above the data (a factor 4 on the log axis) for the steady-shear inset.
-        lo, hi = ax.get_ylim()
-        ax.set_ylim(lo, hi * 4.0)
+        # the synthetic-data label in the panel's title: inside, it would sit on data
+        wrapped = "\n".join(textwrap.wrap(f"open symbols: {data_label}", 60))
+        title = "oscillatory shear" + (f"\n{wrapped}" if data_label else "")
+        panel_title(ax, "a", title)
+        if data_label:
+            ax._left_title.set_gid("data-label")
         plain_log_ticks(ax)
+        handles, labels = ax.get_legend_handles_labels()
+        key.legend(handles, labels, loc="upper left", fontsize=6, borderaxespad=0.0)
 
-        inset = ax.inset_axes((0.56, 0.72, 0.41, 0.25))
         ss_phi = sorted(set(ss["phi"].values.tolist()))
         eta_r = ss["eta_r"].sel(contribution="total").values
         eta_r_se = ss["eta_r_se"].sel(contribution="total").values
@@ -171,16 +186,17 @@ def build(
                 ms=3,
                 lw=0.6,
                 color=phi_colour(phi, all_phi),
+                label=f"sim. $\\phi$ = {100 * phi:g}%",
             )
         if not ss_phi:
             note(inset, "no steady-shear run")
         inset.set_xscale("log")
-        inset.set_xlabel(r"Sr (SS) $= 12\pi\eta_0\epsilon^2 a\dot\gamma/A$", fontsize=6, labelpad=1)
-        inset.set_ylabel(r"$\eta_R$ (SS)", fontsize=6, labelpad=1)
-        inset.tick_params(labelsize=5.5)
+        inset.set_xlabel(r"Sr (SS) $= 12\pi\eta_0\epsilon^2 a\dot\gamma/A$")
+        inset.set_ylabel(r"$\eta_R$ (SS)")
         if eta_r.size:
             top = float(np.nanmax(eta_r + np.nan_to_num(eta_r_se)))
             inset.set_ylim(0.0, 1.3 * top)
-        inset.set_title("steady shear", fontsize=6, pad=2)
+        panel_title(inset, "b", "steady shear")
+        inset.margins(x=0.1)
         plain_log_ticks(inset)
     return fig

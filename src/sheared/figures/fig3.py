@@ -4,8 +4,10 @@ Stacked bars of the Stokes (stk), lubrication (lub), contact (ctt) and van der W
 of the relative viscosity (units of mu): ``eta'`` per contribution for oscillatory (OS) cases,
 ``eta_r`` for steady (SS) ones. Positive parts stack upwards from zero, negative parts
 downwards; the black diamond is the total with its standard error. Cases: OS then SS, each by
-increasing Sr; with more than ten, ten spread evenly over that order. The largest vdW share
-``|eta_vdw| / eta_total`` is printed, since the paper's claim is that it is invisible.
+increasing Sr; with more than ten, ten spread evenly over that order, and the axis label
+names the cases left out. The largest vdW share ``|eta_vdw| / eta_total`` is printed, since
+the paper's claim is that it is invisible; a part too small to show in any bar says so in the
+legend.
 """
 
 from __future__ import annotations
@@ -17,11 +19,14 @@ import xarray as xr
 
 from sheared.figures.style import CONTRIBUTION_COLOURS, note, use_style
 
-INPUTS = {"budget": "stress budget (sheared aggregate budget)"}
+INPUTS = {"budget": "budget"}
+CONFIG_OPTIONS: tuple[str, ...] = ()
 DESCRIPTION = "stress budget (stk, lub, ctt, vdw) of ten OS and SS cases at one phi"
 #: The paper shows ten cases.
 MAX_CASES = 10
 PARTS = ("stk", "lub", "ctt", "vdw")
+#: Bars thinner than this fraction of the y range do not show on the page (~0.5 pt).
+RESOLUTION = 0.004
 
 
 def select_cases(budget: xr.Dataset, max_cases: int = MAX_CASES) -> np.ndarray:
@@ -73,7 +78,16 @@ def build(*, budget: str | os.PathLike[str]):
         ]
         ax.set_xticks(x, labels, fontsize=6.5)
         ax.axhline(0.0, color="black", lw=0.5)
-        ax.set_xlabel("case: shear protocol (OS oscillatory, SS steady) and Sr")
+        xlabel = "case: shear protocol (OS oscillatory, SS steady) and Sr"
+        left_out = np.setdiff1d(np.arange(ds.sizes["case"]), cases)
+        if left_out.size:
+            names = ", ".join(
+                f"{'OS' if ds['protocol'].values[k] == 'oscillatory' else 'SS'} "
+                f"Sr = {ds['Sr'].values[k]:.3g}"
+                for k in left_out
+            )
+            xlabel += f"\n{cases.size} of {ds.sizes['case']} cases shown; not shown: {names}"
+        ax.set_xlabel(xlabel)
         ax.set_ylabel(r"relative viscosity part ($\eta'$ in OS, $\eta_r$ in SS)")
         phis = sorted(set(ds["phi"].values[cases].tolist()))
         share = np.abs(ds["share"].sel(contribution="vdw").values[cases])
@@ -82,5 +96,16 @@ def build(*, budget: str | os.PathLike[str]):
             f"|$\\eta_{{vdw}}$|/$\\eta$ = {100 * float(np.max(share)):.2g}%"
         )
         ax.set_ylim(min(0.0, 1.15 * float(down.min())), 1.15 * float(np.max(up)))
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        # a part whose bars are all thinner than the drawing resolution gets no visible
+        # colour: its legend entry says so instead of showing a colour that never appears
+        lo, hi = ax.get_ylim()
+        handles, labels = ax.get_legend_handles_labels()
+        for k, part in enumerate(labels):
+            if part not in PARTS:
+                continue
+            largest = float(np.max(np.abs(ds["eta"].sel(contribution=part).values[cases])))
+            if largest < RESOLUTION * (hi - lo):
+                share = float(np.max(np.abs(ds["share"].sel(contribution=part).values[cases])))
+                labels[k] = f"{part}: below the drawing\nresolution (<= {100 * share:.2g}%)"
+        ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     return fig

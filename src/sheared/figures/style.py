@@ -9,7 +9,7 @@
   the config hash and the input files; :func:`read_figure_metadata` reads it back.
 
 Metadata layout. PNG: text chunks ``Title``, ``Software``, ``rule``, ``config_sha256``,
-``inputs`` (JSON list), ``sheared_version``. PDF (only the standard info keys are allowed):
+``inputs`` (JSON list), ``options`` (JSON object), ``sheared_version``. PDF (only the standard info keys are allowed):
 ``Title``, ``Author``, ``Creator`` (``sheared <version>, rule <rule>``), ``Subject``
 (``config_sha256 <hash>``) and ``Keywords`` (the whole metadata as JSON).
 """
@@ -65,7 +65,7 @@ CONTRIBUTION_COLOURS = {
     "vdw": "#31a354",
     "total": "black",
 }
-#: Style of the synthetic-data label (also used by sheared.experiments.figures for Fig. 1).
+#: Style of the synthetic-data label.
 LABEL_STYLE = {"fontsize": 6.5, "color": "0.25", "style": "italic"}
 
 
@@ -130,21 +130,32 @@ def note(ax, text: str, *, x: float = 0.5, y: float = 0.5, width: int = 45) -> N
     )
 
 
-def plain_log_ticks(ax, axis: str = "both") -> None:
-    """Label log-scaled axes with plain numbers (0.1, 1, 10, 2, 3...) instead of ``a x 10^b``."""
+def plain_log_ticks(ax, axis: str = "both", *, minor_labels: bool = True) -> None:
+    """Label log-scaled axes with plain numbers (0.1, 1, 10, 2, 5...) inside [1e-3, 1e4) and
+    powers of ten outside it; with fewer than three decades in view (and ``minor_labels``),
+    the 2 and 5 between them are labelled too."""
+    import math
+
     from matplotlib.ticker import FuncFormatter, LogLocator
 
     def fmt(value: float, _pos: int) -> str:
-        return f"{value:g}" if 1e-3 <= abs(value) < 1e4 or value == 0 else f"{value:.0e}"
+        if value == 0 or 1e-3 <= abs(value) < 1e4:
+            return f"{value:g}"
+        k = math.log10(abs(value))
+        if abs(k - round(k)) < 1e-9:
+            return f"$10^{{{round(k)}}}$"
+        return f"{value:.0e}"
 
     axes = [ax.xaxis, ax.yaxis] if axis == "both" else [getattr(ax, f"{axis}axis")]
     for a in axes:
         if a.get_scale() != "log":
             continue
         a.set_major_formatter(FuncFormatter(fmt))
-        lo, hi = a.get_view_interval()
-        if lo > 0 and hi / lo < 30:
-            # Less than ~1.5 decades: label the 2 and 5 minor ticks too, so values can be read.
+        lo, hi = sorted(a.get_view_interval())
+        decades = [k for k in range(-30, 30) if lo <= 10.0**k <= hi]
+        if minor_labels and lo > 0 and len(decades) < 3:
+            # Fewer than three labelled decades: label the 2 and 5 minor ticks too, so that
+            # values can be read (a log axis needs at least two labels).
             a.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
             a.set_minor_formatter(FuncFormatter(fmt))
         else:
@@ -152,13 +163,18 @@ def plain_log_ticks(ax, axis: str = "both") -> None:
 
 
 def figure_metadata(
-    rule: str, config_sha256: str, inputs: Sequence[str | os.PathLike[str]]
+    rule: str,
+    config_sha256: str,
+    inputs: Sequence[str | os.PathLike[str]],
+    options: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The metadata record of a figure: rule, config hash, input files, package version."""
+    """The metadata record of a figure: rule, config hash, input files (in the order of the
+    module's ``INPUTS``), the drawing options, package version."""
     return {
         "rule": str(rule),
         "config_sha256": str(config_sha256),
         "inputs": [str(p) for p in inputs],
+        "options": dict(options or {}),
         "sheared_version": full_version(),
     }
 
@@ -180,6 +196,7 @@ def _png_metadata(stem: str, meta: Mapping[str, Any]) -> dict[str, str]:
         "rule": str(meta["rule"]),
         "config_sha256": str(meta["config_sha256"]),
         "inputs": json.dumps(list(meta["inputs"])),
+        "options": json.dumps(dict(meta.get("options", {})), sort_keys=True),
         "sheared_version": str(meta["sheared_version"]),
     }
 
@@ -252,6 +269,7 @@ def read_figure_metadata(path: str | os.PathLike[str]) -> dict[str, Any]:
             "rule": text["rule"],
             "config_sha256": text["config_sha256"],
             "inputs": json.loads(text["inputs"]),
+            "options": json.loads(text.get("options", "{}")),
             "sheared_version": text["sheared_version"],
         }
     if path.suffix == ".pdf":
@@ -261,3 +279,46 @@ def read_figure_metadata(path: str | os.PathLike[str]) -> dict[str, Any]:
             raise ValueError(f"{path}: no Keywords entry in the PDF info dictionary")
         return json.loads(_pdf_string(match.group(1)))
     raise ValueError(f"{path}: metadata can be read from PNG and PDF files only")
+
+
+def panel_title(ax, letter: str, text: str = "") -> None:
+    """The panel's letter ``(a)`` and its title, left-aligned above the panel."""
+    ax.set_title(f"({letter}) {text}".rstrip(), loc="left", fontsize=7.5)
+
+
+def headroom(ax, fraction: float, axis: str = "y") -> None:
+    """Extend the upper limit of ``axis`` so that its top ``fraction`` is empty (room for a
+    legend, a note or an inset above the data); works on linear and log axes."""
+    import math
+
+    get, set_ = (ax.get_ylim, ax.set_ylim) if axis == "y" else (ax.get_xlim, ax.set_xlim)
+    scale = ax.get_yscale() if axis == "y" else ax.get_xscale()
+    lo, hi = get()
+    if scale == "log":
+        span = math.log10(hi / lo)
+        set_(lo, lo * 10.0 ** (span / (1.0 - fraction)))
+    else:
+        set_(lo, lo + (hi - lo) / (1.0 - fraction))
+
+
+def sr_c_line(ax, sr_c: float, origin: str = "", *, ymax: float = 1.0) -> object:
+    """The dotted vertical line at Sr_c, up to ``ymax`` (axes fraction: below a legend band);
+    returns it, labelled for the legend (a text next to the line would sit on data)."""
+    assumed = "assumed" in origin or "paper" in origin
+    label = f"Sr$_c$ = {sr_c:.3g}" + (" (assumed)" if assumed else " (fitted)")
+    return ax.axvline(sr_c, ymax=ymax, color="0.45", ls=":", lw=0.9, label=label, zorder=0)
+
+
+def decade_limits(values) -> tuple[float, float]:
+    """Log-axis limits on whole decades around the positive ``values``, at least one decade
+    apart (so that the axis carries two labelled powers of ten)."""
+    import math
+
+    import numpy as np
+
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if not v.size:
+        return 0.1, 1.0
+    lo, hi = math.floor(math.log10(v.min())), math.ceil(math.log10(v.max()))
+    return 10.0**lo, 10.0 ** max(hi, lo + 1)

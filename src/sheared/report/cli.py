@@ -83,13 +83,10 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
 
     from sheared.netcdf import atomic_path
     from sheared.provenance import config_sha256
-    from sheared.report.numbers import (
-        claims_text_table,
-        evaluate_claims,
-        extract_results,
-        numbers_tex,
-        write_claims_csv,
-    )
+    from sheared.report.claims import evaluate_claims
+    from sheared.report.claims_csv import claims_text_table, write_claims_csv
+    from sheared.report.numbers import numbers_tex
+    from sheared.report.results import extract_results
 
     try:
         config = json.loads(args.config_json)

@@ -1,599 +1,34 @@
-"""The claims table and ``paper/numbers.tex``: every number of the report, computed.
+"""``paper/numbers.tex``: every number of the report as a ``\\newcommand`` macro, and the
+claims table typeset in TeX.
 
-:func:`extract_results` reads the plain numbers out of the workflow's products;
-:func:`evaluate_claims` turns them into one :class:`Claim` per row of the paper's claims
-(published value, reproduced value with its standard error, status, the rule and the reason);
-:func:`numbers_tex` writes them, with the other reported numbers, as ``\\newcommand`` macros.
-
-Statuses are decided here, by two stated rules (tolerances in :data:`TOLERANCES`):
-
-* **Value claims** (:func:`compare`), published ``v``, tolerance ``tol``, reproduced
-  ``x +- se``: *not testable* if ``x`` or ``se`` is missing or ``se > tol`` (too imprecise to
-  decide); else *reproduced* if ``|x - v| <= tol + 2 se``; else *not reproduced*. Sr_c and A
-  are compared in ``log10``.
-* **Sign / threshold claims** (:func:`threshold`), a quantity that must lie below (or above) a
-  limit: *reproduced* if ``x + 2 se`` is below it (``x - 2 se`` above it); *not reproduced* if
-  ``x - 2 se`` is already on the wrong side (``x + 2 se`` for "above"); else *not testable*
-  (inconclusive at this precision). A missing quantity is *not testable*.
-
-Two data rules come first: a number computed from synthetic experimental data (the shipped
-demonstration set) is *not testable*, whatever its value, because it tests the pipeline and not
-the physics; a number that is an input of the pipeline by construction (``gamma0_phi^c(0.4) =
-0.82`` fixes ``C``) is *not testable* too.
+:func:`numbers_tex` writes the claims of :mod:`sheared.report.claims` and the other reported
+numbers (:class:`sheared.report.results.Results`). The claim and published columns are typeset
+through :data:`CLAIM_TEX`, one mapping from claim keys to TeX (the CSV writer does not use
+it); the computed columns (reproduced value, rule, reason) are plain text whose symbols
+:data:`SYMBOL_TEX` typesets as math.
 """
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 import os
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
-import numpy as np
-import xarray as xr
-
+from sheared.report.claims import (
+    NOT_REPRODUCED,
+    NOT_TESTABLE,
+    REPRODUCED,
+    STATUSES,
+    Claim,
+    _missing,
+    _phi_pct,
+    format_uncertainty,
+    format_value,
+)
+from sheared.report.results import Results
 from sheared.report.sampling import Sampling, error_factor, sampling_rows
-
-REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE = "reproduced", "not reproduced", "not testable"
-STATUSES = (REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE)
-
-#: Tolerances of the claims (the published value's implied precision; see each claim's rule).
-TOLERANCES = {
-    # eta_R constant in steady shear: |slope| <= 0.05, i.e. < 12 % change per decade of Sr.
-    "ss_slope": 0.05,
-    # "Sr_c ~ 100" (the paper cannot determine it exactly): within a factor 10^0.5 ~ 3.
-    "sr_c_log10": 0.5,
-    # "virtually no vdW contribution visible": |eta_vdw| / eta <= 2 % (invisible in a bar).
-    "vdw_share": 0.02,
-    # "contact stresses vanishing" in OS: eta'_ctt / eta' <= 5 %.
-    "ctt_share": 0.05,
-    # "diverge below Sr_c": a log-log slope steeper than -0.1 (> 26 % growth per decade).
-    "divergence_slope": -0.1,
-    # beta = -0.40 and the P(n) slope -3.33, quoted to two decimals without error bars.
-    "beta": 0.10,
-    "pn_exponent": 0.30,
-    # "A ~ 4e-19 J": within 10^0.1 ~ 26 %.
-    "hamaker_log10": 0.1,
-    # gamma0_omega^c = 18.8 at 5 rad/s: within 10 %.
-    "gamma0_omega_c_relative": 0.10,
-}
-
-#: Published values.
-PUBLISHED = {
-    "Sr_c": 100.0,
-    "beta": -0.40,
-    "pn_exponent": -3.33,
-    "hamaker": 4e-19,
-    "gamma0_omega_c": 18.8,
-    "gamma0_phi_c": 0.82,
-    "alpha_max_phi": 0.40,
-}
-
-
-@dataclass(frozen=True)
-class Claim:
-    """One row of the claims table."""
-
-    key: str
-    claim: str
-    published: str
-    value: float
-    uncertainty: float
-    reproduced: str
-    status: str
-    rule: str
-    reason: str
-
-    def __post_init__(self) -> None:
-        if self.status not in STATUSES:
-            raise ValueError(f"claim {self.key}: unknown status {self.status!r}")
-        if not self.key.isalpha():
-            raise ValueError(f"claim key {self.key!r} must be letters only (a TeX macro name)")
-
-
-@dataclass
-class Results:
-    """The plain numbers the claims rest on (NaN = not available)."""
-
-    sr_c: float = math.nan
-    sr_c_log10_se: float = math.nan
-    sr_c_used: float = math.nan
-    sr_c_fitted: bool = False
-    #: phi -> (alpha, se), fitted phi only.
-    alpha: dict[float, tuple[float, float]] = field(default_factory=dict)
-    #: steady phi -> (slope, se), fitted phi only.
-    ss_slope: dict[float, tuple[float, float]] = field(default_factory=dict)
-    vdw_share: float = math.nan
-    vdw_share_se: float = math.nan
-    ctt_share_os: float = math.nan
-    ctt_share_os_se: float = math.nan
-    budget_phi: float = math.nan
-    dnorm_slope: float = math.nan
-    dnorm_slope_se: float = math.nan
-    beta: float = math.nan
-    beta_se: float = math.nan
-    pn_exponent: float = math.nan
-    pn_exponent_se: float = math.nan
-    pn_n_tail: int = 0
-    hamaker: float = math.nan
-    hamaker_se: float = math.nan
-    onset_rate: float = math.nan
-    onset_rate_se: float = math.nan
-    tau_a: float = math.nan
-    experiment_synthetic: bool = True
-    gamma0_omega_c: float = math.nan
-    gamma0_omega_c_se: float = math.nan
-    gamma0_phi_c: float = math.nan
-    window_volume: float = math.nan
-    #: (phi, Sr) -> (first contact-free period, contact onset after it, periods run), NaN
-    #: where none; the microstructure runs (sheared.analysis.tables.contact_onset)
-    contact_onset: dict[tuple[float, float], tuple[float, float, int]] = field(default_factory=dict)
-    notes: dict[str, str] = field(default_factory=dict)
-
-
-def note_text(note: Any) -> str:
-    """A fit's note in words: the per-phi notes (stored as a JSON object keyed by phi) as
-    ``phi 0.4: ...; phi 0.5: ...``; any other note as it is."""
-    text = str(note)
-    try:
-        parsed = json.loads(text)
-    except json.JSONDecodeError:
-        return text
-    if isinstance(parsed, dict):
-        return "; ".join(f"phi {key}: {value}" for key, value in parsed.items())
-    return text
-
-
-def _f(ds: xr.Dataset, name: str) -> float:
-    return float(ds[name]) if name in ds else math.nan
-
-
-def extract_results(
-    rheology: xr.Dataset,
-    microstructure: xr.Dataset,
-    hamaker: xr.Dataset,
-    phase_diagram: xr.Dataset,
-    budget: xr.Dataset,
-) -> Results:
-    """The numbers of the claims from the workflow's products (``sheared fit``,
-    ``sheared hamaker``, ``sheared phase-diagram``, ``sheared aggregate budget``)."""
-    r = Results()
-    r.sr_c = _f(rheology, "Sr_c")
-    r.sr_c_log10_se = _f(rheology, "Sr_c_log10_se")
-    r.sr_c_used = _f(rheology, "Sr_c_used")
-    r.sr_c_fitted = bool(int(rheology["Sr_c_fitted"]))
-    for k, phi in enumerate(rheology["phi"].values):
-        if int(rheology["alpha_fitted"].values[k]):
-            r.alpha[float(phi)] = (
-                float(rheology["alpha"].values[k]),
-                float(rheology["alpha_se"].values[k]),
-            )
-    if "steady_phi" in rheology.dims:
-        for k, phi in enumerate(rheology["steady_phi"].values):
-            if int(rheology["ss_fitted"].values[k]):
-                r.ss_slope[float(phi)] = (
-                    float(rheology["ss_slope"].values[k]),
-                    float(rheology["ss_slope_se"].values[k]),
-                )
-    for key in ("Sr_c_note", "alpha_notes", "ss_notes"):
-        if key in rheology.attrs:
-            r.notes[key] = note_text(rheology.attrs[key])
-
-    if budget.sizes.get("case", 0):
-        total = np.abs(budget["eta"].sel(contribution="total").values)
-        share = np.abs(budget["eta"].sel(contribution="vdw").values) / total
-        share_se = budget["eta_se"].sel(contribution="vdw").values / total
-        k = int(np.argmax(share))
-        r.vdw_share, r.vdw_share_se = float(share[k]), float(share_se[k])
-        osc = budget["protocol"].values == "oscillatory"
-        if osc.any():
-            ctt = np.abs(budget["eta"].sel(contribution="ctt").values) / total
-            ctt_se = budget["eta_se"].sel(contribution="ctt").values / total
-            idx = np.flatnonzero(osc)
-            k = int(idx[np.argmax(ctt[idx])])
-            r.ctt_share_os, r.ctt_share_os_se = float(ctt[k]), float(ctt_se[k])
-        r.budget_phi = float(np.unique(budget["phi"].values)[0])
-
-    for prefix, attr in (("dnorm", "dnorm_slope"), ("beta", "beta")):
-        if int(microstructure[f"{prefix}_fitted"]):
-            setattr(r, attr, _f(microstructure, attr))
-            setattr(r, f"{attr}_se", _f(microstructure, f"{attr}_se"))
-        elif f"{prefix}_note" in microstructure.attrs:
-            r.notes[f"{prefix}_note"] = str(microstructure.attrs[f"{prefix}_note"])
-    if "contact_onset_period" in microstructure:
-        for phi, sr, free, onset, periods in zip(
-            microstructure["case_phi"].values,
-            microstructure["Sr"].values,
-            microstructure["contact_free_period"].values,
-            microstructure["contact_onset_period"].values,
-            microstructure["periods_run"].values,
-            strict=True,
-        ):
-            r.contact_onset[(float(phi), float(sr))] = (float(free), float(onset), int(periods))
-    if int(microstructure["pn_fitted"]):
-        r.pn_exponent = _f(microstructure, "pn_exponent")
-        r.pn_exponent_se = _f(microstructure, "pn_exponent_se")
-    elif "pn_note" in microstructure.attrs:
-        r.notes["pn_note"] = str(microstructure.attrs["pn_note"])
-    r.pn_n_tail = int(microstructure["pn_n_tail"])
-
-    if int(hamaker["hamaker_ok"]):
-        r.hamaker = _f(hamaker, "hamaker_constant")
-        r.hamaker_se = _f(hamaker, "hamaker_constant_se")
-        r.onset_rate = _f(hamaker, "onset_rate")
-        r.onset_rate_se = _f(hamaker, "onset_rate_se")
-        r.tau_a = _f(hamaker, "tau_a")
-    elif "onset_note" in hamaker.attrs:
-        r.notes["onset_note"] = str(hamaker.attrs["onset_note"])
-    r.experiment_synthetic = bool(int(hamaker["experiment_synthetic"]))
-    r.gamma0_omega_c = _f(phase_diagram, "gamma0_omega_c_reference")
-    r.gamma0_omega_c_se = _f(phase_diagram, "gamma0_omega_c_reference_se")
-    r.gamma0_phi_c = _f(phase_diagram, "gamma0_phi_c_reference")
-    r.window_volume = _f(phase_diagram, "window_volume")
-    return r
-
-
-# --------------------------------------------------------------------------------------------
-# The two status rules
-
-
-def _missing(*values: float) -> bool:
-    return any(v is None or not math.isfinite(v) for v in values)
-
-
-def compare(x: float, se: float, published: float, tol: float) -> tuple[str, str]:
-    """Status of a value claim (module docstring) and the reason, in words."""
-    if _missing(x):
-        return NOT_TESTABLE, "no value: the data did not allow the estimate"
-    if _missing(se):
-        return NOT_TESTABLE, f"value {x:.3g} without an uncertainty: cannot be compared"
-    if se > tol:
-        return NOT_TESTABLE, f"too imprecise to decide: se {se:.3g} > tolerance {tol:.3g}"
-    gap = abs(x - published)
-    if gap <= tol + 2.0 * se:
-        return REPRODUCED, f"|x - v| = {gap:.3g} <= tol + 2 se = {tol + 2 * se:.3g}"
-    return NOT_REPRODUCED, f"|x - v| = {gap:.3g} > tol + 2 se = {tol + 2 * se:.3g}"
-
-
-def threshold(x: float, se: float, limit: float, side: str) -> tuple[str, str]:
-    """Status of "x < limit" (``side="below"``) or "x > limit" (``"above"``), 2-se margins."""
-    if _missing(x):
-        return NOT_TESTABLE, "no value: the data did not allow the estimate"
-    if _missing(se):
-        return NOT_TESTABLE, f"value {x:.3g} without an uncertainty: cannot be compared"
-    lo, hi = x - 2.0 * se, x + 2.0 * se
-    if side == "below":
-        if hi < limit:
-            return REPRODUCED, f"x + 2 se = {hi:.3g} < {limit:g}"
-        if lo >= limit:
-            return NOT_REPRODUCED, f"x - 2 se = {lo:.3g} >= {limit:g}"
-    elif side == "above":
-        if lo > limit:
-            return REPRODUCED, f"x - 2 se = {lo:.3g} > {limit:g}"
-        if hi <= limit:
-            return NOT_REPRODUCED, f"x + 2 se = {hi:.3g} <= {limit:g}"
-    else:
-        raise ValueError(f"side must be 'below' or 'above', got {side!r}")
-    return NOT_TESTABLE, f"inconclusive: [{lo:.3g}, {hi:.3g}] straddles {limit:g}"
-
-
-def _combine(statuses: Sequence[tuple[str, str]]) -> tuple[str, str]:
-    """All reproduced -> reproduced; any not reproduced -> not reproduced; else not testable."""
-    if not statuses:
-        return NOT_TESTABLE, "no value: the data did not allow the estimate"
-    reasons = "; ".join(r for _, r in statuses)
-    if any(s == NOT_REPRODUCED for s, _ in statuses):
-        return NOT_REPRODUCED, reasons
-    if all(s == REPRODUCED for s, _ in statuses):
-        return REPRODUCED, reasons
-    return NOT_TESTABLE, reasons
-
-
-# --------------------------------------------------------------------------------------------
-# Formatting
-
-
-def format_value(x: float, se: float = math.nan) -> str:
-    """Plain-text number rounded to the precision of its error (two significant digits of
-    ``se``), else three significant digits; scientific notation outside [1e-3, 1e5)."""
-    if _missing(x):
-        return "n/a"
-    if x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
-        exp = math.floor(math.log10(abs(x)))
-        mant = x / 10.0**exp
-        digits = 2
-        if not _missing(se) and se > 0:
-            digits = max(0, min(3, 1 - math.floor(math.log10(se / 10.0**exp))))
-        return f"{mant:.{digits}f}e{exp}"
-    if not _missing(se) and se > 0:
-        decimals = max(0, 1 - math.floor(math.log10(se)))
-        return f"{x:.{min(decimals, 6)}f}"
-    return f"{x:.3g}"
-
-
-def format_uncertainty(se: float, x: float = math.nan) -> str:
-    """The standard error with two significant digits (same exponent as ``x`` if scientific)."""
-    if _missing(se):
-        return "n/a"
-    if not _missing(x) and x != 0 and (abs(x) < 1e-3 or abs(x) >= 1e5):
-        # The value's exponent and two significant digits of the error's mantissa.
-        exp = math.floor(math.log10(abs(x)))
-        mant = se / 10.0**exp
-        digits = max(0, min(3, 1 - math.floor(math.log10(mant)))) if mant > 0 else 1
-        return f"{mant:.{digits}f}e{exp}"
-    if se > 0:
-        # Two significant digits, trailing zeros kept (0.20, not 0.2), like format_value.
-        decimals = max(0, 1 - math.floor(math.log10(se)))
-        return f"{se:.{min(decimals, 6)}f}"
-    return f"{se:.2g}"
-
-
-def _pm(x: float, se: float) -> str:
-    if _missing(x):
-        return "n/a"
-    if _missing(se):
-        return format_value(x)
-    return f"{format_value(x, se)} +- {format_uncertainty(se, x)}"
-
-
-# --------------------------------------------------------------------------------------------
-# The claims
-
-
-def _phi_pct(phi: float) -> str:
-    return f"{100 * phi:g}%"
-
-
-def evaluate_claims(r: Results) -> list[Claim]:
-    """One :class:`Claim` per row of the paper's claims (module docstring for the rules)."""
-    t = TOLERANCES
-    claims: list[Claim] = []
-
-    # 1. SS eta_R rate independent
-    rows = [compare(p, se, 0.0, t["ss_slope"]) for p, se in r.ss_slope.values()]
-    status, reason = _combine(rows)
-    if not r.ss_slope:
-        reason = "fewer than two steady-shear Sr at one phi: " + r.notes.get("ss_notes", "")
-    claims.append(
-        Claim(
-            "SsRateIndependent",
-            "steady-shear eta_R rate independent (Fig. 2 inset)",
-            "constant (slope 0)",
-            *(_first(r.ss_slope)),
-            "; ".join(
-                f"slope {_pm(p, se)} at phi {_phi_pct(k)}" for k, (p, se) in r.ss_slope.items()
-            )
-            or "n/a",
-            status,
-            f"value rule on the log-log slope of eta_R vs Sr per phi, v = 0, tol = {t['ss_slope']}",
-            reason,
-        )
-    )
-
-    # 2. alpha > 0 with its maximum at 40 %
-    ref = PUBLISHED["alpha_max_phi"]
-    if len(r.alpha) >= 2 and any(math.isclose(p, ref) for p in r.alpha):
-        a_ref, se_ref = next(v for p, v in r.alpha.items() if math.isclose(p, ref))
-        rows = [threshold(a, se, 0.0, "above") for a, se in r.alpha.values()]
-        rows += [
-            threshold(a_ref - a, math.hypot(se_ref, se), 0.0, "above")
-            for p, (a, se) in r.alpha.items()
-            if not math.isclose(p, ref)
-        ]
-        status, reason = _combine(rows)
-    else:
-        status = NOT_TESTABLE
-        reason = "needs alpha fitted at phi = 40% and another phi: " + r.notes.get(
-            "alpha_notes", "no fit"
-        )
-    claims.append(
-        Claim(
-            "AlphaPositiveMaxForty",
-            "alpha(phi) > 0, largest at phi = 40% (simulations)",
-            "alpha > 0, max at 40%",
-            *(_first(r.alpha)),
-            "; ".join(f"alpha({_phi_pct(p)}) = {_pm(a, se)}" for p, (a, se) in r.alpha.items())
-            or "n/a",
-            status,
-            "threshold rule: every alpha > 0 and alpha(40%) - alpha(phi) > 0 (2-se margins)",
-            reason,
-        )
-    )
-
-    # 3. Sr_c ~ 100
-    if r.sr_c_fitted:
-        status, reason = compare(
-            math.log10(r.sr_c), r.sr_c_log10_se, math.log10(PUBLISHED["Sr_c"]), t["sr_c_log10"]
-        )
-    else:
-        status = NOT_TESTABLE
-        reason = "Sr_c not fitted: " + r.notes.get("Sr_c_note", "")
-    claims.append(
-        Claim(
-            "SrC",
-            "Sr_c ~ 100 (onset of rate dependence)",
-            "~100",
-            r.sr_c,
-            r.sr_c * math.log(10) * r.sr_c_log10_se if r.sr_c_fitted else math.nan,
-            _pm(r.sr_c, r.sr_c * math.log(10) * r.sr_c_log10_se) if r.sr_c_fitted else "n/a",
-            status,
-            f"value rule in log10: v = 2, tol = {t['sr_c_log10']}",
-            reason,
-        )
-    )
-
-    # 4. vdW invisible in the budget
-    status, reason = compare(r.vdw_share, r.vdw_share_se, 0.0, t["vdw_share"])
-    claims.append(
-        Claim(
-            "VdwInvisible",
-            f"vdW part invisible in the stress budget (Fig. 3, phi = {_phi_pct(r.budget_phi)})",
-            "~0",
-            r.vdw_share,
-            r.vdw_share_se,
-            f"largest |eta_vdw|/eta = {_pm(r.vdw_share, r.vdw_share_se)}",
-            status,
-            f"value rule on the largest |eta_vdw|/eta, v = 0, tol = {t['vdw_share']}",
-            reason,
-        )
-    )
-
-    # 5. OS contact stress vanishing
-    status, reason = compare(r.ctt_share_os, r.ctt_share_os_se, 0.0, t["ctt_share"])
-    claims.append(
-        Claim(
-            "OsContactVanishing",
-            "contact stress vanishing in oscillatory shear (Fig. 3)",
-            "~0",
-            r.ctt_share_os,
-            r.ctt_share_os_se,
-            f"largest eta'_ctt/eta' = {_pm(r.ctt_share_os, r.ctt_share_os_se)}",
-            status,
-            f"value rule on the largest OS eta'_ctt/eta', v = 0, tol = {t['ctt_share']}",
-            reason,
-        )
-    )
-
-    # 6. D/D^inf and f_a diverge below Sr_c
-    limit = t["divergence_slope"]
-    rows = [
-        threshold(r.dnorm_slope, r.dnorm_slope_se, limit, "below"),
-        threshold(r.beta, r.beta_se, limit, "below"),
-    ]
-    status, reason = _combine(rows)
-    missing = [n for n in ("dnorm_note", "beta_note") if n in r.notes]
-    if missing:
-        reason += " (" + "; ".join(r.notes[n] for n in missing) + ")"
-    claims.append(
-        Claim(
-            "DivergeBelowSrC",
-            "D_x/D_x^inf and <f_a^inf> diverge below Sr_c (Fig. 4a, b)",
-            "diverging",
-            r.dnorm_slope,
-            r.dnorm_slope_se,
-            f"slopes: D {_pm(r.dnorm_slope, r.dnorm_slope_se)}, f_a {_pm(r.beta, r.beta_se)}",
-            status,
-            f"threshold rule: both log-log slopes below Sr_c < {limit} (2-se margins)",
-            reason,
-        )
-    )
-
-    # 7. beta
-    status, reason = compare(r.beta, r.beta_se, PUBLISHED["beta"], t["beta"])
-    if "beta_note" in r.notes:
-        reason += f" ({r.notes['beta_note']})"
-    claims.append(
-        Claim(
-            "Beta",
-            "<f_a^inf> ~ Sr^beta below Sr_c (Fig. 4b)",
-            "beta = -0.40",
-            r.beta,
-            r.beta_se,
-            _pm(r.beta, r.beta_se),
-            status,
-            f"value rule: v = -0.40, tol = {t['beta']}",
-            reason,
-        )
-    )
-
-    # 8. P(n) exponent
-    status, reason = compare(
-        r.pn_exponent, r.pn_exponent_se, PUBLISHED["pn_exponent"], t["pn_exponent"]
-    )
-    if "pn_note" in r.notes:
-        reason += f" ({r.notes['pn_note']})"
-    claims.append(
-        Claim(
-            "PnExponent",
-            "cluster sizes P(n) ~ n^-3.33 (Fig. 4c)",
-            "-3.33",
-            r.pn_exponent,
-            r.pn_exponent_se,
-            f"{_pm(r.pn_exponent, r.pn_exponent_se)} ({r.pn_n_tail} clusters)",
-            status,
-            f"value rule: v = -3.33, tol = {t['pn_exponent']}",
-            reason,
-        )
-    )
-
-    # 9. Hamaker constant
-    if r.experiment_synthetic:
-        status, reason = NOT_TESTABLE, "synthetic experimental data: checks the pipeline only"
-    elif not r.sr_c_fitted:
-        status, reason = NOT_TESTABLE, "Sr_c not fitted: A would rest on the assumed Sr_c"
-    elif _missing(r.hamaker) or r.hamaker <= 0:
-        status, reason = NOT_TESTABLE, "no Hamaker constant: " + r.notes.get("onset_note", "")
-    else:
-        status, reason = compare(
-            math.log10(r.hamaker),
-            r.hamaker_se / (r.hamaker * math.log(10)),
-            math.log10(PUBLISHED["hamaker"]),
-            t["hamaker_log10"],
-        )
-    claims.append(
-        Claim(
-            "Hamaker",
-            "Hamaker constant from matching experiments and simulations at Sr_c",
-            "A ~ 4e-19 J",
-            r.hamaker,
-            r.hamaker_se,
-            f"{_pm(r.hamaker, r.hamaker_se)} J",
-            status,
-            f"synthetic data -> not testable; else value rule in log10, tol = {t['hamaker_log10']}",
-            reason,
-        )
-    )
-
-    # 10. gamma0_omega^c at 5 rad/s
-    tol = t["gamma0_omega_c_relative"] * PUBLISHED["gamma0_omega_c"]
-    if r.experiment_synthetic:
-        status, reason = NOT_TESTABLE, "synthetic experimental data: checks the pipeline only"
-    else:
-        status, reason = compare(
-            r.gamma0_omega_c, r.gamma0_omega_c_se, PUBLISHED["gamma0_omega_c"], tol
-        )
-    claims.append(
-        Claim(
-            "GammaOmegaC",
-            "gamma0_omega^c at omega = 5 rad/s, phi = 40% (Sr_c cancels: (gamma0 omega)_c/omega)",
-            "18.8",
-            r.gamma0_omega_c,
-            r.gamma0_omega_c_se,
-            _pm(r.gamma0_omega_c, r.gamma0_omega_c_se),
-            status,
-            f"synthetic data -> not testable; else value rule, tol = {tol:.3g}",
-            reason,
-        )
-    )
-
-    # 11. gamma0_phi^c(0.4)
-    claims.append(
-        Claim(
-            "GammaPhiC",
-            "gamma0_phi^c = C phi^-1.93 at phi = 40% (Pine et al. 2005, sign corrected)",
-            "0.82",
-            r.gamma0_phi_c,
-            math.nan,
-            format_value(r.gamma0_phi_c),
-            NOT_TESTABLE,
-            "input by construction -> not testable",
-            "C is calibrated to 0.82 at phi = 0.4: an input of the pipeline, not a result",
-        )
-    )
-    return claims
-
-
-def _first(values: Mapping[float, tuple[float, float]]) -> tuple[float, float]:
-    """(value, se) of the smallest key, for the numeric columns of multi-valued claims."""
-    if not values:
-        return math.nan, math.nan
-    return values[min(values)]
-
 
 # --------------------------------------------------------------------------------------------
 # Output
@@ -716,29 +151,137 @@ def _tabular(columns: str, header: Sequence[str], rows: Sequence[Sequence[str]])
     return "%\n".join(lines)
 
 
-def claims_table_tex(claims: Sequence[Claim]) -> str:
+#: The claim and published columns of each claim, in TeX, by claim key (the CSV keeps the
+#: plain text of :mod:`sheared.report.claims`). ``<budget_phi>`` and ``<sr_c>`` are replaced
+#: by the budget's phi (percent) and the published Sr_c.
+CLAIM_TEX: dict[str, tuple[str, str]] = {
+    "SsRateIndependent": (
+        r"steady-shear $\eta_R$ rate independent (Fig.~2b)",
+        r"constant (slope~0)",
+    ),
+    "AlphaPositiveMaxForty": (
+        r"$\alpha(\phi) > 0$, largest at $\phi = 40\%$ (simulations)",
+        r"$\alpha > 0$, largest at 40\%",
+    ),
+    "SrC": (r"$\mathrm{Sr}_c \sim <sr_c>$ (onset of rate dependence)", r"$\sim <sr_c>$"),
+    "VdwInvisible": (
+        r"van der Waals part invisible in the stress budget (Fig.~3, $\phi = <budget_phi>\%$)",
+        r"$\sim 0$",
+    ),
+    "OsContactVanishing": (
+        r"contact stress vanishing in oscillatory shear (Fig.~3)",
+        r"$\sim 0$",
+    ),
+    "DivergeBelowSrC": (
+        r"$D_x/D_x^\infty$ and $\langle f_a^\infty\rangle$ diverge below $\mathrm{Sr}_c$"
+        r" (Fig.~4a, b)",
+        r"diverging",
+    ),
+    "Beta": (
+        r"$\langle f_a^\infty\rangle \sim \mathrm{Sr}^\beta$ below $\mathrm{Sr}_c$ (Fig.~4b)",
+        r"$\beta = -0.40$",
+    ),
+    "PnExponent": (r"cluster sizes $P(n) \sim n^{-3.33}$ (Fig.~4c)", r"$-3.33$"),
+    "Hamaker": (
+        r"Hamaker constant from matching experiments and simulations at $\mathrm{Sr}_c$",
+        r"$A \sim 4\times10^{-19}$~J",
+    ),
+    "GammaOmegaC": (
+        r"$\gamma^c_{0,\omega}$ at $\omega = 5$~rad/s, $\phi = 40\%$ ($\mathrm{Sr}_c$ cancels:"
+        r" $(\gamma_0\omega)_c/\omega$)",
+        r"18.8",
+    ),
+    "GammaPhiC": (
+        r"$\gamma^c_{0,\phi} = C\phi^{-1.93}$ at $\phi = 40\%$ (Pine et al.\ 2005, sign"
+        r" corrected)",
+        r"0.82",
+    ),
+}
+
+#: Symbols in the computed columns (reproduced value, rule, reason), plain text -> TeX math,
+#: matched as whole words, longest first.
+SYMBOL_TEX = {
+    "<f_a^inf>": r"$\langle f_a^\infty\rangle$",
+    "D_x/D_x^inf": r"$D_x/D_x^\infty$",
+    "|eta_vdw|/eta": r"$|\eta_\mathrm{vdW}|/\eta$",
+    "eta'_ctt/eta'": r"$\eta'_\mathrm{ctt}/\eta'$",
+    "(gamma0 omega)_c": r"$(\gamma_0\omega)_c$",
+    "gamma0_omega^c": r"$\gamma^c_{0,\omega}$",
+    "gamma0_phi^c": r"$\gamma^c_{0,\phi}$",
+    "phi^-1.93": r"$\phi^{-1.93}$",
+    "D/D^inf": r"$D/D^\infty$",
+    "Sr^beta": r"$\mathrm{Sr}^\beta$",
+    "n^-3.33": r"$n^{-3.33}$",
+    "Sr_c": r"$\mathrm{Sr}_c$",
+    "eta_R": r"$\eta_R$",
+    "eta_r": r"$\eta_r$",
+    "gamma0": r"$\gamma_0$",
+    "alpha": r"$\alpha$",
+    "beta": r"$\beta$",
+    "omega": r"$\omega$",
+    "f_a": r"$f_a$",
+    "phi": r"$\phi$",
+}
+_SYMBOL = re.compile(
+    r"(?<![\w^])("
+    + "|".join(re.escape(k) for k in sorted(SYMBOL_TEX, key=len, reverse=True))
+    + r")(?![\w])"
+)
+
+
+def tex_symbols(text: str) -> str:
+    """Plain text with its symbols (:data:`SYMBOL_TEX`) as TeX math and the rest through
+    :func:`tex_text`."""
+    out, last = [], 0
+    for match in _SYMBOL.finditer(str(text)):
+        out.append(tex_text(text[last : match.start()]))
+        out.append(SYMBOL_TEX[match.group(1)])
+        last = match.end()
+    out.append(tex_text(text[last:]))
+    return "".join(out)
+
+
+def claim_tex(claim: Claim, results: Results) -> tuple[str, str]:
+    """(claim, published) of ``claim`` in TeX, from :data:`CLAIM_TEX`."""
+    from sheared.report.claims import PUBLISHED
+
+    if claim.key not in CLAIM_TEX:
+        raise KeyError(f"claim {claim.key!r} has no entry in sheared.report.numbers.CLAIM_TEX")
+    fields = {
+        "<budget_phi>": f"{100 * results.budget_phi:g}"
+        if not _missing(results.budget_phi)
+        else "?",
+        "<sr_c>": f"{PUBLISHED['Sr_c']:g}",
+    }
+    texts = []
+    for text in CLAIM_TEX[claim.key]:
+        for key, value in fields.items():
+            text = text.replace(key, value)
+        texts.append(text)
+    return texts[0], texts[1]
+
+
+def claims_table_tex(claims: Sequence[Claim], results: Results) -> str:
     """A ``tabular`` of the claims (claim, published, reproduced value +- se, status), one row
     per claim, ragged-right ``p`` columns (no package beyond LaTeX itself needed)."""
     spec = "".join(rf"p{{{w}\linewidth}}" for _, w in TABLE_COLUMNS)
     header = [rf"\raggedright\textbf{{{name}}}" for name, _ in TABLE_COLUMNS]
-    rows = [
-        [
-            rf"\raggedright {tex_text(cell)}"
-            for cell in (c.claim, c.published, c.reproduced, c.status)
-        ]
-        for c in claims
-    ]
+    rows = []
+    for c in claims:
+        text, published = claim_tex(c, results)
+        cells = (text, published, tex_symbols(c.reproduced), tex_escape(c.status))
+        rows.append([rf"\raggedright {cell}" for cell in cells])
     return _tabular(spec, header, rows)
 
 
-def claims_reasons_tex(claims: Sequence[Claim]) -> str:
+def claims_reasons_tex(claims: Sequence[Claim], results: Results) -> str:
     """An ``itemize`` list with each claim's status, the rule that decided it and the reason
     (the numbers the rule compared), in the order of the claims table."""
     lines = [r"\begin{itemize}"]
     for c in claims:
         lines.append(
-            rf"\item \textbf{{{tex_text(c.claim)}}}: \emph{{{tex_escape(c.status)}}}. "
-            rf"Rule: {tex_text(c.rule)}. Reason: {tex_text(c.reason)}."
+            rf"\item \textbf{{{claim_tex(c, results)[0]}}}: \emph{{{tex_escape(c.status)}}}. "
+            rf"Rule: {tex_symbols(c.rule)}. Reason: {tex_symbols(c.reason)}."
         )
     lines.append(r"\end{itemize}")
     return "%\n".join(lines)
@@ -821,16 +364,16 @@ def numbers_tex(
         out.append(_macro(f"Run{key}", tex_escape(str(value))))
     for c in claims:
         out += [
-            _macro(f"Claim{c.key}Text", tex_escape(c.claim)),
-            _macro(f"Claim{c.key}Published", tex_escape(c.published)),
+            _macro(f"Claim{c.key}Text", claim_tex(c, results)[0]),
+            _macro(f"Claim{c.key}Published", claim_tex(c, results)[1]),
             _macro(f"Claim{c.key}Value", tex_number(format_value(c.value, c.uncertainty))),
             _macro(
                 f"Claim{c.key}Uncertainty", tex_number(format_uncertainty(c.uncertainty, c.value))
             ),
-            _macro(f"Claim{c.key}Reproduced", tex_escape(c.reproduced)),
+            _macro(f"Claim{c.key}Reproduced", tex_symbols(c.reproduced)),
             _macro(f"Claim{c.key}Status", tex_escape(c.status)),
-            _macro(f"Claim{c.key}Rule", tex_escape(c.rule)),
-            _macro(f"Claim{c.key}Reason", tex_escape(c.reason)),
+            _macro(f"Claim{c.key}Rule", tex_symbols(c.rule)),
+            _macro(f"Claim{c.key}Reason", tex_symbols(c.reason)),
         ]
     counts = {s: sum(c.status == s for c in claims) for s in STATUSES}
     out += [
@@ -873,42 +416,6 @@ def numbers_tex(
         _macro("NumRunsContactFromStart", str(sum(_missing(f) for f, _, _ in onsets))),
         _macro("NumRunsContactTabled", str(len(results.contact_onset))),
     ]
-    out.append(_macro("ClaimsTable", claims_table_tex(claims)))
-    out.append(_macro("ClaimsReasons", claims_reasons_tex(claims)))
+    out.append(_macro("ClaimsTable", claims_table_tex(claims, results)))
+    out.append(_macro("ClaimsReasons", claims_reasons_tex(claims, results)))
     return "\n".join(out) + "\n"
-
-
-CSV_FIELDS = (
-    "key",
-    "claim",
-    "published",
-    "reproduced",
-    "value",
-    "uncertainty",
-    "status",
-    "rule",
-    "reason",
-)
-
-
-def write_claims_csv(claims: Sequence[Claim], path: str | os.PathLike[str]) -> Path:
-    """The claims table as CSV (one row per claim, :data:`CSV_FIELDS`), written atomically."""
-    from sheared.netcdf import atomic_path
-
-    with atomic_path(path) as tmp, open(tmp, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.DictWriter(fh, fieldnames=CSV_FIELDS)
-        writer.writeheader()
-        for c in claims:
-            writer.writerow({k: getattr(c, k) for k in CSV_FIELDS})
-    return Path(path)
-
-
-def claims_text_table(claims: Sequence[Claim]) -> str:
-    """A plain-text rendering of the claims table, for logs and reports."""
-    rows = [("claim", "published", "reproduced", "status")]
-    rows += [(c.claim, c.published, c.reproduced, c.status) for c in claims]
-    widths = [min(60, max(len(r[i]) for r in rows)) for i in range(4)]
-    lines = []
-    for row in rows:
-        lines.append("  ".join(cell[: widths[i]].ljust(widths[i]) for i, cell in enumerate(row)))
-    return "\n".join(lines)

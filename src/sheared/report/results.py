@@ -1,0 +1,158 @@
+"""The plain numbers the claims rest on, read out of the workflow's products.
+
+:func:`extract_results` reads them (``sheared fit``, ``sheared hamaker``, ``sheared
+phase-diagram``, ``sheared aggregate budget``) into one :class:`Results`; the claim rules of
+:mod:`sheared.report.claims` decide the statuses from it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+
+@dataclass
+class Results:
+    """The plain numbers the claims rest on (NaN = not available)."""
+
+    sr_c: float = math.nan
+    sr_c_log10_se: float = math.nan
+    sr_c_used: float = math.nan
+    sr_c_fitted: bool = False
+    #: phi -> (alpha, se), fitted phi only.
+    alpha: dict[float, tuple[float, float]] = field(default_factory=dict)
+    #: steady phi -> (slope, se), fitted phi only.
+    ss_slope: dict[float, tuple[float, float]] = field(default_factory=dict)
+    vdw_share: float = math.nan
+    vdw_share_se: float = math.nan
+    ctt_share_os: float = math.nan
+    ctt_share_os_se: float = math.nan
+    budget_phi: float = math.nan
+    dnorm_slope: float = math.nan
+    dnorm_slope_se: float = math.nan
+    beta: float = math.nan
+    beta_se: float = math.nan
+    pn_exponent: float = math.nan
+    pn_exponent_se: float = math.nan
+    pn_n_tail: int = 0
+    hamaker: float = math.nan
+    hamaker_se: float = math.nan
+    onset_rate: float = math.nan
+    onset_rate_se: float = math.nan
+    tau_a: float = math.nan
+    experiment_synthetic: bool = True
+    gamma0_omega_c: float = math.nan
+    gamma0_omega_c_se: float = math.nan
+    gamma0_phi_c: float = math.nan
+    window_volume: float = math.nan
+    #: (phi, Sr) -> (first contact-free period, contact onset after it, periods run), NaN
+    #: where none; the microstructure runs (sheared.analysis.tables.contact_onset)
+    contact_onset: dict[tuple[float, float], tuple[float, float, int]] = field(default_factory=dict)
+    notes: dict[str, str] = field(default_factory=dict)
+
+
+def note_text(note: Any) -> str:
+    """A fit's note in words: the per-phi notes (stored as a JSON object keyed by phi) as
+    ``phi 0.4: ...; phi 0.5: ...``; any other note as it is."""
+    text = str(note)
+    try:
+        parsed = json.loads(text)
+    except json.JSONDecodeError:
+        return text
+    if isinstance(parsed, dict):
+        return "; ".join(f"phi {key}: {value}" for key, value in parsed.items())
+    return text
+
+
+def _f(ds: xr.Dataset, name: str) -> float:
+    return float(ds[name]) if name in ds else math.nan
+
+
+def extract_results(
+    rheology: xr.Dataset,
+    microstructure: xr.Dataset,
+    hamaker: xr.Dataset,
+    phase_diagram: xr.Dataset,
+    budget: xr.Dataset,
+) -> Results:
+    """The numbers of the claims from the workflow's products (``sheared fit``,
+    ``sheared hamaker``, ``sheared phase-diagram``, ``sheared aggregate budget``)."""
+    r = Results()
+    r.sr_c = _f(rheology, "Sr_c")
+    r.sr_c_log10_se = _f(rheology, "Sr_c_log10_se")
+    r.sr_c_used = _f(rheology, "Sr_c_used")
+    r.sr_c_fitted = bool(int(rheology["Sr_c_fitted"]))
+    for k, phi in enumerate(rheology["phi"].values):
+        if int(rheology["alpha_fitted"].values[k]):
+            r.alpha[float(phi)] = (
+                float(rheology["alpha"].values[k]),
+                float(rheology["alpha_se"].values[k]),
+            )
+    if "steady_phi" in rheology.dims:
+        for k, phi in enumerate(rheology["steady_phi"].values):
+            if int(rheology["ss_fitted"].values[k]):
+                r.ss_slope[float(phi)] = (
+                    float(rheology["ss_slope"].values[k]),
+                    float(rheology["ss_slope_se"].values[k]),
+                )
+    for key in ("Sr_c_note", "alpha_notes", "ss_notes"):
+        if key in rheology.attrs:
+            r.notes[key] = note_text(rheology.attrs[key])
+
+    if budget.sizes.get("case", 0):
+        total = np.abs(budget["eta"].sel(contribution="total").values)
+        share = np.abs(budget["eta"].sel(contribution="vdw").values) / total
+        share_se = budget["eta_se"].sel(contribution="vdw").values / total
+        k = int(np.argmax(share))
+        r.vdw_share, r.vdw_share_se = float(share[k]), float(share_se[k])
+        osc = budget["protocol"].values == "oscillatory"
+        if osc.any():
+            ctt = np.abs(budget["eta"].sel(contribution="ctt").values) / total
+            ctt_se = budget["eta_se"].sel(contribution="ctt").values / total
+            idx = np.flatnonzero(osc)
+            k = int(idx[np.argmax(ctt[idx])])
+            r.ctt_share_os, r.ctt_share_os_se = float(ctt[k]), float(ctt_se[k])
+        r.budget_phi = float(np.unique(budget["phi"].values)[0])
+
+    for prefix, attr in (("dnorm", "dnorm_slope"), ("beta", "beta")):
+        if int(microstructure[f"{prefix}_fitted"]):
+            setattr(r, attr, _f(microstructure, attr))
+            setattr(r, f"{attr}_se", _f(microstructure, f"{attr}_se"))
+        elif f"{prefix}_note" in microstructure.attrs:
+            r.notes[f"{prefix}_note"] = str(microstructure.attrs[f"{prefix}_note"])
+    if "contact_onset_period" in microstructure:
+        for phi, sr, free, onset, periods in zip(
+            microstructure["case_phi"].values,
+            microstructure["Sr"].values,
+            microstructure["contact_free_period"].values,
+            microstructure["contact_onset_period"].values,
+            microstructure["periods_run"].values,
+            strict=True,
+        ):
+            r.contact_onset[(float(phi), float(sr))] = (float(free), float(onset), int(periods))
+    if int(microstructure["pn_fitted"]):
+        r.pn_exponent = _f(microstructure, "pn_exponent")
+        r.pn_exponent_se = _f(microstructure, "pn_exponent_se")
+    elif "pn_note" in microstructure.attrs:
+        r.notes["pn_note"] = str(microstructure.attrs["pn_note"])
+    r.pn_n_tail = int(microstructure["pn_n_tail"])
+
+    if int(hamaker["hamaker_ok"]):
+        r.hamaker = _f(hamaker, "hamaker_constant")
+        r.hamaker_se = _f(hamaker, "hamaker_constant_se")
+        r.onset_rate = _f(hamaker, "onset_rate")
+        r.onset_rate_se = _f(hamaker, "onset_rate_se")
+        r.tau_a = _f(hamaker, "tau_a")
+    elif "onset_note" in hamaker.attrs:
+        r.notes["onset_note"] = str(hamaker.attrs["onset_note"])
+    r.experiment_synthetic = bool(int(hamaker["experiment_synthetic"]))
+    r.gamma0_omega_c = _f(phase_diagram, "gamma0_omega_c_reference")
+    r.gamma0_omega_c_se = _f(phase_diagram, "gamma0_omega_c_reference_se")
+    r.gamma0_phi_c = _f(phase_diagram, "gamma0_phi_c_reference")
+    r.window_volume = _f(phase_diagram, "window_volume")
+    return r
