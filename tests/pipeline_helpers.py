@@ -165,6 +165,7 @@ def build_products(root: Path) -> dict[str, Path]:
             str(p["hamaker"]),
         ],
         ["phase-diagram", "--hamaker", str(p["hamaker"]), "-o", str(p["phase_diagram"])],
+        ["cluster-snapshot", str(runs / "osc_0.4_0.1.nc"), "-o", str(root / "cluster_snapshot.nc")],
     ]
     for argv in steps:
         assert main(argv) == 0, argv
@@ -172,6 +173,7 @@ def build_products(root: Path) -> dict[str, Path]:
     p["exp_oscillatory"] = ingest / "oscillatory.nc"
     p["exp_steady"] = ingest / "steady.nc"
     p["snapshot"] = runs / "osc_0.4_0.1.nc"
+    p["cluster_snapshot"] = root / "cluster_snapshot.nc"
     p["analyses_dir"] = root / "analysis"
     p["runs_dir"] = runs
     return p

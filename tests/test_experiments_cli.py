@@ -24,18 +24,19 @@ def test_ingest_then_plot_with_label_on_every_panel(repo_root, tmp_path, capsys)
     assert "wrote" in printed and "master_curve.nc (series = 81)" in printed
     assert "checks the pipeline, not the physics" in printed
 
-    from sheared.experiments.figures import build_fig1
+    from sheared.figures import build_figure
 
-    fig = build_fig1(out)
-    panels = [*fig.axes, *(inset for ax in fig.axes for inset in ax.child_axes)]
-    assert len(panels) == 4  # (a), its N1 inset, (b), (c)
+    fig = build_figure("fig1", {"oscillatory": out / "oscillatory.nc", "steady": out / "steady.nc"})
+    panels = fig.axes
+    assert len(panels) == 4  # (a) eta_R, (b) N1, (c, d) the time sweeps
     for ax in panels:
         labels = [t.get_text().replace("\n", " ") for t in ax.texts if t.get_gid() == "data-label"]
-        assert labels and (labels[0] == SYNTHETIC_LABEL or labels[0] == "synthetic"), ax
+        assert labels and labels[0] == SYNTHETIC_LABEL, ax
     assert [len(ax.get_lines()) > 0 for ax in panels] == [True] * 4
 
     stem = tmp_path / "fig1"
-    argv = ["plot-experiments", "--input-dir", str(out), "-o", str(stem), "--formats", "png"]
+    argv = ["figure", "fig1", "--oscillatory", str(out / "oscillatory.nc"), "--steady"]
+    argv += [str(out / "steady.nc"), "-o", str(stem), "--formats", "png"]
     assert main(argv) == 0
     assert (tmp_path / "fig1.png").stat().st_size > 10_000
 
@@ -113,7 +114,7 @@ def test_workflow_stops_on_a_bad_manifest_before_any_job(repo_root, tmp_path):
     assert "Job stats" not in output
 
 
-@pytest.mark.parametrize("command", [["ingest", "--help"], ["plot-experiments", "--help"]])
+@pytest.mark.parametrize("command", [["ingest", "--help"], ["figure", "fig1", "--help"]])
 def test_subcommands_are_registered(command, capsys):
     with pytest.raises(SystemExit) as info:
         main(command)

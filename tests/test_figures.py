@@ -8,7 +8,6 @@ import xarray as xr
 
 from sheared.experiments import SYNTHETIC_LABEL
 from sheared.figures import FIGURES, figure_module, make_figure
-from sheared.figures import cli as figures_cli
 from sheared.figures.style import (
     STYLE,
     figure_metadata,
@@ -32,16 +31,16 @@ def _inputs(products, name):
         "fig4": {
             "microstructure": products["microstructure"],
             "fits": products["micro_fits"],
-            "snapshot": products["snapshot"],
+            "snapshot": products["cluster_snapshot"],
         },
-        "fig5": {"phase_diagram": products["phase_diagram"]},
+        "fig5": {"phase_diagram": products["phase_diagram"], "hamaker": products["hamaker"]},
     }[name]
 
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_figure_writes_pdf_and_png_with_metadata(products, tmp_path, name):
     inputs = _inputs(products, name)
-    paths = make_figure(name, inputs, tmp_path / name, rule=name, config_sha256="abc123", dpi=60)
+    paths, _ = make_figure(name, inputs, tmp_path / name, rule=name, config_sha256="abc123", dpi=60)
     assert [p.name for p in paths] == [f"{name}.pdf", f"{name}.png"]
     pdf = paths[0]
     assert pdf.read_bytes().startswith(b"%PDF")
@@ -107,7 +106,8 @@ def test_every_axis_is_labelled(products):
     for name in FIGURES:
         fig = figure_module(name).build(**_inputs(products, name))
         try:
-            main_axes = [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+            # colour bars and frameless holders of a legend are not axes of data
+            main_axes = [ax for ax in fig.axes if ax.get_label() != "<colorbar>" and ax.axison]
             for ax in main_axes:
                 if ax.get_xlabel() == "" and ax.get_ylabel() == "":
                     # insets and twin panels may share labels; they must still show data
@@ -135,12 +135,21 @@ def test_one_style_for_all_figures():
         assert mpl.rcParams["font.family"] == [STYLE["font.family"]]
         assert mpl.rcParams["pdf.fonttype"] == 42
     meta = figure_metadata("fig9", "h", ["a.nc"])
-    assert set(meta) == {"rule", "config_sha256", "inputs", "sheared_version"}
+    assert set(meta) == {"rule", "config_sha256", "inputs", "options", "sheared_version"}
 
 
-def test_cli_lists_the_inputs_each_figure_reads():
+def test_cli_options_are_the_inputs_each_figure_declares(capsys):
+    from sheared.cli import main
+    from sheared.figures import PRODUCTS
+
     for name in FIGURES:
-        assert figures_cli._INPUTS[name] == tuple(figure_module(name).INPUTS), name
+        module = figure_module(name)
+        assert set(module.INPUTS.values()) <= set(PRODUCTS), name
+        with pytest.raises(SystemExit):
+            main(["figure", name, "--help"])
+        text = capsys.readouterr().out
+        for option in module.INPUTS:
+            assert f"--{option.replace('_', '-')}" in text, (name, option)
 
 
 def test_figure_cli_writes_the_files(products, tmp_path):
@@ -153,6 +162,8 @@ def test_figure_cli_writes_the_files(products, tmp_path):
             "fig5",
             "--phase-diagram",
             str(products["phase_diagram"]),
+            "--hamaker",
+            str(products["hamaker"]),
             "-o",
             str(stem),
             "--formats",
@@ -165,13 +176,14 @@ def test_figure_cli_writes_the_files(products, tmp_path):
     )
     assert status == 0
     assert read_figure_metadata(f"{stem}.png")["config_sha256"] == "f00"
-    assert main(["figure", "fig5", "--phase-diagram", str(tmp_path / "nope.nc"), "-o", "x"]) == 2
+    missing = ["--phase-diagram", str(tmp_path / "nope.nc"), "--hamaker", str(tmp_path / "no")]
+    assert main(["figure", "fig5", *missing, "-o", "x"]) == 2
 
 
 def test_png_is_not_blank(products, tmp_path):
     from PIL import Image
 
-    (png,) = make_figure(
+    (png,), _ = make_figure(
         "fig3",
         _inputs(products, "fig3"),
         tmp_path / "f",

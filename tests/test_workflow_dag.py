@@ -23,6 +23,7 @@ import pytest
 import yaml
 
 from sheared.config import load_yaml, validate
+from sheared.figures import FIGURES
 from sheared.sweeps import budget_run_ids, microstructure_run_ids, run_ids
 
 SNAKEMAKE = shutil.which("snakemake") or str(Path(sys.executable).with_name("snakemake"))
@@ -44,13 +45,17 @@ def snakemake(*args: str, cwd: Path, env: dict | None = None) -> subprocess.Comp
 
 
 def planned(*args: str, cwd: Path, env: dict | None = None) -> tuple[Counter, list[str]]:
-    """Jobs of a dry run: rule -> count, and the run wildcards of the simulate jobs."""
+    """Jobs of a dry run: rule -> count (a job of the one figure rule as ``figure:<fig>``),
+    and the run wildcards of the simulate jobs."""
     out = snakemake("-n", *args, cwd=cwd, env=env).stdout
     rules = Counter(re.findall(r"^(?:local)?rule (\w+):$", out, flags=re.M))
+    rules.pop("figure", None)
     runs = []
     for block in re.split(r"\n(?=(?:local)?rule \w+:)", out):
         if block.startswith("rule simulate:"):
             runs += re.findall(r"wildcards: run=(\S+)", block)
+        if block.startswith("rule figure:"):
+            rules["figure:" + re.search(r"wildcards: fig=(\w+)", block).group(1)] += 1
     return rules, sorted(runs)
 
 
@@ -100,11 +105,9 @@ ALL_STAGES = {
     "ingest_experiments",
     "hamaker",
     "phase_diagram",
-    "fig1",
-    "fig2",
-    "fig3",
-    "fig4",
-    "fig5",
+    "cluster_snapshot",
+    *(f"figure:{name}" for name in FIGURES),
+    "contact_sheet",
     "numbers",
     "record_config",
     "all",
@@ -137,14 +140,14 @@ def test_a_figure_schedules_only_what_it_needs(ci_copy):
         "fit_rheology",
         "ingest_experiments",
         "hamaker",
-        "fig2",
+        "figure:fig2",
     }
     assert runs == sorted(run_ids(config))
     rules, runs = planned("results/figures/fig3.pdf", "--configfile", str(ci_copy), cwd=cwd)
-    assert set(rules) == {"packing", "simulate", "analyse_run", "stress_budget", "fig3"}
+    assert set(rules) == {"packing", "simulate", "analyse_run", "stress_budget", "figure:fig3"}
     assert runs == sorted(budget_run_ids(config)) and all("phi0.4_" in r for r in runs)
     rules, _ = planned("results/figures/fig1.png", "--configfile", str(ci_copy), cwd=cwd)
-    assert set(rules) == {"ingest_experiments", "fig1"}
+    assert set(rules) == {"ingest_experiments", "figure:fig1"}
 
 
 def test_only_microstructure_runs_record_stroboscopic_data(ci_copy):
@@ -194,8 +197,14 @@ def test_adding_a_sweep_point_reruns_only_the_new_runs_and_downstream(ci_copy):
     rules, runs = planned("--configfile", str(ci_copy), cwd=cwd)
     assert set(runs) == new
     assert rules["simulate"] == rules["analyse_run"] == len(new)
-    # downstream of the new runs; the packings, the experiments and Fig. 1 are not
-    assert set(rules) == ALL_STAGES - {"packing", "ingest_experiments", "fig1"}
+    # downstream of the new runs; the packings, the experiments, Fig. 1 and the snapshot
+    # (of the smallest Sr) are not
+    assert set(rules) == ALL_STAGES - {
+        "packing",
+        "ingest_experiments",
+        "figure:fig1",
+        "cluster_snapshot",
+    }
 
 
 def test_a_cosmetic_figure_change_never_reruns_a_simulation(ci_copy):
@@ -211,4 +220,4 @@ def test_a_cosmetic_figure_change_never_reruns_a_simulation(ci_copy):
     script.write_text(script.read_text() + "\n# a cosmetic change\n")
     rules, runs = planned("--configfile", str(ci_copy), cwd=cwd, env=env)
     assert not runs
-    assert set(rules) == {"fig2", "numbers", "all"}
+    assert set(rules) == {"figure:fig2", "contact_sheet", "numbers", "all"}

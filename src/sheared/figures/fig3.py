@@ -73,12 +73,12 @@ def build(*, budget: str | os.PathLike[str]):
         total_se = ds["eta_se"].sel(contribution="total").values[cases]
         ax.errorbar(x, total, yerr=total_se, fmt="D", color="black", ms=3, label="total")
         labels = [
-            f"{'OS' if p == 'oscillatory' else 'SS'}\nSr={sr:.3g}"
+            f"{'OS' if p == 'oscillatory' else 'SS'}\n{sr:g}"
             for p, sr in zip(ds["protocol"].values[cases], ds["Sr"].values[cases], strict=True)
         ]
         ax.set_xticks(x, labels, fontsize=6.5)
         ax.axhline(0.0, color="black", lw=0.5)
-        xlabel = "case: shear protocol (OS oscillatory, SS steady) and Sr"
+        xlabel = "case: shear protocol (OS oscillatory, SS steady) above its Sr"
         left_out = np.setdiff1d(np.arange(ds.sizes["case"]), cases)
         if left_out.size:
             names = ", ".join(

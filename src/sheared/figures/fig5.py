@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 import xarray as xr
@@ -40,6 +41,7 @@ def build(
     from matplotlib.colors import LogNorm
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
+    from matplotlib.ticker import FuncFormatter
 
     pd = xr.load_dataset(phase_diagram)
     ham = xr.load_dataset(hamaker)
@@ -107,7 +109,8 @@ def build(
         ax_r.set_xscale("log")
         ax_r.set_xlim(lo_w, float(w.max()))
         ax_r.set_xlabel(r"$\omega\tau_a$, $\tau_a = 6\eta_0\epsilon^2 a/A$")
-        title = f"attraction, {sr_text}" + (f"\nA from {data_label}" if data_label else "")
+        wrapped = "\n".join(textwrap.wrap(f"A from {data_label}", 46))
+        title = f"attraction, {sr_text}" + (f"\n{wrapped}" if data_label else "")
         panel_title(ax_r, "b", title)
         if data_label:
             ax_r._left_title.set_gid("data-label")
@@ -161,7 +164,18 @@ def build(
                 norm=LogNorm(vmin=vmin, vmax=float(positive.max())),
                 cmap="viridis",
             )
-            fig.colorbar(filled, ax=ax_c, label=r"$(\gamma^c_{0,\phi}-\gamma^c_{0,\omega})^+$")
+            vmax = float(positive.max())
+            ticks = [10.0**k for k in range(-6, 7) if vmin <= 10.0**k <= vmax]
+            if len(ticks) < 2:
+                ticks = sorted({float(f"{vmin:.2g}"), *ticks, float(f"{vmax:.2g}")})
+            bar = fig.colorbar(
+                filled,
+                ax=ax_c,
+                ticks=ticks,
+                label=r"$(\gamma^c_{0,\phi}-\gamma^c_{0,\omega})^+$",
+            )
+            bar.ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _p: f"{v:g}"))
+            bar.ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _p: ""))
         ax_c.plot(phi, boundary, "k-", lw=0.9)
         ax_c.set_yscale("log")
         ax_c.set_ylim(bottom, top)
