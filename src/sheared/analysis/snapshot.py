@@ -43,9 +43,7 @@ def cluster_snapshot_product(run: RunLike, frame: int = -1) -> xr.Dataset:
         ),
         phi=variable(run_float(ds, "phi", "a cluster snapshot"), (), units="1", long_name="phi"),
         # Sr may be inf (no attraction), which run_float refuses
-        Sr=variable(
-            float(run_attr(ds, "Sr", "a cluster snapshot")), (), units="1", long_name="Sr"
-        ),
+        Sr=variable(float(run_attr(ds, "Sr", "a cluster snapshot")), (), units="1", long_name="Sr"),
     )
     out.attrs = dict(snap.attrs)
     return finish(out, snap, title="cluster snapshot (Fig. 4d)")

@@ -9,7 +9,8 @@
   the config hash and the input files; :func:`read_figure_metadata` reads it back.
 
 Metadata layout. PNG: text chunks ``Title``, ``Software``, ``rule``, ``config_sha256``,
-``inputs`` (JSON list), ``options`` (JSON object), ``sheared_version``. PDF (only the standard info keys are allowed):
+``inputs`` (JSON list), ``options`` (JSON object), ``sheared_version``. PDF (only the
+standard info keys are allowed):
 ``Title``, ``Author``, ``Creator`` (``sheared <version>, rule <rule>``), ``Subject``
 (``config_sha256 <hash>``) and ``Keywords`` (the whole metadata as JSON).
 """
