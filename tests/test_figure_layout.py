@@ -146,8 +146,8 @@ def test_figures_pass_the_layout_check(products, name, plt):
 
 def test_fig4_says_why_the_pn_fit_is_not_drawn(products, plt):
     fig = build_figure("fig4", _inputs(products, "fig4"), {"pn_fit": {"min_decades": 3.0}})
-    texts = [t.get_text().replace("\n", " ") for ax in fig.axes for t in ax.texts]
-    assert any(t.startswith("too few clusters to fit (") for t in texts), texts
+    texts = [ax.get_title(loc="left").replace("\n", " ") for ax in fig.axes]
+    assert any("too few clusters to fit (" in t for t in texts), texts
     fig = build_figure("fig4", _inputs(products, "fig4"), {"pn_fit": {"min_decades": 0.5}})
     labels = [line.get_label() for ax in fig.axes for line in ax.get_lines()]
     assert any(label.startswith("$n^{-s}$, s = ") and "±" in label for label in labels)

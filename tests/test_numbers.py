@@ -267,3 +267,29 @@ def test_contact_onset_table_has_a_row_per_sr_and_a_column_per_phi():
     assert "1000" in rows[1] and "none in 80" in rows[1]
     assert rows[1].rstrip().endswith("&")  # no run at phi = 0.5, Sr = 1000: an empty cell
     assert contact_onset_table_tex({}) == r"\mbox{n/a}"
+
+
+def test_claims_table_typesets_symbols_and_the_csv_keeps_plain_text(tmp_path):
+    import csv
+
+    from sheared.report.numbers import CLAIM_TEX, claims_table_tex, tex_symbols
+
+    results = Results(ss_slope={0.4: (-0.01, 0.02)}, beta=-0.41, beta_se=0.03, budget_phi=0.4)
+    claims = evaluate_claims(results)
+    assert {c.key for c in claims} == set(CLAIM_TEX)
+    table = claims_table_tex(claims, results)
+    for tex in (
+        r"$\eta_R$",
+        r"$\langle f_a^\infty\rangle \sim \mathrm{Sr}^\beta$",
+        r"$\gamma^c_{0,\omega}$",
+        r"$D_x/D_x^\infty$",
+        r"$\phi = 40\%$",
+    ):
+        assert tex in table, tex
+    for plain in ("eta\\_R", "f\\_a\\textasciicircum", "gamma0\\_omega"):
+        assert plain not in table, plain
+    assert tex_symbols("alpha(40%) = 0.5 +- 0.1") == r"$\alpha$(40\%) = 0.5 $\pm$ 0.1"
+    path = write_claims_csv(claims, tmp_path / "claims.csv")
+    rows = {row["key"]: row for row in csv.DictReader(path.open())}
+    assert rows["Beta"]["claim"] == "<f_a^inf> ~ Sr^beta below Sr_c (Fig. 4b)"
+    assert "$" not in path.read_text()

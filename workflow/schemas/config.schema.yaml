@@ -315,10 +315,12 @@ properties:
           min_decades:
             type: number
             minimum: 0
+            maximum: 6
             description: Fewest decades in n the cluster sizes must span (log10 n_max/n_min).
             default: 1.0
           min_sizes:
             type: integer
             minimum: 2
+            maximum: 1000
             description: Fewest distinct cluster sizes.
             default: 4

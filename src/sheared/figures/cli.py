@@ -78,6 +78,14 @@ def _cmd_figure(args: argparse.Namespace) -> int:
     except json.JSONDecodeError as exc:
         print(f"sheared figure {args.figure}: error: --options-json: {exc}", file=sys.stderr)
         return 2
+    allowed = set(figure_config_options(args.figure))
+    if not isinstance(options, dict) or not set(options) <= allowed:
+        print(
+            f"sheared figure {args.figure}: error: --options-json: expected an object with keys "
+            f"among {list(figure_config_options(args.figure))}, got {args.options_json}",
+            file=sys.stderr,
+        )
+        return 2
     paths, problems = make_figure(
         args.figure,
         inputs,

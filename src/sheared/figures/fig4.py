@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 import xarray as xr
@@ -255,6 +256,7 @@ def build(
         counts = fit["P_count"].values
         has = p > 0
         n_min = int(fit["pn_n_min"])
+        title_c = "cluster sizes, pooled over runs and frames"
         if has.any():
             ax_c.plot(n[has], p[has], "o", color="k", mfc="white", label="simulations, pooled")
             why = (
@@ -273,24 +275,26 @@ def build(
                     lw=0.9,
                     label=f"$n^{{-s}}$, s = {s:.2f} ± {se:.2f} ({int(fit['pn_n_tail'])} clusters)",
                 )
+                ax_c.legend(loc="upper right", fontsize=5.5)
+            else:
+                # said in the title: inside the panel it would sit on the points
+                title_c += "\n" + "\n".join(textwrap.wrap(why, 58))
             ax_c.set_yscale("log")
             if float(np.log10(n[has].max() / max(n[has].min(), 1))) >= 1.0:
                 ax_c.set_xscale("log")
             else:
                 # less than a decade of integer sizes: a linear axis with integer ticks
                 ax_c.xaxis.set_major_locator(MaxNLocator(integer=True))
-                ax_c.margins(x=0.15)
-            headroom(ax_c, 0.35)
-            ax_c.legend(loc="upper right", fontsize=5.5)
-            if why:
-                note(ax_c, why, y=0.72, x=0.5, width=48)
+                ax_c.margins(x=0.08)
+            lo, _ = ax_c.get_ylim()
+            ax_c.set_ylim(lo, 1.0)  # a probability
         else:
             note(ax_c, "no cluster of two or more particles in any run")
             ax_c.set_xticks([])
             ax_c.set_yticks([])
         ax_c.set_xlabel("cluster size n (particles)")
         ax_c.set_ylabel("P(n)")
-        panel_title(ax_c, "c", "cluster sizes, pooled over runs and frames")
+        panel_title(ax_c, "c", title_c)
         plain_log_ticks(ax_c)
 
         _snapshot(ax_d, snapshot)
