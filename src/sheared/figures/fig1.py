@@ -2,10 +2,10 @@
 
 (a) steady-shear ``eta_R`` against the shear rate; (b) the first normal-stress difference
 ``N1`` against the shear rate (the paper's inset, drawn as its own panel so that its axis
-can be read); (c, d) ``eta'_R`` and ``eta''_R`` against the accumulated strain
-``gamma_tot`` at ``gamma0`` = 1 % and 10 %, one colour per omega, ``eta'_R`` filled circles
-and ``eta''_R`` open squares. Every panel carries the synthetic-data label when the ingested
-products are synthetic.
+can be read; on log axes, as ``-N1`` when every N1 is negative); (c, d) ``eta'_R`` and
+``eta''_R`` against the accumulated strain ``gamma_tot`` at ``gamma0`` = 1 % and 10 %, one
+colour per omega, ``eta'_R`` filled circles and ``eta''_R`` open squares. Every panel
+carries the synthetic-data label when the ingested products are synthetic.
 """
 
 from __future__ import annotations
@@ -15,7 +15,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sheared.figures.style import mark_synthetic, note, panel_title, plain_log_ticks
+from sheared.figures.style import (
+    decade_limits,
+    mark_synthetic,
+    note,
+    panel_title,
+    plain_log_ticks,
+)
 
 INPUTS = {"oscillatory": "experiments_oscillatory", "steady": "experiments_steady"}
 CONFIG_OPTIONS: tuple[str, ...] = ()
@@ -43,29 +49,39 @@ def build(
     label_ss = str(ss.attrs.get("data_label", ""))
     sel = np.isclose(ss["phi"].values, phi)
     rate, eta_r, n1 = (ss[v].values[sel] for v in ("shear_rate", "eta_R", "N1"))
-    for ax, values, ylabel in (
-        (ax_a, eta_r, r"$\eta_R$ (relative to $\eta_0$)"),
-        (ax_b, n1, r"$N_1$ (Pa)"),
-    ):
-        ax.set_xscale("log")
-        ax.set_xlabel(r"shear rate $\dot\gamma$ (1/s)")
-        ax.set_ylabel(ylabel)
-        if values.size:
-            ax.plot(rate, values, "o", color="k", ms=3.5)
-            ax.axhline(0.0, color="0.6", lw=0.5, zorder=0)
-            lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
-            if lo >= 0:
-                # a viscosity: from zero, the label in the empty band below the points
-                ax.set_ylim(0.0, 1.15 * hi)
-            else:
-                # N1 < 0 grows in magnitude with the rate: the label goes below zero on the
-                # left, where the points are still near zero
-                span = max(hi - lo, 1e-12)
-                ax.set_ylim(lo - 0.3 * span, max(0.0, hi) + 0.1 * span)
-            plain_log_ticks(ax)
-        else:
-            note(ax, f"no steady-shear data at phi = {phi:g}")
-        mark_synthetic(ax, label_ss)
+    # (a) eta_R from zero; the label in the empty band below the points
+    ax_a.set_xscale("log")
+    ax_a.set_xlabel(r"shear rate $\dot\gamma$ (1/s)")
+    ax_a.set_ylabel(r"$\eta_R$ (relative to $\eta_0$)")
+    if eta_r.size:
+        ax_a.plot(rate, eta_r, "o", color="k", ms=3.5)
+        ax_a.set_ylim(0.0, 1.15 * float(np.nanmax(eta_r)))
+        plain_log_ticks(ax_a)
+    else:
+        note(ax_a, f"no steady-shear data at phi = {phi:g}")
+    mark_synthetic(ax_a, label_ss)
+
+    # (b) N1 of one sign on log axes, so that the low-rate points do not pile up at zero
+    ax_b.set_xscale("log")
+    ax_b.set_xlabel(r"shear rate $\dot\gamma$ (1/s)")
+    finite = n1[np.isfinite(n1)]
+    sign = -1.0 if finite.size and np.all(finite < 0) else 1.0
+    if finite.size and np.all(sign * finite > 0):
+        ax_b.plot(rate, sign * n1, "o", color="k", ms=3.5)
+        ax_b.set_yscale("log")
+        ax_b.set_ylabel(r"$-N_1$ (Pa)" if sign < 0 else r"$N_1$ (Pa)")
+        lo, hi = decade_limits(sign * finite)
+        ax_b.set_ylim(lo / 10.0, hi)  # a decade below the points for the label
+        plain_log_ticks(ax_b)
+    elif finite.size:
+        ax_b.plot(rate, n1, "o", color="k", ms=3.5)
+        ax_b.axhline(0.0, color="0.6", lw=0.5, zorder=0)
+        ax_b.set_ylabel(r"$N_1$ (Pa)")
+        plain_log_ticks(ax_b)
+    else:
+        ax_b.set_ylabel(r"$N_1$ (Pa)")
+        note(ax_b, f"no N1 data at phi = {phi:g}")
+    mark_synthetic(ax_b, label_ss)
     panel_title(ax_a, "a", f"steady shear, $\\phi$ = {100 * phi:g}%")
     panel_title(ax_b, "b", f"first normal-stress difference, $\\phi$ = {100 * phi:g}%")
 
