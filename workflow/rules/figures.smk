@@ -65,5 +65,7 @@ rule contact_sheet:
 
 rule figures:
     input:
-        [figure_files(name) for name in FIGURES],
+        # plain paths: the report flags stay on the figure jobs' outputs, whose params carry
+        # the captions (flagged here, the files would enter the report under this rule)
+        expand(f"{FIGURES_DIR}/{{fig}}.{{ext}}", fig=FIGURES, ext=FIGURE_FORMATS),
         rules.contact_sheet.output if "png" in FIGURE_FORMATS else [],
