@@ -32,9 +32,16 @@ WORKFLOW_CLI_RULES = (
     "fit_microstructure",
     "hamaker",
     "phase_diagram",
+    "cluster_snapshot",
 )
 #: They and everything downstream of them.
-FITS_AND_DOWNSTREAM = {*WORKFLOW_CLI_RULES, "fig2", "fig3", "fig4", "fig5", "numbers", "all"}
+FITS_AND_DOWNSTREAM = {
+    *WORKFLOW_CLI_RULES,
+    *(f"figure:fig{k}" for k in range(2, 6)),
+    "contact_sheet",
+    "numbers",
+    "all",
+}
 NEVER = {"packing", "simulate", "record_config"}
 
 #: module edited -> rules a dry run of the default target schedules (spec, written by hand;
@@ -43,20 +50,21 @@ CASES = {
     # eta0, eps^2, Sr_c: the Hamaker constant, the fits and the experiments' onset check
     "analysis/parameters.py": ALL_STAGES - NEVER - {"analyse_run"},
     # used by the per-run analysis and by the tables
-    "analysis/geometry.py": ALL_STAGES - NEVER - {"ingest_experiments", "fig1"},
-    "analysis/_common.py": ALL_STAGES - NEVER - {"ingest_experiments", "fig1"},
+    "analysis/geometry.py": ALL_STAGES - NEVER - {"ingest_experiments", "figure:fig1"},
+    "analysis/_common.py": ALL_STAGES - NEVER - {"ingest_experiments", "figure:fig1"},
     "analysis/hamaker_product.py": FITS_AND_DOWNSTREAM,
     "experiments/trios.py": {
         "ingest_experiments",
-        "fig1",
+        "figure:fig1",
         "hamaker",
         "phase_diagram",
-        "fig2",
-        "fig5",
+        "figure:fig2",
+        "figure:fig5",
+        "contact_sheet",
         "numbers",
         "all",
     },
-    "figures/fig5.py": {"fig5", "numbers", "all"},
+    "figures/fig5.py": {"figure:fig5", "contact_sheet", "numbers", "all"},
     "report/numbers.py": {"numbers", "all"},
     # the engine: a refactoring must not rerun every run
     "kernels/forces.py": set(),
@@ -110,7 +118,9 @@ COMMAND_ROOTS = {
     "analyse_run": ("sheared.analysis.cli",),
     **{rule: ("sheared.analysis.workflow_cli",) for rule in WORKFLOW_CLI_RULES},
     "ingest_experiments": ("sheared.experiments.cli",),
-    **{f"fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
+    # the one figure rule, by its wildcard (jobs are counted as figure:<fig>)
+    **{f"figure:fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
+    "contact_sheet": ("sheared.figures.cli", "sheared.figures.contact_sheet"),
     "numbers": ("sheared.report.cli",),
 }
 
