@@ -24,7 +24,9 @@ import scipy.sparse.linalg as spla
 from _common import RESULTS, SEED_FILE_PHI40, write_result
 
 from sheared.kernels import forces as kf
-from sheared.kernels import implicit as ki
+from sheared.kernels import protocol as kp
+from sheared.kernels.active_set import collect_pairs, set_spring_terms
+from sheared.kernels.solver import apply_resistance, build_rhs, solve_velocities
 from sheared.simulation import (
     Schedule,
     Setup,
@@ -73,28 +75,13 @@ def main() -> None:
     # one step first, so that the warm start is a genuine previous solution
     stepper.advance(1, kf.new_diagnostics())
     diag = kf.new_diagnostics()
-    m = ki.collect_pairs(
-        state.pos,
-        setup.radius,
-        setup.species,
-        setup.lub_table,
-        state.pairs,
-        int(state.n_pairs[0]),
-        state.stretch,
-        state.touching,
-        *ki.lees_edwards_shift(0.0, setup.box, setup.shear),
-        setup.params,
-        setup.flags,
-        stepper.act_k,
-        stepper.act,
-        diag,
-        state.active,
-        np.full(state.stretch.shape[0], np.inf),
-        state.energy,
-        stepper.solver[5],
-        stepper.solver[6],
-    )
-    ki._set_spring_terms(
+    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
+    no_override = np.full(state.stretch.shape[0], np.inf)
+    m = collect_pairs(
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, no_override,
+        stepper.tally(diag),
+    )  # fmt: skip
+    set_spring_terms(
         stepper.act,
         stepper.act_k,
         m,
@@ -104,7 +91,7 @@ def main() -> None:
         state.stretch,
     )
     rhs = np.zeros_like(state.vel6)
-    ki.build_rhs(
+    build_rhs(
         state.pos, setup.radius, setup.box, 1.0, stepper.act_k, stepper.act, m, state.pairs, rhs
     )
     n6 = rhs.size
@@ -114,7 +101,7 @@ def main() -> None:
     out = np.zeros_like(state.vel6)
     for col in range(n6):
         unit.flat[col] = 1.0
-        ki.apply_resistance(unit, setup.radius, stepper.act_k, stepper.act, m, state.pairs, out)
+        apply_resistance(unit, setup.radius, stepper.act_k, stepper.act, m, state.pairs, out)
         dense[:, col] = out.ravel()
         unit.flat[col] = 0.0
     asym = np.abs(dense - dense.T).max() / np.abs(dense).max()
@@ -150,7 +137,7 @@ def main() -> None:
 
     def ours(warm):
         x = warm_start.copy() if warm else np.zeros_like(state.vel6)
-        it, _ = ki.solve_velocities(
+        it, _ = solve_velocities(
             setup.radius,
             stepper.act_k,
             stepper.act,

@@ -52,8 +52,9 @@ class ForceField:
         self.u_shift = u_shift
         n = self.pos.shape[0]
         cap = max(16, n * n)
-        self.pair_i = np.zeros(cap, dtype=np.int64)
-        self.pair_j = np.zeros(cap, dtype=np.int64)
+        self.pairs = np.zeros((2, cap), dtype=np.int64)
+        self.pair_i = self.pairs[0]
+        self.pair_j = self.pairs[1]
         r_list = 2 * self.radius.max() + h_outer + 0.5
         self.n_pairs = build_pair_list(self.pos, self.box, shift, r_list, self.pair_i, self.pair_j)
         self.stretch = np.zeros((cap, 3))
@@ -69,31 +70,20 @@ class ForceField:
         torque = np.zeros((n, 3))
         stress = np.zeros((4, 6))
         diag = kf.new_diagnostics()
+        model = (self.radius, self.species, self.table, self.params, self.flags)
+        pair_state = (self.pairs, np.array([self.n_pairs]), self.stretch, self.touching)
+        tally = (diag, self.active, self.energy, np.zeros(0))
         status, _ = kf.compute_forces(
             self.pos,
             vel,
             spin,
-            self.radius,
-            self.species,
-            self.table,
-            self.pair_i,
-            self.pair_j,
-            self.n_pairs,
-            self.stretch,
-            self.touching,
-            self.shift,
-            self.u_shift,
-            gdot,
-            self.params,
-            self.flags,
+            model,
+            pair_state,
+            (self.shift, self.u_shift, gdot),
             dt,
             want_stress,
-            force,
-            torque,
-            stress,
-            diag,
-            self.active,
-            self.energy,
+            (force, torque, stress),
+            tally,
             True,
         )
         assert status == kf.STATUS_OK, status

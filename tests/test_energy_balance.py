@@ -17,10 +17,12 @@ from test_simulation import base_config
 from sheared.config import ConfigError
 from sheared.dimensionless import code_parameters
 from sheared.kernels import forces as kf
-from sheared.kernels import implicit as ki
-from sheared.kernels import verlet as kv
+from sheared.kernels import pair_laws as law
+from sheared.kernels import protocol as kp
 from sheared.kernels.lees_edwards import pair_vector
 from sheared.kernels.neighbours import build_pair_list
+from sheared.kernels.sampling import sample_state
+from sheared.kernels.stage import stage_power
 from sheared.packing import Packing, write_seed_file
 from sheared.runfile import energy_imbalance
 from sheared.simulation import Schedule, Setup, State, Stepper, load_run_config, simulate
@@ -40,9 +42,9 @@ def drag_of(pos, vel, spin, radius, box, gdot):
 def lubrication_of(table, species, radius, gap, n, du, w_i, w_j, h_inner=1e-3):
     """Lubrication force on i and torques on i and j of one pair (the force law itself)."""
     res = np.empty(7)
-    kf.lubrication_scalars(table[species[0], species[1]], gap, h_inner, res)
+    law.lubrication_scalars(table[species[0], species[1]], gap, h_inner, res)
     out = np.empty(9)
-    kf.lubrication_action(res, n[0], n[1], n[2], np.asarray(du, float), w_i, w_j, out)
+    law.lubrication_action(res, n[0], n[1], n[2], np.asarray(du, float), w_i, w_j, out)
     return out[:3], out[3:6], out[6:]
 
 
@@ -126,45 +128,35 @@ def pair_run(tmp_path, a_j, across_faces, *, t=0.3):
     state = State(packing, setup.capacity)
     stepper = Stepper(setup, state, Schedule(run, params))
     stepper.initialise()
-    shift_t, u_shift = kv.lees_edwards_shift(t, box, setup.shear)
+    shift_t, u_shift = kp.lees_edwards_shift(t, box, setup.shear)
     assert shift_t == pytest.approx(shift)
     state.n_pairs[0] = build_pair_list(
-        state.pos, box, shift_t, setup.shear[kv.S_R_LIST], state.pairs[0], state.pairs[1]
+        state.pos, box, shift_t, setup.shear[kp.S_R_LIST], state.pairs[0], state.pairs[1]
     )
     stress = np.zeros((4, 6))
     diag = kf.new_diagnostics()
-    args = (setup.radius, setup.species, setup.lub_table, setup.params, setup.flags)
-    iters = ki.sample_state(
+    status = sample_state(
         t,
         state.pos,
         state.vel6,
-        *args,
+        setup.model,
         setup.shear,
         setup.control,
         stepper.plist,
         stepper.solver,
-        diag,
-        state.active,
+        stepper.tally(diag),
         stress,
-        state.energy,
     )
-    assert iters >= 0
-    gdot = kv.shear_rate(t, setup.shear)
+    assert status == kf.STATUS_OK
+    gdot = kp.shear_rate(t, setup.shear)
     rates = np.zeros(kf.N_POWERS)
-    ki.stage_power(
+    stage_power(
         state.pos,
         state.vel6,
-        setup.radius,
-        box,
+        setup.model,
         gdot,
-        stepper.act_k,
-        stepper.act,
         state.pairs,
-        setup.params,
-        setup.flags,
-        stepper.solver[3][0],
-        stepper.solver[5],
-        stepper.solver[6],
+        stepper.solver,
         rates,
         np.zeros((setup.capacity, 3)),
         0,

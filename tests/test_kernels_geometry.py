@@ -7,24 +7,19 @@ import math
 import numpy as np
 import pytest
 
-from sheared.kernels import verlet as kv
+from sheared.kernels import protocol as kp
 from sheared.kernels.lees_edwards import all_pair_vectors, pair_vector, wrap_into_box
 from sheared.kernels.neighbours import build_pair_list, carry_pair_state
 
 
 def shear_vector(protocol, gamma0=0.0, omega=0.0, rate=0.0):
-    shear = np.zeros(6)
-    shear[kv.S_PROTOCOL] = protocol
-    shear[kv.S_GAMMA0] = gamma0
-    shear[kv.S_OMEGA] = omega
-    shear[kv.S_RATE] = rate
-    return shear
+    return kp.shear_vector(protocol == kp.OSCILLATORY, gamma0, omega, rate, 0.0, 0.0)
 
 
 @pytest.mark.parametrize("t", [0.0, 0.3, 1.7, 12.25])
 def test_steady_shift_and_velocity_offset(t):
     box = 10.0
-    shift, u_shift = kv.lees_edwards_shift(t, box, shear_vector(kv.STEADY, rate=0.8))
+    shift, u_shift = kp.lees_edwards_shift(t, box, shear_vector(kp.STEADY, rate=0.8))
     assert shift == pytest.approx((0.8 * box * t) % box, abs=1e-12)
     assert u_shift == pytest.approx(0.8 * box)
 
@@ -32,7 +27,7 @@ def test_steady_shift_and_velocity_offset(t):
 @pytest.mark.parametrize("t", [0.0, 0.1, 0.25 * 2 * math.pi / 3.0, 2.0, 7.5])
 def test_oscillatory_shift_and_velocity_offset(t):
     box, gamma0, omega = 12.0, 0.3, 3.0
-    shift, u_shift = kv.lees_edwards_shift(t, box, shear_vector(kv.OSCILLATORY, gamma0, omega))
+    shift, u_shift = kp.lees_edwards_shift(t, box, shear_vector(kp.OSCILLATORY, gamma0, omega))
     assert shift == pytest.approx((gamma0 * math.sin(omega * t) * box) % box, abs=1e-12)
     assert u_shift == pytest.approx(gamma0 * omega * math.cos(omega * t) * box, abs=1e-12)
 

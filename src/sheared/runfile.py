@@ -9,7 +9,8 @@ import xarray as xr
 
 from sheared.dimensionless import OSCILLATORY
 from sheared.kernels import forces as kf
-from sheared.kernels.forces import COMPONENTS, CONTRIBUTIONS
+from sheared.kernels.layout import COMPONENTS, CONTRIBUTIONS, STORES
+from sheared.kernels.protocol import protocol_series, shear_vector
 from sheared.provenance import global_attributes
 
 RUN_FILE_VERSION = 1
@@ -72,20 +73,11 @@ def build_run_dataset(
     velocity, spin = state.velocities(config["integrator"]["scheme"])
     n_samples = schedule.n_samples
     times = schedule.interval * np.arange(1, n_samples + 1)
-    if params.protocol == OSCILLATORY:
-        strain = params.gamma0 * np.sin(params.omega * times)
-        rate = np.cos(params.omega * times)
-        # |gdot| integrated: 4 gamma0 per period, exact at quarter periods
-        phase = params.omega * times
-        quarter = np.floor(phase / (0.5 * np.pi))
-        rem = phase - quarter * 0.5 * np.pi
-        odd = (quarter % 2).astype(bool)
-        partial = np.where(odd, 1.0 - np.cos(rem), np.sin(rem))
-        strain_total = params.gamma0 * (quarter + partial)
-    else:
-        strain = times.copy()
-        rate = np.ones_like(times)
-        strain_total = times.copy()
+    shear = shear_vector(
+        params.protocol == OSCILLATORY, params.gamma0, params.omega, params.rate, 0.0, 0.0
+    )
+    # the imposed motion as the kernels evaluated it (gdot_ref = 1: the rate is gdot / gdot_ref)
+    strain, rate, strain_total = protocol_series(times, shear)
 
     data: dict[str, xr.Variable] = {
         "gamma_dot": _var("sample", rate, "1", "imposed shear rate gdot(t) / gdot_ref"),
@@ -207,7 +199,7 @@ def build_run_dataset(
         "component": _var("component", list(COMPONENTS), "1", "stress tensor component"),
         "xyz": _var("xyz", ["x", "y", "z"], "1", "axis (x flow, y gradient, z vorticity)"),
         "dissipation": _var("dissipation", list(DISSIPATION), "1", "dissipation channel"),
-        "store": _var("store", list(kf.STORES), "1", "energy store"),
+        "store": _var("store", list(STORES), "1", "energy store"),
         "absorber": _var("absorber", list(ABSORBERS), "1", "pair force absorbing work"),
         "period": _var(
             "period",
@@ -281,6 +273,8 @@ def build_run_dataset(
             "wall_time_s": float(wall_time),
             "n_steps": int(state.steps_done[0]),
             "steps_per_sample": int(schedule.steps_per_sample),
+            "samples_per_period": int(schedule.samples_per_period),
+            "sampling_interval": float(schedule.interval),
             "tolerance": float(config["integrator"]["tolerance"]),
             "energy_imbalance": worst,
             "energy_imbalance_run": abs(whole_run),

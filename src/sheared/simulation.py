@@ -18,17 +18,23 @@ from typing import Any
 
 import numpy as np
 
+from sheared.checkpoint import checkpoint_path, load_checkpoint, save_checkpoint
 from sheared.config import ConfigError, load_yaml, package_schema, validate
 from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
 from sheared.errors import SimulationError
+from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import implicit as ki
+from sheared.kernels import layout as kl
+from sheared.kernels import protocol as kp
 from sheared.kernels import resistance as kr
+from sheared.kernels import stage as ks
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
-from sheared.netcdf import atomic_path
+from sheared.kernels.sampling import sample_state
 from sheared.packing import Packing, random_packing, read_seed_file
 from sheared.provenance import config_sha256
+from sheared.schedule import Schedule
 
 
 def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[str, Any]:
@@ -69,33 +75,6 @@ def initial_packing(config: Mapping[str, Any]) -> Packing:
         seed=config["seed"],
         min_gap=initial["min_gap"],
     )
-
-
-class Schedule:
-    """Sampling instants and stroboscopic frames of a run (all exact multiples of an interval)."""
-
-    def __init__(self, config: Mapping[str, Any], params: CodeParameters):
-        if params.protocol == OSCILLATORY:
-            self.per_frame = config["sampling"]["per_period"]
-            self.interval = params.period / self.per_frame
-            self.n_samples = config["length"]["periods"] * self.per_frame
-        else:
-            per_strain = config["sampling"]["per_strain"]
-            self.interval = 1.0 / per_strain
-            self.n_samples = max(1, round(config["length"]["strain"] * per_strain))
-            self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
-        self.scheme = config["integrator"]["scheme"]
-        if self.scheme == "verlet":
-            self.steps_per_sample = max(1, math.ceil(self.interval / params.dt_max * (1 - 1e-12)))
-            self.dt = self.interval / self.steps_per_sample
-        else:
-            self.steps_per_sample = 0  # adaptive
-            self.dt = min(config["integrator"]["dt_max"], self.interval)
-        self.n_frames = self.n_samples // self.per_frame + 1
-
-    def time(self, k: int) -> float:
-        """Time of sample k (sample 0 is the initial instant)."""
-        return k * self.interval
 
 
 class State:
@@ -227,23 +206,27 @@ class Setup:
             flags |= kf.USE_ATTRACTION
         self.flags = flags
         skin = config["integrator"]["skin"]
-        shear = np.zeros(6)
-        shear[kv.S_PROTOCOL] = kv.OSCILLATORY if params.protocol == OSCILLATORY else kv.STEADY
-        shear[kv.S_GAMMA0] = params.gamma0
-        shear[kv.S_OMEGA] = params.omega
-        shear[kv.S_RATE] = params.rate
-        shear[kv.S_R_LIST] = 2.0 * self.radius.max() + params.h_outer + skin
-        shear[kv.S_SKIN] = skin
-        self.shear = shear
+        self.shear = kp.shear_vector(
+            params.protocol == OSCILLATORY,
+            params.gamma0,
+            params.omega,
+            params.rate,
+            2.0 * self.radius.max() + params.h_outer + skin,
+            skin,
+        )
         integrator = config["integrator"]
-        control = np.zeros(ki.N_CONTROL)
-        control[ki.C_TOL] = integrator["tolerance"]
-        control[ki.C_DT_MAX] = integrator["dt_max"]
-        control[ki.C_DT_MIN] = integrator["dt_min"]
-        control[ki.C_CG_TOL] = integrator["cg_tolerance"]
-        control[ki.C_CG_MAXITER] = 20 * packing.n_particles
+        control = np.zeros(ks.N_CONTROL)
+        control[ks.C_TOL] = integrator["tolerance"]
+        control[ks.C_DT_MAX] = integrator["dt_max"]
+        control[ks.C_DT_MIN] = integrator["dt_min"]
+        control[ks.C_CG_TOL] = integrator["cg_tolerance"]
+        control[ks.C_CG_MAXITER] = 20 * packing.n_particles
         self.control = control
         self.capacity = max(64, config["limits"]["max_neighbours"] * packing.n_particles // 2)
+        #: the kernels' model tuple (layout.MODEL_FIELDS)
+        self.model = (self.radius, self.species, self.lub_table, self.params, self.flags)
+        #: the Verlet scheme's inertia tuple (layout.INERTIA_FIELDS)
+        self.masses = (self.mass, self.inertia, self.inv_mass, self.inv_inertia)
 
 
 class Stepper:
@@ -265,18 +248,24 @@ class Stepper:
         # (checkpoints restore them in place, so the tuple stays valid).
         self.plist = tuple(
             scratch[name] if name in scratch else getattr(state, name)
-            for name in kv.PAIR_LIST_FIELDS
+            for name in kl.PAIR_LIST_FIELDS
         )
         self.force = np.zeros((n, 3))
         self.torque = np.zeros((n, 3))
-        self.stress = np.zeros((4, 6))
+        self.stress = np.zeros((len(kf.CONTRIBUTIONS), len(kf.COMPONENTS)))
+        self.out = (self.force, self.torque, self.stress)
         self.fail_step = np.zeros(1, dtype=np.int64)
+        self.stats = np.zeros(ks.N_ISTAT)
         if schedule.scheme == "verlet":
             self.vel_pred = np.zeros((n, 3))
             self.spin_pred = np.zeros((n, 3))
+            self.motion = (
+                state.pos, state.vel, state.spin, state.acc, state.ang_acc,
+                self.vel_pred, self.spin_pred,
+            )  # fmt: skip
         else:
             self.act_k = np.zeros(cap, dtype=np.int64)
-            self.act = np.zeros((cap, ki.N_ACOL))
+            self.act = np.zeros((cap, ka.N_ACOL))
             self.solver = (
                 self.act_k,
                 self.act,
@@ -286,17 +275,20 @@ class Stepper:
                 np.zeros((n, 3)),  # net van der Waals force per sphere (energy balance)
                 np.zeros(cap + 1, dtype=np.int64),  # contact and cross-face rows (ditto)
             )
-            self.stats = np.zeros(ki.N_ISTAT)
+
+    def tally(self, diag: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The kernels' tally tuple (layout.TALLY_FIELDS) of a sample with diagnostics ``diag``."""
+        return (diag, self.state.active, self.state.energy, self.stats)
 
     def initialise(self) -> None:
         """Pair list, affine start velocities and (Verlet) the initial accelerations."""
         su, st = self.setup, self.state
-        shift0, u_shift0 = kv.lees_edwards_shift(0.0, su.box, su.shear)
-        m = build_pair_list(st.pos, su.box, shift0, su.shear[kv.S_R_LIST], st.pairs[0], st.pairs[1])
+        shift0, u_shift0 = kp.lees_edwards_shift(0.0, su.box, su.shear)
+        m = build_pair_list(st.pos, su.box, shift0, su.shear[kp.S_R_LIST], st.pairs[0], st.pairs[1])
         if m < 0:
             raise SimulationError(_failure_message(kf.STATUS_NEIGHBOUR_OVERFLOW, 0, 0.0, None))
         st.n_pairs[0] = m
-        gdot0 = kv.shear_rate(0.0, su.shear)
+        gdot0 = kp.shear_rate(0.0, su.shear)
         st.vel[:, 0] = gdot0 * (st.pos[:, 1] - 0.5 * su.box)
         st.vel6[:, 0] = st.vel[:, 0]
         st.vel6[:, 5] = -0.5 * gdot0
@@ -308,27 +300,13 @@ class Stepper:
             st.pos,
             st.vel,
             st.spin,
-            su.radius,
-            su.species,
-            su.lub_table,
-            st.pairs[0],
-            st.pairs[1],
-            m,
-            st.stretch,
-            st.touching,
-            shift0,
-            u_shift0,
-            gdot0,
-            su.params,
-            su.flags,
+            su.model,
+            self.plist,
+            (shift0, u_shift0, gdot0),
             self.schedule.dt,
             False,
-            self.force,
-            self.torque,
-            self.stress,
-            diag,
-            st.active,
-            st.energy,
+            self.out,
+            self.tally(diag),
             True,
         )
         if status != kf.STATUS_OK:
@@ -341,7 +319,7 @@ class Stepper:
             su.inertia,
             su.box,
             gdot0,
-            kv.shear_acceleration(0.0, su.shear),
+            kp.shear_acceleration(0.0, su.shear),
         )
         st.acc[...] = self.force * su.inv_mass[:, None]
         st.ang_acc[...] = self.torque * su.inv_inertia[:, None]
@@ -364,30 +342,13 @@ class Stepper:
             sc.steps_per_sample,
             t0,
             sc.dt,
-            st.pos,
-            st.vel,
-            st.spin,
-            st.acc,
-            st.ang_acc,
-            su.radius,
-            su.species,
-            su.lub_table,
-            su.inv_mass,
-            su.inv_inertia,
-            su.mass,
-            su.inertia,
-            su.params,
-            su.flags,
+            self.motion,
+            su.model,
+            su.masses,
             su.shear,
             self.plist,
-            self.vel_pred,
-            self.spin_pred,
-            self.force,
-            self.torque,
-            self.stress,
-            diag,
-            st.active,
-            st.energy,
+            self.out,
+            self.tally(diag),
             self.fail_step,
         )
         if status != kf.STATUS_OK:
@@ -402,28 +363,22 @@ class Stepper:
         t0, t1 = sc.time(k - 1), sc.time(k)
         stats = self.stats
         stats[:] = 0.0
-        stats[ki.I_DT_MIN] = np.inf
+        stats[ks.I_DT_MIN] = np.inf
+        tally = self.tally(diag)
         status, dt_next = ki.advance_implicit(
             t0,
             t1,
             float(st.dt_next[0]),
             st.pos,
             st.vel6,
-            su.radius,
-            su.species,
-            su.lub_table,
-            su.params,
-            su.flags,
+            su.model,
             su.shear,
             su.control,
             self.plist,
             self.solver,
-            diag,
-            st.active,
-            stats,
-            st.energy,
+            tally,
         )
-        steps = int(stats[ki.I_STEPS])
+        steps = int(stats[ks.I_STEPS])
         if status != kf.STATUS_OK:
             raise SimulationError(
                 _failure_message(status, int(st.steps_done[0]) + steps, t0, diag)
@@ -431,54 +386,27 @@ class Stepper:
             )
         st.steps_done[0] += steps
         st.dt_next[0] = dt_next
-        iters = ki.sample_state(
-            t1,
-            st.pos,
-            st.vel6,
-            su.radius,
-            su.species,
-            su.lub_table,
-            su.params,
-            su.flags,
-            su.shear,
-            su.control,
-            self.plist,
-            self.solver,
-            diag,
-            st.active,
+        status = sample_state(
+            t1, st.pos, st.vel6, su.model, su.shear, su.control, self.plist, self.solver, tally,
             self.stress,
-            st.energy,
-        )
-        if iters < 0:
+        )  # fmt: skip
+        if status == ks.STATUS_CG_FAILED:
             raise SimulationError(
                 f"conjugate gradients did not converge at the sampling instant t = {t1:.9g}"
             )
-        if diag[kf.D_BAD_I] >= 0:
-            raise SimulationError(
-                _failure_message(kf.STATUS_OVERLAP, int(st.steps_done[0]), t1, diag)
-            )
-        return steps, int(stats[ki.I_CG_ITERS]) + iters, float(stats[ki.I_DT_MIN])
+        if status != kf.STATUS_OK:
+            raise SimulationError(_failure_message(status, int(st.steps_done[0]), t1, diag))
+        return steps, int(stats[ks.I_CG_ITERS]), float(stats[ks.I_DT_MIN])
 
     def stored_energy(self, t: float) -> np.ndarray:
         """Energy held at time ``t`` (forces.STORES order): springs, attraction and, for the
         inertial scheme, the kinetic energy of the motion relative to the imposed flow."""
         su, st = self.setup, self.state
-        shift, _ = kv.lees_edwards_shift(t, su.box, su.shear)
+        shift, _ = kp.lees_edwards_shift(t, su.box, su.shear)
         out = np.zeros(kf.N_STORES)
-        out[: kf.S_VDW + 1] = kf.stored_energy(
-            st.pos,
-            su.radius,
-            st.pairs[0],
-            st.pairs[1],
-            int(st.n_pairs[0]),
-            st.stretch,
-            st.touching,
-            shift,
-            su.params,
-            su.flags,
-        )
+        out[: kf.S_VDW + 1] = kf.stored_energy(st.pos, su.model, self.plist, shift)
         if self.schedule.scheme == "verlet":
-            gdot = kv.shear_rate(t, su.shear)
+            gdot = kp.shear_rate(t, su.shear)
             rel = st.vel.copy()
             rel[:, 0] -= gdot * (st.pos[:, 1] - 0.5 * su.box)
             rot = st.spin.copy()
@@ -504,70 +432,17 @@ def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) 
             f"neighbour list overflow at step {step} (t = {t:.9g} / gdot_ref): more pairs than "
             "limits.max_neighbours x N / 2; the configuration has probably blown up"
         )
-    if status == ki.STATUS_STEP_TOO_SMALL:
+    if status == ks.STATUS_STEP_TOO_SMALL:
         return (
             f"the displacement budget needs a step below integrator.dt_min at step {step} "
             f"(t = {t:.9g} / gdot_ref): raise integrator.tolerance or lower dt_min"
         )
-    if status == ki.STATUS_CG_FAILED:
+    if status == ks.STATUS_CG_FAILED:
         return (
             f"conjugate gradients did not converge in 20 N iterations at step {step} "
             f"(t = {t:.9g} / gdot_ref)"
         )
     return f"integrator status {status} at step {step} (t = {t:.9g})"
-
-
-def checkpoint_path(out_path: str | os.PathLike[str]) -> Path:
-    """Where the checkpoint of a run writing ``out_path`` lives."""
-    out = Path(out_path)
-    return out.with_name(out.name + ".checkpoint.npz")
-
-
-def _save_checkpoint(path: Path, sha: str, k: int, state: State, rec: Recorder, wall: float):
-    arrays: dict[str, Any] = {f"state_{name}": getattr(state, name) for name in State.ARRAYS}
-    arrays |= {f"rec_{name}": getattr(rec, name) for name in Recorder.SERIES}
-    if rec.stroboscopic:
-        arrays["rec_positions"] = rec.positions
-        arrays["rec_frame_shift"] = rec.frame_shift
-        arrays["rec_active"] = rec.active
-        frames = rec.contact_frame or [np.zeros(0, dtype=np.int64)]
-        pairs = rec.contact_pairs or [np.zeros((0, 2), dtype=np.int64)]
-        arrays["rec_contact_frame"] = np.concatenate(frames)
-        arrays["rec_contact_pairs"] = np.concatenate(pairs)
-    arrays["meta_sample"] = np.array(k)
-    arrays["meta_wall"] = np.array(wall)
-    arrays["meta_sha"] = np.array(sha)
-    with atomic_path(path) as tmp, open(tmp, "wb") as handle:
-        np.savez(handle, **arrays)
-
-
-def _load_checkpoint(path: Path, sha: str, state: State, rec: Recorder) -> tuple[int, float]:
-    with np.load(path) as data:
-        if str(data["meta_sha"]) != sha:
-            raise ConfigError(
-                f"{path}: checkpoint belongs to a different run config "
-                f"(sha256 {str(data['meta_sha'])[:12]}..., this config {sha[:12]}...); "
-                "delete it to start afresh"
-            )
-        expected = [f"state_{name}" for name in State.ARRAYS]
-        expected += [f"rec_{name}" for name in Recorder.SERIES]
-        missing = [key for key in expected if key not in data.files]
-        if missing:
-            raise ConfigError(
-                f"{path}: checkpoint written by an older version of sheared lacks "
-                f"{', '.join(missing)}; delete it to start afresh"
-            )
-        for name in State.ARRAYS:
-            getattr(state, name)[...] = data[f"state_{name}"]
-        for name in Recorder.SERIES:
-            getattr(rec, name)[...] = data[f"rec_{name}"]
-        if rec.stroboscopic:
-            rec.positions[...] = data["rec_positions"]
-            rec.frame_shift[...] = data["rec_frame_shift"]
-            rec.active[...] = data["rec_active"]
-            rec.contact_frame = [data["rec_contact_frame"]]
-            rec.contact_pairs = [data["rec_contact_pairs"]]
-        return int(data["meta_sample"]), float(data["meta_wall"])
 
 
 def simulate(
@@ -601,13 +476,13 @@ def simulate(
     start_sample = 0
     wall_before = 0.0
     if ckpt.exists():
-        start_sample, wall_before = _load_checkpoint(ckpt, sha, state, rec)
+        start_sample, wall_before = load_checkpoint(ckpt, sha, state, rec)
     else:
         stepper.initialise()
         rec.energy_initial[:] = stepper.stored_energy(0.0)
         if stroboscopic:
             rec.positions[0] = state.pos
-            rec.frame_shift[0] = kv.lees_edwards_shift(0.0, setup.box, setup.shear)[0]
+            rec.frame_shift[0] = kp.lees_edwards_shift(0.0, setup.box, setup.shear)[0]
 
     progress = _progress(config, schedule.n_samples, start_sample)
     wall_start = time.perf_counter()
@@ -630,13 +505,13 @@ def simulate(
                 every_seconds and now - last_checkpoint >= every_seconds
             )
             if due and k < schedule.n_samples:
-                _save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
+                save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
                 last_checkpoint = now
     finally:
         progress.close()
     wall = wall_before + time.perf_counter() - wall_start
     if stop_at < schedule.n_samples:
-        _save_checkpoint(ckpt, sha, stop_at, state, rec, wall)
+        save_checkpoint(ckpt, sha, stop_at, state, rec, wall)
         return ckpt
 
     ds = build_run_dataset(
@@ -658,7 +533,7 @@ def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations,
     t = schedule.time(i + 1)
     rec.stress[i] = stepper.stress / setup.volume
     rec.stress[i, kf.C_STK, :] = 0.0
-    rec.stress[i, kf.C_STK, 3] = kv.shear_rate(t, setup.shear) * setup.einstein
+    rec.stress[i, kf.C_STK, 3] = kp.shear_rate(t, setup.shear) * setup.einstein
     rec.dt[i] = dt_min
     rec.steps[i] = steps
     rec.cg_iterations[i] = cg_iterations
@@ -667,14 +542,14 @@ def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations,
     rec.min_gap[i] = diag[kf.D_MIN_GAP]
     rec.n_contacts[i] = int(diag[kf.D_N_CONTACTS])
     rec.n_large_overlaps[i] = int(diag[kf.D_N_LARGE_OVERLAP])
-    rec.n_list_builds[i] = int(stepper.state.list_state[kv.L_N_BUILDS])
+    rec.n_list_builds[i] = int(stepper.state.list_state[kl.L_N_BUILDS])
     rec.energy_work[i] = stepper.state.energy[: kf.N_WORK]
     rec.energy_stored[i] = stepper.stored_energy(t)
 
 
 def _record_frame(rec, k, state, setup, schedule):
     frame = k // schedule.per_frame
-    shift, _ = kv.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
+    shift, _ = kp.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
     rec.positions[frame] = state.pos
     rec.frame_shift[frame] = shift
     rec.active[frame - 1] = state.active

@@ -21,16 +21,17 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from sheared.kernels.layout import COMPONENTS, CONTRIBUTIONS
+
 #: What the functions accept as a run: an open dataset or the path of a run file.
 RunLike = xr.Dataset | str | os.PathLike[str]
 
 #: Name of the provenance attribute on every derived product.
 SOURCE_RUNS_ATTR = "source_runs"
 
-#: Stress contributions in the order of the run file, plus their sum.
-CONTRIBUTIONS = ("stk", "lub", "ctt", "vdw")
+#: Stress contributions in the order of the run file (defined with the kernels' stress
+#: accumulator), plus their sum.
 CONTRIBUTIONS_WITH_TOTAL = (*CONTRIBUTIONS, "total")
-COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
 AXES = ("x", "y", "z")
 
 

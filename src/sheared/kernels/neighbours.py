@@ -13,7 +13,9 @@ import math
 import numba as nb
 import numpy as np
 
+from sheared.kernels import layout as kl
 from sheared.kernels.lees_edwards import pair_vector
+from sheared.kernels.protocol import S_R_LIST, S_SKIN
 
 
 @nb.njit(cache=True)
@@ -123,3 +125,69 @@ def carry_pair_state(
             stretch[b, 1] = 0.0
             stretch[b, 2] = 0.0
             flag[b] = 0
+
+
+@nb.njit(cache=True)
+def rebuild_pairs(pos, box, shift, r_list, plist):
+    """Rebuild the pair list of ``plist`` in place, carrying tangential history.
+
+    Returns the new count, or -1 on overflow (the list is then left as it was)."""
+    pairs = plist[kl.PL_PAIRS]
+    stretch = plist[kl.PL_STRETCH]
+    touching = plist[kl.PL_TOUCHING]
+    scratch_i = plist[kl.PL_SCRATCH_I]
+    scratch_j = plist[kl.PL_SCRATCH_J]
+    scratch_stretch = plist[kl.PL_SCRATCH_STRETCH]
+    scratch_touching = plist[kl.PL_SCRATCH_TOUCHING]
+    m = build_pair_list(pos, box, shift, r_list, scratch_i, scratch_j)
+    if m < 0:
+        return -1
+    carry_pair_state(
+        pairs[0],
+        pairs[1],
+        plist[kl.PL_N_PAIRS][0],
+        stretch,
+        touching,
+        scratch_i,
+        scratch_j,
+        m,
+        scratch_stretch,
+        scratch_touching,
+    )
+    for k in range(m):
+        pairs[0, k] = scratch_i[k]
+        pairs[1, k] = scratch_j[k]
+        stretch[k, 0] = scratch_stretch[k, 0]
+        stretch[k, 1] = scratch_stretch[k, 1]
+        stretch[k, 2] = scratch_stretch[k, 2]
+        touching[k] = scratch_touching[k]
+    return m
+
+
+@nb.njit(cache=True)
+def refresh_pair_list(pos, box, shift, shear, max_disp2, strain_step, plist):
+    """Rebuild the pair list when the skin may have been used up; returns False on overflow.
+
+    ``plist`` is the pair-list state (:data:`sheared.kernels.layout.PAIR_LIST_FIELDS`);
+    ``shear`` the protocol vector, whose S_R_LIST / S_SKIN entries give the list radius and
+    skin. ``disp`` holds each particle's non-affine displacement since the last build, its
+    largest square ``max_disp2``; ``strain_step`` is the strain of the step just taken. A pair
+    outside the list can come within range only after 2 max|disp| + (strain since build)
+    r_list exceeds the skin (0.9: margin for the O(dt^2) error of the affine estimate).
+    """
+    list_state = plist[kl.PL_LIST_STATE]
+    list_state[kl.L_STRAIN_SINCE_BUILD] += strain_step
+    r_list = shear[S_R_LIST]
+    if (
+        2.0 * math.sqrt(max_disp2) + list_state[kl.L_STRAIN_SINCE_BUILD] * r_list
+        <= 0.9 * shear[S_SKIN]
+    ):
+        return True
+    m = rebuild_pairs(pos, box, shift, r_list, plist)
+    if m < 0:
+        return False
+    plist[kl.PL_N_PAIRS][0] = m
+    list_state[kl.L_STRAIN_SINCE_BUILD] = 0.0
+    list_state[kl.L_N_BUILDS] += 1
+    plist[kl.PL_DISP][:] = 0.0
+    return True

@@ -1,0 +1,369 @@
+"""The active set of the implicit scheme: the table of close pairs and their contact states.
+
+:func:`collect_pairs` writes one row per pair with gap < h_outer: its geometry, lubrication
+scalars and explicit forces (columns ``A_*``). The implicit spring terms of a step are then set
+(:func:`set_spring_terms`), and after each solve :func:`contact_check` opens contacts that
+would be gone by the end of the step and lets sticking contacts that exceed the Coulomb limit
+slide. A contact's state is the ``A_KT_DT`` column: k_t dt > 0 while it sticks, 0 when it has
+no tangential spring, and the markers :data:`CONTACT_SLIDING` / :data:`CONTACT_OPENED`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from sheared.kernels import forces as kf
+from sheared.kernels import layout as kl
+from sheared.kernels import pair_laws as law
+from sheared.kernels.lees_edwards import pair_vector
+
+# Columns of the active-pair float table.
+A_NX = 0
+A_NY = 1
+A_NZ = 2
+A_GAP = 3
+A_OFF = 4  # Lees-Edwards x-velocity offset of j's image
+A_KN_DT = 5  # implicit normal stiffness times dt (0 if not touching)
+A_KT_DT = 6  # implicit tangential stiffness times dt, or a contact-state marker (below)
+A_RES = 7  # 7 lubrication scalars (X_A ... Y_C_jj), zero when lubrication is off
+A_FN = 14  # explicit normal spring + van der Waals force on i (3)
+A_FT = 17  # explicit tangential force on i (3): -k_t xi (stick) or the sliding force
+A_KN = 20  # k_n when touching (for the sliding test)
+N_ACOL = 21
+
+#: A_KT_DT marker: the contact slides, its tangential force is the Coulomb force in A_FT.
+CONTACT_SLIDING = -1.0
+#: A_KT_DT marker: the contact opens within the step; no spring, no friction this step.
+CONTACT_OPENED = -2.0
+
+
+@nb.njit(cache=True)
+def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally):
+    """Geometry, resistances and explicit forces of every pair with gap < h_outer.
+
+    ``gap_override[k]``, where finite, replaces the geometric gap of pair k (the corrector
+    stage passes first-order predicted gaps, see :func:`sheared.kernels.implicit.heun_step`).
+    Tangential stretches are projected onto the current tangent plane (and reset for new
+    contacts). The stretch of a contact found open is cleared, its energy added to
+    ``energy[E_FRICTION]``. For the energy balance (:func:`sheared.kernels.stage.stage_power`)
+    the solver's ``attraction`` (N, 3) receives the net van der Waals force on each sphere and
+    ``special`` the active rows that are contacts or cross the sheared faces (``special[0]`` =
+    their number, the rows in ``special[1:]``).
+    Returns the number of active pairs written to the solver's ``act_k`` / ``act``.
+    """
+    radius = model[kl.M_RADIUS]
+    params = model[kl.M_PARAMS]
+    flags = model[kl.M_FLAGS]
+    pairs = plist[kl.PL_PAIRS]
+    stretch = plist[kl.PL_STRETCH]
+    touching = plist[kl.PL_TOUCHING]
+    act_k = solver[kl.SV_ACT_K]
+    act = solver[kl.SV_ACT]
+    attraction = solver[kl.SV_ATTRACTION]
+    special = solver[kl.SV_SPECIAL]
+    diag = tally[kl.T_DIAG]
+    box = params[kf.P_BOX]
+    h_outer = params[kf.P_H_OUTER]
+    k_t = params[kf.P_KT]
+    use_friction = (flags & kf.USE_FRICTION) != 0
+    use_vdw = (flags & kf.USE_ATTRACTION) != 0
+    res = np.zeros(law.N_LUB)
+    released = 0.0
+    attraction[:] = 0.0
+    n_special = 0
+    m = 0
+    n_contacts = 0
+    for k in range(plist[kl.PL_N_PAIRS][0]):
+        i = pairs[0, k]
+        j = pairs[1, k]
+        dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
+        if gap >= h_outer:
+            if use_friction and touching[k] != 0:
+                released += clear_stretch(stretch, k, k_t)
+            touching[k] = 0
+            continue
+        nx = dx / dist
+        ny = dy / dist
+        nz = dz / dist
+        row = act[m]
+        _reset_row(row, nx, ny, nz, gap, image * u_shift, model, i, j, res)
+        fnx = 0.0
+        fny = 0.0
+        fnz = 0.0
+        if gap < diag[kf.D_MIN_GAP]:
+            diag[kf.D_MIN_GAP] = gap
+        if gap < 0.0:
+            n_contacts += 1
+            fnx, fny, fnz = _contact_row(row, k, i, j, -gap, model, plist, tally)
+            touching[k] = 1
+        else:
+            if use_friction and touching[k] != 0:
+                # A contact that opened without the active set noticing (the end-of-step gap
+                # differs from its first-order estimate): clear its stretch, or a later contact
+                # of the pair first seen in a corrector stage would start from it.
+                released += clear_stretch(stretch, k, k_t)
+            touching[k] = 0
+        if use_vdw:
+            fa = law.vdw_force(params[kf.P_HAMAKER], radius[i], radius[j], gap, params[kf.P_EPS2])
+            fnx += fa * nx
+            fny += fa * ny
+            fnz += fa * nz
+            attraction[i, 0] += fa * nx
+            attraction[i, 1] += fa * ny
+            attraction[i, 2] += fa * nz
+            attraction[j, 0] -= fa * nx
+            attraction[j, 1] -= fa * ny
+            attraction[j, 2] -= fa * nz
+        if image != 0 or row[A_KN] != 0.0:
+            n_special += 1
+            special[n_special] = m
+        row[A_FN] = fnx
+        row[A_FN + 1] = fny
+        row[A_FN + 2] = fnz
+        act_k[m] = k
+        m += 1
+    diag[kf.D_N_CONTACTS] = n_contacts
+    tally[kl.T_ENERGY][kf.E_FRICTION] += released
+    special[0] = n_special
+    return m
+
+
+@nb.njit(cache=True, inline="always")
+def _reset_row(row, nx, ny, nz, gap, offset, model, i, j, res):
+    """Geometry and lubrication scalars of a fresh active row; forces and springs zeroed."""
+    row[A_NX] = nx
+    row[A_NY] = ny
+    row[A_NZ] = nz
+    row[A_GAP] = gap
+    row[A_OFF] = offset
+    if (model[kl.M_FLAGS] & kf.USE_LUBRICATION) != 0:
+        species = model[kl.M_SPECIES]
+        law.lubrication_scalars(
+            model[kl.M_LUB_TABLE][species[i], species[j]],
+            gap,
+            model[kl.M_PARAMS][kf.P_H_INNER],
+            res,
+        )
+        for c in range(law.N_LUB):
+            row[A_RES + c] = res[c]
+    else:
+        for c in range(law.N_LUB):
+            row[A_RES + c] = 0.0
+    row[A_FT] = 0.0
+    row[A_FT + 1] = 0.0
+    row[A_FT + 2] = 0.0
+    row[A_KN_DT] = 0.0
+    row[A_KT_DT] = 0.0
+    row[A_KN] = 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _contact_row(row, k, i, j, overlap, model, plist, tally):
+    """Diagnostics and explicit spring forces of a touching pair's row; returns the normal
+    spring force on i (the tangential one goes to A_FT). New contacts start unstretched; the
+    stretch of an old one is projected onto the current tangent plane."""
+    params = model[kl.M_PARAMS]
+    flags = model[kl.M_FLAGS]
+    tally[kl.T_ACTIVE][i] = 1
+    tally[kl.T_ACTIVE][j] = 1
+    kf.record_overlap(tally[kl.T_DIAG], i, j, overlap, params)
+    fnx = 0.0
+    fny = 0.0
+    fnz = 0.0
+    if (flags & kf.USE_CONTACT) == 0:
+        return fnx, fny, fnz
+    k_n = params[kf.P_KN]
+    k_t = params[kf.P_KT]
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    row[A_KN] = k_n
+    fnx -= law.normal_spring(k_n, overlap) * nx
+    fny -= law.normal_spring(k_n, overlap) * ny
+    fnz -= law.normal_spring(k_n, overlap) * nz
+    if (flags & kf.USE_FRICTION) != 0:
+        stretch = plist[kl.PL_STRETCH]
+        if plist[kl.PL_TOUCHING][k] == 0:
+            stretch[k, 0] = 0.0
+            stretch[k, 1] = 0.0
+            stretch[k, 2] = 0.0
+        stretch[k, 0], stretch[k, 1], stretch[k, 2] = law.tangential_part(
+            stretch[k, 0], stretch[k, 1], stretch[k, 2], nx, ny, nz
+        )
+        row[A_FT] = -k_t * stretch[k, 0]
+        row[A_FT + 1] = -k_t * stretch[k, 1]
+        row[A_FT + 2] = -k_t * stretch[k, 2]
+    return fnx, fny, fnz
+
+
+@nb.njit(cache=True, inline="always")
+def clear_stretch(stretch, k, k_t):
+    """Zero the stretch of pair k; returns the spring energy k_t |xi|^2 / 2 it held."""
+    e = law.stretch_energy(k_t, stretch[k, 0], stretch[k, 1], stretch[k, 2])
+    stretch[k, 0] = 0.0
+    stretch[k, 1] = 0.0
+    stretch[k, 2] = 0.0
+    return e
+
+
+@nb.njit(cache=True, inline="always")
+def is_contact(row):
+    """Whether an active row carries contact springs in this step (touching, not opened)."""
+    return row[A_KN] != 0.0 and row[A_KT_DT] != CONTACT_OPENED
+
+
+@nb.njit(cache=True, inline="always")
+def closing_speed(row, vel, i, j):
+    """Relative normal velocity du . n of a row's pair (true image velocity of j)."""
+    return (
+        (vel[i, 0] - vel[j, 0] - row[A_OFF]) * row[A_NX]
+        + (vel[i, 1] - vel[j, 1]) * row[A_NY]
+        + (vel[i, 2] - vel[j, 2]) * row[A_NZ]
+    )
+
+
+@nb.njit(cache=True)
+def set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch):
+    """Implicit spring stiffnesses for step dt: every contact closed, every one sticking."""
+    for p in range(m):
+        row = act[p]
+        if row[A_KT_DT] == CONTACT_OPENED:
+            # re-close a contact opened by a previous attempt with another dt
+            overlap = -row[A_GAP]
+            row[A_FN] -= law.normal_spring(row[A_KN], overlap) * row[A_NX]
+            row[A_FN + 1] -= law.normal_spring(row[A_KN], overlap) * row[A_NY]
+            row[A_FN + 2] -= law.normal_spring(row[A_KN], overlap) * row[A_NZ]
+        row[A_KN_DT] = row[A_KN] * dt
+        if use_friction and row[A_KN] != 0.0:
+            k = act_k[p]
+            row[A_KT_DT] = k_t * dt
+            row[A_FT] = -k_t * stretch[k, 0]
+            row[A_FT + 1] = -k_t * stretch[k, 1]
+            row[A_FT + 2] = -k_t * stretch[k, 2]
+        else:
+            row[A_KT_DT] = 0.0
+
+
+@nb.njit(cache=True)
+def row_slip(row, a_i, a_j, vel, i, j):
+    """Relative normal velocity du.n and tangential contact slip of a row's pair (true image
+    velocities), from the (N, 6) velocities ``vel``."""
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    dux = vel[i, 0] - vel[j, 0] - row[A_OFF]
+    duy = vel[i, 1] - vel[j, 1]
+    duz = vel[i, 2] - vel[j, 2]
+    un = dux * nx + duy * ny + duz * nz
+    wx, wy, wz = law.contact_spin(
+        a_i, vel[i, 3], vel[i, 4], vel[i, 5], a_j, vel[j, 3], vel[j, 4], vel[j, 5]
+    )
+    sx, sy, sz = law.tangential_slip(dux, duy, duz, wx, wy, wz, nx, ny, nz)
+    return un, sx, sy, sz
+
+
+@nb.njit(cache=True)
+def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction):
+    """Active-set update of the contacts after a solve. Returns the number of changes.
+
+    * A contact whose overlap would be gone by the end of the step (overlap + dt du.n < 0) is
+      opened: a linearised spring would otherwise pull the spheres together, but a contact
+      spring cannot carry tension. Its spring and friction are removed for this step
+      (A_KN_DT = 0, no explicit normal spring, state CONTACT_OPENED).
+    * A sticking contact whose trial tangential force exceeds mu_c |F_n| slides: its
+      tangential spring is replaced by the Coulomb force along the trial direction
+      (state CONTACT_SLIDING).
+    """
+    k_t = params[kf.P_KT]
+    mu_c = params[kf.P_MU_C]
+    changes = 0
+    for p in range(m):
+        row = act[p]
+        if not is_contact(row):
+            continue
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        un, sx, sy, sz = row_slip(row, radius[i], radius[j], vel, i, j)
+        overlap_end = -row[A_GAP] + dt * un
+        if overlap_end < 0.0:
+            overlap = -row[A_GAP]
+            kn = row[A_KN]
+            row[A_FN] += law.normal_spring(kn, overlap) * row[A_NX]
+            row[A_FN + 1] += law.normal_spring(kn, overlap) * row[A_NY]
+            row[A_FN + 2] += law.normal_spring(kn, overlap) * row[A_NZ]
+            row[A_KN_DT] = 0.0
+            row[A_KT_DT] = CONTACT_OPENED
+            row[A_FT] = 0.0
+            row[A_FT + 1] = 0.0
+            row[A_FT + 2] = 0.0
+            changes += 1
+            continue
+        if not use_friction or mu_c <= 0.0 or row[A_KT_DT] <= 0.0:
+            continue
+        fn = law.normal_spring(row[A_KN], overlap_end)
+        ftx = -k_t * (stretch[k, 0] + dt * sx)
+        fty = -k_t * (stretch[k, 1] + dt * sy)
+        ftz = -k_t * (stretch[k, 2] + dt * sz)
+        ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
+        limit = mu_c * fn
+        if ft > limit * (1.0 + 1e-12):
+            row[A_FT], row[A_FT + 1], row[A_FT + 2] = law.coulomb_cap(ftx, fty, ftz, ft, limit)
+            row[A_KT_DT] = CONTACT_SLIDING
+            changes += 1
+    return changes
+
+
+@nb.njit(cache=True)
+def update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, tally):
+    """xi <- xi + dt v_t for sticking contacts, or the Coulomb-limited value for sliding ones.
+
+    A contact opened by the active set loses its stretch; the energy it held goes to
+    ``energy[E_FRICTION]``. Call only with friction on."""
+    diag = tally[kl.T_DIAG]
+    for p in range(m):
+        row = act[p]
+        if row[A_KN] == 0.0:
+            continue
+        k = act_k[p]
+        if row[A_KT_DT] == CONTACT_OPENED:
+            tally[kl.T_ENERGY][kf.E_FRICTION] += clear_stretch(stretch, k, k_t)
+        elif row[A_KT_DT] == CONTACT_SLIDING:
+            stretch[k, 0] = -row[A_FT] / k_t
+            stretch[k, 1] = -row[A_FT + 1] / k_t
+            stretch[k, 2] = -row[A_FT + 2] / k_t
+        else:
+            i = pairs[0, k]
+            j = pairs[1, k]
+            _, sx, sy, sz = row_slip(row, radius[i], radius[j], vel, i, j)
+            stretch[k, 0] += dt * sx
+            stretch[k, 1] += dt * sy
+            stretch[k, 2] += dt * sz
+        xi = math.sqrt(stretch[k, 0] ** 2 + stretch[k, 1] ** 2 + stretch[k, 2] ** 2)
+        if xi > diag[kf.D_MAX_STRETCH]:
+            diag[kf.D_MAX_STRETCH] = xi
+
+
+@nb.njit(cache=True)
+def store_slip(act, act_k, m, pairs, radius, vel, slip, phase):
+    """slip[k] (phase 0: overwrite, 1: add) of every touching pair; untouched pairs get 0."""
+    for p in range(m):
+        row = act[p]
+        k = act_k[p]
+        if phase == 0:
+            slip[k, 0] = 0.0
+            slip[k, 1] = 0.0
+            slip[k, 2] = 0.0
+        if not is_contact(row):
+            continue
+        i = pairs[0, k]
+        j = pairs[1, k]
+        _, sx, sy, sz = row_slip(row, radius[i], radius[j], vel, i, j)
+        slip[k, 0] += sx
+        slip[k, 1] += sy
+        slip[k, 2] += sz

@@ -1,0 +1,81 @@
+"""The named state structures of the kernels: tuples of plain arrays with named indices.
+
+Numba compiles ``tup[INDEX]`` with a module-level integer constant to a direct field access,
+so these tuples cost nothing at run time and keep the kernels' argument lists short. The
+Python driver (simulation.py) builds them once per run from the arrays of its ``State`` and
+``Setup``; the arrays stay shared, so a checkpoint restored in place keeps the tuples valid.
+"""
+
+from __future__ import annotations
+
+#: The model: what fixes the forces of a run (``model`` tuple).
+#: radius (N,), species (N,) int, lubrication table (S, S, resistance.N_TABLE),
+#: params (forces.N_PARAMS), interaction flags (int, forces.USE_* bits).
+MODEL_FIELDS = ("radius", "species", "lub_table", "params", "flags")
+M_RADIUS, M_SPECIES, M_LUB_TABLE, M_PARAMS, M_FLAGS = range(len(MODEL_FIELDS))
+
+#: The pair-list state (``plist`` tuple). Kernels that only read the pairs and their contact
+#: history (forces.py) accept any tuple whose first four fields are these.
+PAIR_LIST_FIELDS = (
+    "pairs",  # (2, capacity) int64: i < j of every listed pair, sorted by (i, j)
+    "n_pairs",  # (1,) int64: the number of listed pairs
+    "stretch",  # (capacity, 3): tangential spring stretch of each pair
+    "touching",  # (capacity,) int8: 1 if the pair touched at the last force evaluation
+    "disp",  # (N, 3): non-affine displacement of each sphere since the last build
+    "list_state",  # (2,): strain since the last build, number of builds (L_* below)
+    "scratch_i",
+    "scratch_j",
+    "scratch_stretch",
+    "scratch_touching",
+)
+(
+    PL_PAIRS,
+    PL_N_PAIRS,
+    PL_STRETCH,
+    PL_TOUCHING,
+    PL_DISP,
+    PL_LIST_STATE,
+    PL_SCRATCH_I,
+    PL_SCRATCH_J,
+    PL_SCRATCH_STRETCH,
+    PL_SCRATCH_TOUCHING,
+) = range(len(PAIR_LIST_FIELDS))
+
+# Indices of the neighbour-list bookkeeping vector ``list_state`` (float64).
+L_STRAIN_SINCE_BUILD, L_N_BUILDS = range(2)
+
+#: What a sample accumulates (``tally`` tuple): diagnostics (forces.N_DIAG), per-sphere
+#: contact flags (N,) int8, energy integrals (forces.N_ENERGY) and integrator statistics
+#: (implicit.N_ISTAT; unused by the Verlet scheme).
+TALLY_FIELDS = ("diag", "active", "energy", "stats")
+T_DIAG, T_ACTIVE, T_ENERGY, T_STATS = range(len(TALLY_FIELDS))
+
+#: Output of the force kernel (``out`` tuple): force (N, 3), torque (N, 3), stress (4, 6).
+FORCE_OUT_FIELDS = ("force", "torque", "stress")
+F_FORCE, F_TORQUE, F_STRESS = range(len(FORCE_OUT_FIELDS))
+
+#: Inertial state of the Verlet scheme (``motion`` tuple): positions, velocities, spins,
+#: accelerations and angular accelerations, each (N, 3), then the predicted velocities and
+#: spins of the step (work arrays).
+MOTION_FIELDS = ("pos", "vel", "spin", "acc", "ang_acc", "vel_pred", "spin_pred")
+V_POS, V_VEL, V_SPIN, V_ACC, V_ANG_ACC, V_VEL_PRED, V_SPIN_PRED = range(len(MOTION_FIELDS))
+
+#: Masses of the Verlet scheme (``inertia`` tuple), each (N,).
+INERTIA_FIELDS = ("mass", "moment", "inv_mass", "inv_moment")
+I_MASS, I_MOMENT, I_INV_MASS, I_INV_MOMENT = range(len(INERTIA_FIELDS))
+
+#: Workspace of the implicit solver (``solver`` tuple): active-pair index (capacity,) and
+#: table (capacity, active_set.N_ACOL), preconditioner blocks (N, 6, 6), CG vectors (4, N, 6)
+#: (the residual b - A V of the last solve is work[0]), right-hand side (N, 6), net van der
+#: Waals force per sphere (N, 3) and the contact and cross-face rows (capacity + 1,) of the
+#: energy balance.
+SOLVER_FIELDS = ("act_k", "act", "blocks", "work", "rhs", "attraction", "special")
+SV_ACT_K, SV_ACT, SV_BLOCKS, SV_WORK, SV_RHS, SV_ATTRACTION, SV_SPECIAL = range(len(SOLVER_FIELDS))
+
+#: Stress contributions: the first axis of the stress accumulator and the run file's
+#: ``contribution`` coordinate (forces.C_* are their indices). Read by the analysis too.
+CONTRIBUTIONS = ("stk", "lub", "ctt", "vdw")
+#: Stress tensor components, in the order of the last axis (``xy = F_x r_y``).
+COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
+#: Energy stores (forces.S_* indices) of the run file's ``store`` coordinate.
+STORES = ("spring_normal", "spring_tangential", "vdw", "kinetic")

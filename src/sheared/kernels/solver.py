@@ -1,0 +1,345 @@
+"""The linear solve of the implicit scheme: (R_S + R_L + dt K_C) V = b by preconditioned CG.
+
+The matrix is symmetric positive definite (drag is diagonal and positive, the pair terms are
+positive semi-definite), so the solve is conjugate gradients with a 6x6 block-Jacobi
+preconditioner, warm-started from the last velocities, matrix-free over the active pairs
+(active_set.py), fully compiled. ``V`` and ``b`` are (N, 6) arrays: (u, w) per sphere.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from sheared.kernels import pair_laws as law
+from sheared.kernels.active_set import (
+    A_FN,
+    A_FT,
+    A_KN_DT,
+    A_KT_DT,
+    A_NX,
+    A_NY,
+    A_NZ,
+    A_OFF,
+    A_RES,
+)
+
+
+@nb.njit(cache=True, inline="always")
+def pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
+    """Velocity-dependent force on i and torques on i and j of one active pair.
+
+    Lubrication (model.md §3, :func:`sheared.kernels.pair_laws.lubrication_action`) plus the
+    implicit spring increments dt K_C of a touching pair; linear in (du, w_i, w_j) with
+    du = u_i - u_j. Written out in scalars because it is the innermost operation of every
+    conjugate-gradient iteration (the spin terms of the force are summed before they are
+    added, unlike lubrication_action: the two agree to rounding).
+    Returns (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz).
+    """
+    nx = row[A_NX]
+    ny = row[A_NY]
+    nz = row[A_NZ]
+    x_a = row[A_RES]
+    y_a = row[A_RES + 1]
+    y_b_ii = row[A_RES + 2]
+    y_b_ji = row[A_RES + 3]
+    y_c_ii = row[A_RES + 4]
+    y_c_ij = row[A_RES + 5]
+    y_c_jj = row[A_RES + 6]
+    kn_dt = row[A_KN_DT]
+    kt_dt = row[A_KT_DT]
+    un = dux * nx + duy * ny + duz * nz
+    cn = x_a + kn_dt
+    fx = -(cn * un * nx + y_a * (dux - un * nx))
+    fy = -(cn * un * ny + y_a * (duy - un * ny))
+    fz = -(cn * un * nz + y_a * (duz - un * nz))
+    cix, ciy, ciz = law.cross(wix, wiy, wiz, nx, ny, nz)
+    cjx, cjy, cjz = law.cross(wjx, wjy, wjz, nx, ny, nz)
+    fx += y_b_ii * cix + y_b_ji * cjx
+    fy += y_b_ii * ciy + y_b_ji * cjy
+    fz += y_b_ii * ciz + y_b_ji * cjz
+    dnx, dny, dnz = law.cross(dux, duy, duz, nx, ny, nz)
+    sx, sy, sz = law.tangential_part(
+        y_c_ii * wix + y_c_ij * wjx, y_c_ii * wiy + y_c_ij * wjy, y_c_ii * wiz + y_c_ij * wjz,
+        nx, ny, nz,
+    )  # fmt: skip
+    tix = -y_b_ii * dnx - sx
+    tiy = -y_b_ii * dny - sy
+    tiz = -y_b_ii * dnz - sz
+    sx, sy, sz = law.tangential_part(
+        y_c_ij * wix + y_c_jj * wjx, y_c_ij * wiy + y_c_jj * wjy, y_c_ij * wiz + y_c_jj * wjz,
+        nx, ny, nz,
+    )  # fmt: skip
+    tjx = -y_b_ji * dnx - sx
+    tjy = -y_b_ji * dny - sy
+    tjz = -y_b_ji * dnz - sz
+    if kt_dt > 0.0:
+        wx, wy, wz = law.contact_spin(a_i, wix, wiy, wiz, a_j, wjx, wjy, wjz)
+        px, py, pz = law.tangential_slip(dux, duy, duz, wx, wy, wz, nx, ny, nz)
+        ftx = -kt_dt * px
+        fty = -kt_dt * py
+        ftz = -kt_dt * pz
+        fx += ftx
+        fy += fty
+        fz += ftz
+        cx, cy, cz = law.cross(nx, ny, nz, ftx, fty, ftz)
+        tix += a_i * cx
+        tiy += a_i * cy
+        tiz += a_i * cz
+        tjx += a_j * cx
+        tjy += a_j * cy
+        tjz += a_j * cz
+    return fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz
+
+
+@nb.njit(cache=True)
+def apply_resistance(x, radius, act_k, act, m, pairs, y):
+    """y = (R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
+    n = x.shape[0]
+    for i in range(n):
+        ct = law.translational_drag(radius[i])
+        cr = law.rotational_drag(radius[i])
+        y[i, 0] = ct * x[i, 0]
+        y[i, 1] = ct * x[i, 1]
+        y[i, 2] = ct * x[i, 2]
+        y[i, 3] = cr * x[i, 3]
+        y[i, 4] = cr * x[i, 4]
+        y[i, 5] = cr * x[i, 5]
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz = pair_response(
+            act[p],
+            radius[i],
+            radius[j],
+            x[i, 0] - x[j, 0],
+            x[i, 1] - x[j, 1],
+            x[i, 2] - x[j, 2],
+            x[i, 3],
+            x[i, 4],
+            x[i, 5],
+            x[j, 3],
+            x[j, 4],
+            x[j, 5],
+        )
+        y[i, 0] -= fx
+        y[i, 1] -= fy
+        y[i, 2] -= fz
+        y[j, 0] += fx
+        y[j, 1] += fy
+        y[j, 2] += fz
+        y[i, 3] -= tix
+        y[i, 4] -= tiy
+        y[i, 5] -= tiz
+        y[j, 3] -= tjx
+        y[j, 4] -= tjy
+        y[j, 5] -= tjz
+
+
+@nb.njit(cache=True)
+def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
+    """Right-hand side: drag towards the imposed flow, Lees-Edwards offsets, explicit forces."""
+    n = pos.shape[0]
+    half = 0.5 * box
+    for i in range(n):
+        a = radius[i]
+        b[i, 0] = law.translational_drag(a) * gdot * (pos[i, 1] - half)
+        b[i, 1] = 0.0
+        b[i, 2] = 0.0
+        b[i, 3] = 0.0
+        b[i, 4] = 0.0
+        b[i, 5] = -law.rotational_drag(a) * 0.5 * gdot
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        row = act[p]
+        fx = row[A_FN] + row[A_FT]
+        fy = row[A_FN + 1] + row[A_FT + 1]
+        fz = row[A_FN + 2] + row[A_FT + 2]
+        a_i = radius[i]
+        a_j = radius[j]
+        # tangential explicit force exerts n x F_t torques on both spheres
+        tx, ty, tz = law.cross(
+            row[A_NX], row[A_NY], row[A_NZ], row[A_FT], row[A_FT + 1], row[A_FT + 2]
+        )
+        b[i, 3] += a_i * tx
+        b[i, 4] += a_i * ty
+        b[i, 5] += a_i * tz
+        b[j, 3] += a_j * tx
+        b[j, 4] += a_j * ty
+        b[j, 5] += a_j * tz
+        if row[A_OFF] != 0.0:
+            # j's image moves with the extra velocity A_OFF along x
+            ox, oy, oz, oix, oiy, oiz, ojx, ojy, ojz = pair_response(
+                row, a_i, a_j, -row[A_OFF], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+            )
+            fx += ox
+            fy += oy
+            fz += oz
+            b[i, 3] += oix
+            b[i, 4] += oiy
+            b[i, 5] += oiz
+            b[j, 3] += ojx
+            b[j, 4] += ojy
+            b[j, 5] += ojz
+        b[i, 0] += fx
+        b[i, 1] += fy
+        b[i, 2] += fz
+        b[j, 0] -= fx
+        b[j, 1] -= fy
+        b[j, 2] -= fz
+
+
+@nb.njit(cache=True)
+def block_preconditioner(radius, act_k, act, m, pairs, blocks):
+    """Cholesky factors of the 6x6 diagonal blocks of the matrix, one per sphere."""
+    n = radius.shape[0]
+    blocks[:] = 0.0
+    for i in range(n):
+        a = radius[i]
+        for c in range(3):
+            blocks[i, c, c] = law.translational_drag(a)
+            blocks[i, c + 3, c + 3] = law.rotational_drag(a)
+    e = np.zeros(6)
+    for p in range(m):
+        k = act_k[p]
+        i = pairs[0, k]
+        j = pairs[1, k]
+        a_i = radius[i]
+        a_j = radius[j]
+        row = act[p]
+        for col in range(6):
+            e[:] = 0.0
+            e[col] = 1.0
+            # unit velocity of sphere i: column col of the (i, i) block
+            fx, fy, fz, tix, tiy, tiz, _, _, _ = pair_response(
+                row, a_i, a_j, e[0], e[1], e[2], e[3], e[4], e[5], 0.0, 0.0, 0.0
+            )
+            blocks[i, 0, col] -= fx
+            blocks[i, 1, col] -= fy
+            blocks[i, 2, col] -= fz
+            blocks[i, 3, col] -= tix
+            blocks[i, 4, col] -= tiy
+            blocks[i, 5, col] -= tiz
+            # unit velocity of sphere j: column col of the (j, j) block
+            fx, fy, fz, _, _, _, tjx, tjy, tjz = pair_response(
+                row, a_i, a_j, -e[0], -e[1], -e[2], 0.0, 0.0, 0.0, e[3], e[4], e[5]
+            )
+            blocks[j, 0, col] += fx
+            blocks[j, 1, col] += fy
+            blocks[j, 2, col] += fz
+            blocks[j, 3, col] -= tjx
+            blocks[j, 4, col] -= tjy
+            blocks[j, 5, col] -= tjz
+    return _factor_blocks(blocks)
+
+
+@nb.njit(cache=True)
+def _factor_blocks(blocks):
+    """In-place Cholesky factorisation of each 6x6 block; False if one is not positive."""
+    for i in range(blocks.shape[0]):
+        b = blocks[i]
+        for c in range(6):
+            s = b[c, c]
+            for q in range(c):
+                s -= b[c, q] * b[c, q]
+            if s <= 0.0:
+                return False
+            d = math.sqrt(s)
+            b[c, c] = d
+            for r in range(c + 1, 6):
+                s = 0.5 * (b[r, c] + b[c, r])
+                for q in range(c):
+                    s -= b[r, q] * b[c, q]
+                b[r, c] = s / d
+    return True
+
+
+@nb.njit(cache=True, inline="always")
+def _precondition(blocks, r, z):
+    n = r.shape[0]
+    tmp = np.empty(6)
+    for i in range(n):
+        b = blocks[i]
+        for c in range(6):
+            s = r[i, c]
+            for q in range(c):
+                s -= b[c, q] * tmp[q]
+            tmp[c] = s / b[c, c]
+        for c in range(5, -1, -1):
+            s = tmp[c]
+            for q in range(c + 1, 6):
+                s -= b[q, c] * z[i, q]
+            z[i, c] = s / b[c, c]
+
+
+@nb.njit(cache=True)
+def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work, refactor):
+    """Preconditioned CG for (R_S + R_L + dt K_C) x = b, warm-started from ``x``.
+
+    With ``refactor`` False the block preconditioner of the previous call is reused: any
+    symmetric positive definite preconditioner keeps CG exact, and within one step the
+    matrix changes too little for a fresh factorisation to pay off. ``work`` (4, N, 6) holds
+    the CG vectors; on return work[0] is the residual b - A x.
+    Returns (iterations, relative residual); iterations = -1 if not converged.
+    """
+    r = work[0]
+    z = work[1]
+    p = work[2]
+    q = work[3]
+    if refactor and not block_preconditioner(radius, act_k, act, m, pairs, blocks):
+        return -1, np.inf
+    n = b.shape[0]
+    apply_resistance(x, radius, act_k, act, m, pairs, q)
+    b2 = 0.0
+    r2 = 0.0
+    for i in range(n):
+        for c in range(6):
+            b2 += b[i, c] * b[i, c]
+            r[i, c] = b[i, c] - q[i, c]
+            r2 += r[i, c] * r[i, c]
+    if b2 == 0.0:
+        x[:] = 0.0
+        r[:] = 0.0
+        return 0, 0.0
+    b_norm = math.sqrt(b2)
+    _precondition(blocks, r, z)
+    rz = 0.0
+    for i in range(n):
+        for c in range(6):
+            p[i, c] = z[i, c]
+            rz += r[i, c] * z[i, c]
+    res = math.sqrt(r2) / b_norm
+    it = 0
+    while res > tol:
+        if it >= maxiter:
+            return -1, res
+        apply_resistance(p, radius, act_k, act, m, pairs, q)
+        pq = 0.0
+        for i in range(n):
+            for c in range(6):
+                pq += p[i, c] * q[i, c]
+        alpha = rz / pq
+        r2 = 0.0
+        for i in range(n):
+            for c in range(6):
+                x[i, c] += alpha * p[i, c]
+                r[i, c] -= alpha * q[i, c]
+                r2 += r[i, c] * r[i, c]
+        res = math.sqrt(r2) / b_norm
+        _precondition(blocks, r, z)
+        rz_new = 0.0
+        for i in range(n):
+            for c in range(6):
+                rz_new += r[i, c] * z[i, c]
+        beta = rz_new / rz
+        for i in range(n):
+            for c in range(6):
+                p[i, c] = z[i, c] + beta * p[i, c]
+        rz = rz_new
+        it += 1
+    return it, res

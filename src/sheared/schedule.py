@@ -1,0 +1,45 @@
+"""The sampling schedule of a run: sampling instants, stroboscopic frames and fixed steps.
+
+All instants are exact multiples of one sampling interval. The steps inside an interval are
+cut by :func:`sheared.kernels.protocol.equal_steps`, the one step-schedule rule of the package
+(the Verlet scheme's fixed step here, the implicit scheme's adaptive steps in its kernel).
+The run file records the schedule (``samples_per_period``, ``sampling_interval``,
+``steps_per_sample``), so that the analysis reads it rather than re-inferring it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from sheared.dimensionless import OSCILLATORY, CodeParameters
+from sheared.kernels.protocol import equal_steps
+
+
+class Schedule:
+    """Sampling instants and stroboscopic frames of a run (all exact multiples of an interval)."""
+
+    def __init__(self, config: Mapping[str, Any], params: CodeParameters):
+        if params.protocol == OSCILLATORY:
+            self.per_frame = config["sampling"]["per_period"]
+            self.samples_per_period = self.per_frame
+            self.interval = params.period / self.per_frame
+            self.n_samples = config["length"]["periods"] * self.per_frame
+        else:
+            per_strain = config["sampling"]["per_strain"]
+            self.samples_per_period = 0  # no period
+            self.interval = 1.0 / per_strain
+            self.n_samples = max(1, round(config["length"]["strain"] * per_strain))
+            self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
+        self.scheme = config["integrator"]["scheme"]
+        if self.scheme == "verlet":
+            self.steps_per_sample = int(equal_steps(self.interval, params.dt_max))
+            self.dt = self.interval / self.steps_per_sample
+        else:
+            self.steps_per_sample = 0  # adaptive
+            self.dt = min(config["integrator"]["dt_max"], self.interval)
+        self.n_frames = self.n_samples // self.per_frame + 1
+
+    def time(self, k: int) -> float:
+        """Time of sample k (sample 0 is the initial instant)."""
+        return k * self.interval
