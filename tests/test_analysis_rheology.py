@@ -198,3 +198,21 @@ def test_missing_attribute_names_the_run_file(tmp_path):
     path = write_run(run, tmp_path / "nogamma.nc")
     with pytest.raises(AnalysisError, match=r"nogamma\.nc: cannot compute .*'gamma0'"):
         oscillatory_rheology(path)
+
+
+def test_recorded_schedule_splits_the_periods_as_the_time_stamps_do():
+    """A run file that records samples_per_period is split by it, with the same result as the
+    time stamps give; a sample off the recorded schedule is an error naming it."""
+    run = oscillatory_run(
+        eta_prime=ETA_P, samples_per_period=16, n_periods=5, include_t0=False, stroboscopic=False
+    )
+    inferred = oscillatory_periods(run)
+    recorded = run.copy()
+    recorded.attrs["samples_per_period"] = 16
+    by_schedule = oscillatory_periods(recorded)
+    assert by_schedule["period"].values.tolist() == [1, 2, 3, 4, 5]
+    np.testing.assert_array_equal(by_schedule["eta_prime"].values, inferred["eta_prime"].values)
+    wrong = run.copy()
+    wrong.attrs["samples_per_period"] = 8
+    with pytest.raises(AnalysisError, match=r"sample 0 is not at the instant of the recorded"):
+        oscillatory_periods(wrong)

@@ -235,6 +235,21 @@ def test_run_file_carries_parameters_and_health(tmp_path):
         assert (ds.dt > 0).all() and (ds.max_overlap < 0.05).all()
         frames = ds.contact_frame.values
         assert set(np.unique(frames)) <= {1, 2}
+        # the schedule is recorded, and the imposed motion is the kernels' own
+        assert ds.attrs["samples_per_period"] == 20
+        assert ds.attrs["sampling_interval"] == pytest.approx(2 * np.pi * 0.1 / 20, rel=1e-15)
+        assert ds.attrs["steps_per_sample"] == int(np.ceil(2 * np.pi * 0.1 / 20 / 2e-5 - 1e-9))
+        np.testing.assert_allclose(ds.strain, 0.1 * np.sin(ds.time / 0.1), rtol=0, atol=1e-15)
+        assert isinstance(ds.attrs["Sr"], float) and ds.attrs["Sr"] == 5.0
+
+
+def test_sr_inf_is_a_float_in_the_run_file(tmp_path):
+    config = small_run(tmp_path, Sr="inf", length={"periods": 1}, sampling={"per_period": 4})
+    out = tmp_path / "inf.nc"
+    simulate(config, out)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["Sr"] == math.inf and ds.attrs["hamaker"] == 0.0
+        assert ds.attrs["title"].endswith("Sr = inf")
 
 
 def test_stroboscopic_output_can_be_switched_off(tmp_path):

@@ -25,8 +25,6 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from sheared.kernels.protocol import equal_steps
-
 OSCILLATORY = "oscillatory"
 STEADY = "steady"
 
@@ -42,15 +40,27 @@ def implicit_strain_per_step(gamma0: float, samples_per_period: int, dt_max: flo
     unit 1/(gamma0 omega), so a period is 2 pi gamma0), and the schedule cuts it into the
     fewest equal steps of at most ``dt_max`` (:func:`sheared.kernels.protocol.equal_steps`, as
     the implicit kernel does)."""
+    from sheared.kernels.protocol import equal_steps  # (numba: imported only when needed)
+
     interval = 2.0 * math.pi * gamma0 / samples_per_period
     return interval / equal_steps(interval, dt_max)
 
 
+#: How a config spells Sr = infinity (no attraction); run ids use the same text.
+SR_INF_TEXT = "inf"
+
+
+def sr_value(raw: float | str) -> float:
+    """Sr as a float from its config form, a positive number or "inf" (math.inf). Past the
+    config every layer uses this float: the kernels' parameters and the run file."""
+    return math.inf if raw == SR_INF_TEXT else float(raw)
+
+
 def hamaker_from_sr(sr: float | str, protocol: str, eps2: float) -> float:
     """Hamaker constant A in code units (mu a_1^3 gdot_ref) for the given Sr; 0 for Sr = inf."""
-    if sr == "inf" or (isinstance(sr, float) and math.isinf(sr)):
+    sr = sr_value(sr)
+    if math.isinf(sr):
         return 0.0
-    sr = float(sr)
     if sr <= 0:
         raise ValueError(f"Sr must be positive, got {sr}")
     if protocol == OSCILLATORY:
@@ -73,6 +83,7 @@ class CodeParameters:
     """Everything the kernels need, in code units (a_1 = mu = gdot_ref = 1)."""
 
     protocol: str
+    Sr: float  #: the rate parameter of the config (math.inf: no attraction)
     gamma0: float  #: strain amplitude (oscillatory), else 0
     omega: float  #: angular frequency, = 1/gamma0 (oscillatory), else 0
     rate: float  #: steady shear rate (= 1), or 0 in oscillation
@@ -105,6 +116,7 @@ def code_parameters(run: Mapping[str, Any]) -> CodeParameters:
         gamma0, omega, rate, period = 0.0, 0.0, 1.0, 0.0
     return CodeParameters(
         protocol=protocol,
+        Sr=sr_value(run["Sr"]),
         gamma0=gamma0,
         omega=omega,
         rate=rate,

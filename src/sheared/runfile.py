@@ -248,7 +248,7 @@ def build_run_dataset(
 
     attrs = global_attributes(
         config,
-        f"sheared run: {params.protocol} shear, phi = {config['phi']}, Sr = {config['Sr']}",
+        f"sheared run: {params.protocol} shear, phi = {config['phi']}, Sr = {params.Sr}",
         extra={
             "run_file_version": RUN_FILE_VERSION,
             "protocol": params.protocol,
@@ -258,7 +258,7 @@ def build_run_dataset(
             "gamma0": params.gamma0,
             "omega": params.omega,
             "period": params.period,
-            "Sr": str(config["Sr"]) if config["Sr"] == "inf" else float(config["Sr"]),
+            "Sr": params.Sr,  # a float, math.inf without attraction
             "Sr_definition": sr_definition,
             "hamaker": params.hamaker,
             "k_n": params.k_n,

@@ -557,8 +557,7 @@ def _record_frame(rec, k, state, setup, schedule):
     contacts = kf.list_contacts(
         state.pos,
         setup.radius,
-        state.pairs[0],
-        state.pairs[1],
+        state.pairs,
         int(state.n_pairs[0]),
         setup.box,
         shift,

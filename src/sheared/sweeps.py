@@ -18,6 +18,8 @@ import re
 from collections.abc import Mapping
 from typing import Any
 
+from sheared.dimensionless import sr_value
+
 _NUMBER = r"[0-9.eE+-]+"
 RUN_ID_PATTERNS = {
     "oscillatory": re.compile(
@@ -192,8 +194,7 @@ def snapshot_run_id(config: Mapping[str, Any], phi: float = 0.4) -> str:
 
     def key(rid: str) -> tuple[float, float]:
         values = parse_run_id(rid)
-        sr = math.inf if values["Sr"] == "inf" else float(values["Sr"])
-        return (abs(values["phi"] - phi), sr)
+        return (abs(values["phi"] - phi), sr_value(values["Sr"]))
 
     # min() keeps the first of equal keys, i.e. the first gamma0 and seed in sweep order.
     return min(ids, key=key)

@@ -82,12 +82,19 @@ def _oscillation_parameters(ds: xr.Dataset) -> tuple[float, float, float]:
 
 
 def _assign_periods(ds: xr.Dataset, period: float) -> tuple[np.ndarray, np.ndarray]:
-    """Period index of every sample (0 = none) and the numbers of the complete periods."""
+    """Period index of every sample (0 = none) and the numbers of the complete periods.
+
+    A run file that records its schedule (attribute ``samples_per_period``, written by the
+    simulation) is split by it; older files and synthetic ones are split by their time stamps.
+    """
     t = np.asarray(ds["time"].values, dtype=float)
     if t.size == 0:
         raise AnalysisError(f"{run_source(ds)}: no stress samples")
     if np.any(np.diff(t) <= 0):
         raise AnalysisError(f"{run_source(ds)}: sample times are not strictly increasing")
+    per_period = int(ds.attrs.get("samples_per_period", 0))
+    if per_period > 0:
+        return _periods_of_schedule(ds, t, period, per_period)
     k = np.ceil(t / period - _TIME_TOL).astype(np.int64)
     last_full = int(np.floor(t[-1] / period + _TIME_TOL))
     k[(k < 1) | (k > last_full)] = 0
@@ -116,6 +123,34 @@ def _assign_periods(ds: xr.Dataset, period: float) -> tuple[np.ndarray, np.ndarr
             "uniformly sampled periods"
         )
     return k, numbers
+
+
+def _periods_of_schedule(
+    ds: xr.Dataset, t: np.ndarray, period: float, per_period: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_assign_periods` for a recorded schedule: sample s (from 0) is taken at
+    (s + 1) T / m and belongs to period s // m + 1."""
+    sample = np.arange(t.size)
+    off = np.flatnonzero(np.abs(t - (sample + 1) * (period / per_period)) > _TIME_TOL * period)
+    if off.size:
+        raise AnalysisError(
+            f"{run_source(ds)}: sample {int(off[0])} is not at the instant of the "
+            f"recorded schedule ({per_period} samples per period)"
+        )
+    if per_period < MIN_SAMPLES_PER_PERIOD:
+        raise AnalysisError(
+            f"{run_source(ds)}: {per_period} samples per period; the projection needs at least "
+            f"{MIN_SAMPLES_PER_PERIOD}"
+        )
+    last_full = t.size // per_period
+    if last_full < 1:
+        raise AnalysisError(
+            f"{run_source(ds)}: the samples cover {t[-1] / period:.3g} periods, "
+            "no whole period to project on"
+        )
+    k = sample // per_period + 1
+    k[k > last_full] = 0
+    return k, np.arange(1, last_full + 1)
 
 
 def _check_strain(ds: xr.Dataset, gamma0: float, omega: float) -> None:

@@ -18,7 +18,8 @@ import numpy as np
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
-from sheared.kernels.lees_edwards import pair_vector
+from sheared.kernels.lees_edwards import listed_pair
+from sheared.kernels.neighbours import pair_history
 
 # Columns of the active-pair float table.
 A_NX = 0
@@ -54,16 +55,9 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     their number, the rows in ``special[1:]``).
     Returns the number of active pairs written to the solver's ``act_k`` / ``act``.
     """
-    radius = model[kl.M_RADIUS]
-    params = model[kl.M_PARAMS]
-    flags = model[kl.M_FLAGS]
-    pairs = plist[kl.PL_PAIRS]
-    stretch = plist[kl.PL_STRETCH]
-    touching = plist[kl.PL_TOUCHING]
-    act_k = solver[kl.SV_ACT_K]
-    act = solver[kl.SV_ACT]
-    attraction = solver[kl.SV_ATTRACTION]
-    special = solver[kl.SV_SPECIAL]
+    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    pairs, n_pairs, stretch, touching = pair_history(plist)
+    act_k, act, _, _, _, attraction, special = solver  # layout.SOLVER_FIELDS
     diag = tally[kl.T_DIAG]
     box = params[kf.P_BOX]
     h_outer = params[kf.P_H_OUTER]
@@ -76,11 +70,8 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     n_special = 0
     m = 0
     n_contacts = 0
-    for k in range(plist[kl.PL_N_PAIRS][0]):
-        i = pairs[0, k]
-        j = pairs[1, k]
-        dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
-        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    for k in range(n_pairs):
+        i, j, dx, dy, dz, image, dist = listed_pair(pos, pairs, k, box, shift)
         gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
         if gap >= h_outer:
             if use_friction and touching[k] != 0:
@@ -113,12 +104,7 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
             fnx += fa * nx
             fny += fa * ny
             fnz += fa * nz
-            attraction[i, 0] += fa * nx
-            attraction[i, 1] += fa * ny
-            attraction[i, 2] += fa * nz
-            attraction[j, 0] -= fa * nx
-            attraction[j, 1] -= fa * ny
-            attraction[j, 2] -= fa * nz
+            law.add_pair_force(attraction, i, j, fa * nx, fa * ny, fa * nz)
         if image != 0 or row[A_KN] != 0.0:
             n_special += 1
             special[n_special] = m

@@ -27,7 +27,8 @@ import numpy as np
 from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
 from sheared.kernels.layout import COMPONENTS, CONTRIBUTIONS, STORES
-from sheared.kernels.lees_edwards import pair_vector
+from sheared.kernels.lees_edwards import listed_pair
+from sheared.kernels.neighbours import pair_history
 
 __all__ = ["COMPONENTS", "CONTRIBUTIONS", "STORES"]
 
@@ -315,39 +316,49 @@ def compute_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tal
     (the Verlet step loop does, where it reads the forces anyway).
     Returns (status code, sum_pairs F_x r_y).
     """
-    radius = model[kl.M_RADIUS]
-    params = model[kl.M_PARAMS]
-    flags = model[kl.M_FLAGS]
-    pairs = plist[kl.PL_PAIRS]
-    stretch = plist[kl.PL_STRETCH]
-    touching = plist[kl.PL_TOUCHING]
-    force = out[kl.F_FORCE]
-    torque = out[kl.F_TORQUE]
-    diag = tally[kl.T_DIAG]
-    active = tally[kl.T_ACTIVE]
+    radius, _, _, params, _ = model  # layout.MODEL_FIELDS
+    force, torque, _ = out  # layout.FORCE_OUT_FIELDS
     energy = tally[kl.T_ENERGY]
-    shift, u_shift, gdot = flow
+    gdot = flow[2]
+    box = params[P_BOX]
+    d_drag = stokes_drag(pos, vel, spin, radius, gdot, box, force, torque)
+    status, w_contact, w_vdw, friction, shear_moment = _pair_forces(
+        pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
+    )
+    if not _all_finite(force, torque):
+        return STATUS_NONFINITE, shear_moment
+    energy[E_RATE + E_DRAG] = d_drag
+    energy[E_RATE + E_CONTACT] = w_contact
+    energy[E_RATE + E_VDW] = w_vdw
+    energy[E_FRICTION] += friction
+    if complete:
+        net_power, pair_torque_z = _net_power(pos, vel, spin, radius, gdot, box, force, torque)
+        finish_powers(energy, gdot, shear_moment, net_power, pair_torque_z)
+    return status, shear_moment
+
+
+@nb.njit(cache=True)
+def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally):
+    """The pair terms of :func:`compute_forces`, added to its force and torque. Returns
+    (status, power absorbed by the contacts and by the attraction, Coulomb dissipation of the
+    step, sum_pairs F_x r_y)."""
+    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    pairs, n_pairs, stretch, touching = pair_history(plist)
+    diag = tally[kl.T_DIAG]
+    shift, u_shift, _ = flow
     box = params[P_BOX]
     h_outer = params[P_H_OUTER]
-    use_vdw = (flags & USE_ATTRACTION) != 0
+    use_contact = (flags & USE_CONTACT) != 0
     use_friction = (flags & USE_FRICTION) != 0
     status = STATUS_OK
-    d_drag = stokes_drag(pos, vel, spin, radius, gdot, box, force, torque)
     du = np.empty(3)
     res = np.empty(law.N_LUB)
     lub = np.empty(9)
     ctt = np.empty(8)
     n_contacts = 0
-    # power absorbed by contacts and attraction, Coulomb dissipation, sum_pairs F_x r_y
-    w_contact = 0.0
-    w_vdw = 0.0
-    friction = 0.0
-    shear_moment = 0.0
-    for k in range(plist[kl.PL_N_PAIRS][0]):
-        i = pairs[0, k]
-        j = pairs[1, k]
-        dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
-        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+    w_contact = w_vdw = friction = shear_moment = 0.0
+    for k in range(n_pairs):
+        i, j, dx, dy, dz, image, dist = listed_pair(pos, pairs, k, box, shift)
         gap = dist - radius[i] - radius[j]
         if gap >= h_outer:
             # (a contact cannot open beyond h_outer in one step: no stretch energy to release)
@@ -371,18 +382,12 @@ def compute_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tal
             fy += lub[1]
             fz += lub[2]
         if gap < 0.0:
-            overlap = -gap
             n_contacts += 1
-            active[i] = 1
-            active[j] = 1
-            if record_overlap(diag, i, j, overlap, params):
+            if _touching(k, -gap, geom, du, spin, model, plist, dt, want_stress, out, tally, ctt):
                 status = STATUS_OVERLAP
-            if (flags & USE_CONTACT) != 0:
-                xi = _contact(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, ctt)
-                if xi > diag[D_MAX_STRETCH]:
-                    diag[D_MAX_STRETCH] = xi
+            if use_contact:
                 # -F_C . du - T_i . w_i - T_j . w_j = k_n overlap (du . n) - F_t . v_t
-                w_contact += law.normal_spring(params[P_KN], overlap) * (
+                w_contact += law.normal_spring(params[P_KN], -gap) * (
                     du[0] * nx + du[1] * ny + du[2] * nz
                 )
                 w_contact += ctt[6]
@@ -390,7 +395,6 @@ def compute_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tal
                 fx += ctt[0]
                 fy += ctt[1]
                 fz += ctt[2]
-            touching[k] = 1
         else:
             if touching[k] != 0 and use_friction:
                 # the contact opened: its stretch energy is released (and never used again)
@@ -398,33 +402,44 @@ def compute_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tal
                     params[P_KT], stretch[k, 0], stretch[k, 1], stretch[k, 2]
                 )
             touching[k] = 0
-        if use_vdw:
-            fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
+        if (flags & USE_ATTRACTION) != 0:
+            fa = _attraction(i, j, gap, geom, params, radius, want_stress, out)
             w_vdw -= fa * (du[0] * nx + du[1] * ny + du[2] * nz)
             fx += fa * nx
             fy += fa * ny
             fz += fa * nz
-            if want_stress:
-                add_stress(out[kl.F_STRESS], C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)
-        force[i, 0] += fx
-        force[i, 1] += fy
-        force[i, 2] += fz
-        force[j, 0] -= fx
-        force[j, 1] -= fy
-        force[j, 2] -= fz
+        law.add_pair_force(out[kl.F_FORCE], i, j, fx, fy, fz)
         shear_moment += fx * dy
-
     diag[D_N_CONTACTS] = n_contacts
-    if not _all_finite(force, torque):
-        return STATUS_NONFINITE, shear_moment
-    energy[E_RATE + E_DRAG] = d_drag
-    energy[E_RATE + E_CONTACT] = w_contact
-    energy[E_RATE + E_VDW] = w_vdw
-    energy[E_FRICTION] += friction
-    if complete:
-        net_power, pair_torque_z = _net_power(pos, vel, spin, radius, gdot, box, force, torque)
-        finish_powers(energy, gdot, shear_moment, net_power, pair_torque_z)
-    return status, shear_moment
+    return status, w_contact, w_vdw, friction, shear_moment
+
+
+@nb.njit(cache=True, inline="always")
+def _touching(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, tally, ctt):
+    """Bookkeeping and (contacts on) spring forces of touching pair k, see :func:`_contact`.
+    Returns True if the overlap is beyond the limit P_OVERLAP_LIMIT."""
+    i = plist[kl.PL_PAIRS][0, k]
+    j = plist[kl.PL_PAIRS][1, k]
+    diag = tally[kl.T_DIAG]
+    tally[kl.T_ACTIVE][i] = 1
+    tally[kl.T_ACTIVE][j] = 1
+    beyond = record_overlap(diag, i, j, overlap, model[kl.M_PARAMS])
+    if (model[kl.M_FLAGS] & USE_CONTACT) != 0:
+        xi = _contact(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, ctt)
+        if xi > diag[D_MAX_STRETCH]:
+            diag[D_MAX_STRETCH] = xi
+    plist[kl.PL_TOUCHING][k] = 1
+    return beyond
+
+
+@nb.njit(cache=True, inline="always")
+def _attraction(i, j, gap, geom, params, radius, want_stress, out):
+    """van der Waals force magnitude of pair (i, j) along n; adds its stresslet."""
+    nx, ny, nz, rx, ry, rz = geom
+    fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
+    if want_stress:
+        add_stress(out[kl.F_STRESS], C_VDW, fa * nx, fa * ny, fa * nz, rx, ry, rz, False)
+    return fa
 
 
 @nb.njit(cache=True, inline="always")
@@ -461,12 +476,8 @@ def stored_energy(pos, model, plist, shift):
     pairs (``touching`` as left by the last force evaluation); attraction: the potential of
     :func:`sheared.kernels.pair_laws.vdw_force`, zero at the outer cutoff (``vdw_energy``).
     """
-    radius = model[kl.M_RADIUS]
-    params = model[kl.M_PARAMS]
-    flags = model[kl.M_FLAGS]
-    pairs = plist[kl.PL_PAIRS]
-    stretch = plist[kl.PL_STRETCH]
-    touching = plist[kl.PL_TOUCHING]
+    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    pairs, n_pairs, stretch, touching = pair_history(plist)
     box = params[P_BOX]
     h_outer = params[P_H_OUTER]
     k_n = params[P_KN]
@@ -474,14 +485,10 @@ def stored_energy(pos, model, plist, shift):
     use_contact = (flags & USE_CONTACT) != 0
     use_friction = (flags & USE_FRICTION) != 0
     use_vdw = (flags & USE_ATTRACTION) != 0
-    e_n = 0.0
-    e_t = 0.0
-    e_a = 0.0
-    for k in range(plist[kl.PL_N_PAIRS][0]):
-        i = pairs[0, k]
-        j = pairs[1, k]
-        dx, dy, dz, _ = pair_vector(pos, i, j, box, shift)
-        gap = math.sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j]
+    e_n = e_t = e_a = 0.0  # normal springs, tangential springs, attraction
+    for k in range(n_pairs):
+        i, j, _, _, _, _, dist = listed_pair(pos, pairs, k, box, shift)
+        gap = dist - radius[i] - radius[j]
         if gap >= h_outer:
             continue
         if gap < 0.0 and use_contact:
@@ -494,15 +501,13 @@ def stored_energy(pos, model, plist, shift):
 
 
 @nb.njit(cache=True)
-def list_contacts(pos, radius, pair_i, pair_j, n_pairs, box, shift):
-    """Pairs (i, j), i < j, of the list with surface gap h < 0, as an (M, 2) array."""
+def list_contacts(pos, radius, pairs, n_pairs, box, shift):
+    """Pairs (i, j), i < j, of the list ``pairs`` with surface gap h < 0, as an (M, 2) array."""
     out = np.empty((n_pairs, 2), dtype=np.int64)
     m = 0
     for k in range(n_pairs):
-        i = pair_i[k]
-        j = pair_j[k]
-        dx, dy, dz, _ = pair_vector(pos, i, j, box, shift)
-        if math.sqrt(dx * dx + dy * dy + dz * dz) < radius[i] + radius[j]:
+        i, j, _, _, _, _, dist = listed_pair(pos, pairs, k, box, shift)
+        if dist < radius[i] + radius[j]:
             out[m, 0] = i
             out[m, 1] = j
             m += 1

@@ -39,7 +39,7 @@ from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
 from sheared.kernels.lees_edwards import wrap_into_box
-from sheared.kernels.neighbours import refresh_pair_list
+from sheared.kernels.neighbours import pair_history, refresh_pair_list
 from sheared.kernels.protocol import equal_steps, lees_edwards_shift, shear_rate
 from sheared.kernels.stage import (
     C_DT_MAX,
@@ -145,7 +145,7 @@ def advance_implicit(
             return status, dt
         t_new = t_end if last else t + dt
         status = heun_step(
-            t, t_new, dt, m, pos, vel, model, shear, control, plist, solver, tally, heun
+            (t, t_new, dt), m, pos, vel, model, shear, control, plist, solver, tally, heun
         )
         if status != kf.STATUS_OK:
             return status, dt
@@ -224,10 +224,12 @@ def allowed_step(solver, m, pairs, vel, pos, box, gdot, tol, h_inner):
 
 
 @nb.njit(cache=True)
-def heun_step(t, t_new, dt, m, pos, vel, model, shear, control, plist, solver, tally, heun):
+def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, heun):
     """The rest of a Heun step whose first stage :func:`fit_step` solved: predictor,
     corrector stage at (x*, t_new), the energy trapezoid, the averaged stretches and the
-    position update. Returns a status."""
+    position update. ``times`` = (t, t_new, dt); ``m`` the first stage's active pairs.
+    Returns a status."""
+    t, t_new, dt = times
     pairs = plist[kl.PL_PAIRS]
     energy = tally[kl.T_ENERGY]
     gdot = shear_rate(t, shear)
@@ -274,8 +276,7 @@ def predict(dt, m, pos, vel, model, plist, solver, tally, heun):
     dt^2 |du_t|^2 / 2d, which at large steps exceeds the contact overlaps themselves and
     would bias the corrector's springs.
     """
-    pairs = plist[kl.PL_PAIRS]
-    stretch = plist[kl.PL_STRETCH]
+    pairs, n_pairs, stretch, _ = pair_history(plist)
     radius = model[kl.M_RADIUS]
     act_k = solver[kl.SV_ACT_K]
     act = solver[kl.SV_ACT]
@@ -286,7 +287,6 @@ def predict(dt, m, pos, vel, model, plist, solver, tally, heun):
         k = act_k[p]
         gap_pred[k] = row[ka.A_GAP] - dt * ka.closing_speed(row, vel, pairs[0, k], pairs[1, k])
         gap_now[k] = row[ka.A_GAP]
-    n_pairs = plist[kl.PL_N_PAIRS][0]
     heun[H_STRETCH_OLD][:n_pairs] = stretch[:n_pairs]
     ka.store_slip(act, act_k, m, pairs, radius, vel, heun[H_SLIP], 0)
     if (model[kl.M_FLAGS] & kf.USE_FRICTION) != 0:

@@ -50,6 +50,16 @@ def pair_vector(pos, i, j, box, shift):
     return dx, dy, dz, image
 
 
+@nb.njit(cache=True, inline="always")
+def listed_pair(pos, pairs, k, box, shift):
+    """Pair k of a pair list ``pairs`` (2, capacity): (i, j, dx, dy, dz, image, distance),
+    with the nearest-image vector of :func:`pair_vector`."""
+    i = pairs[0, k]
+    j = pairs[1, k]
+    dx, dy, dz, image = pair_vector(pos, i, j, box, shift)
+    return i, j, dx, dy, dz, image, math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
 @nb.njit(cache=True)
 def wrap_into_box(pos, vel, vel_pred, box, shift, u_shift):
     """Map every particle back into [0, L)^3, applying the Lees-Edwards jump across y faces.

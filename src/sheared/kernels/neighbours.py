@@ -127,6 +127,13 @@ def carry_pair_state(
             flag[b] = 0
 
 
+@nb.njit(cache=True, inline="always")
+def pair_history(plist):
+    """(pairs, number of listed pairs, stretch, touching) of a pair-list state: the fields the
+    force kernels read (any tuple whose first four fields are layout.PAIR_LIST_FIELDS')."""
+    return plist[kl.PL_PAIRS], plist[kl.PL_N_PAIRS][0], plist[kl.PL_STRETCH], plist[kl.PL_TOUCHING]
+
+
 @nb.njit(cache=True)
 def rebuild_pairs(pos, box, shift, r_list, plist):
     """Rebuild the pair list of ``plist`` in place, carrying tangential history.

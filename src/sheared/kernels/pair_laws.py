@@ -88,30 +88,25 @@ def lubrication_action(res, nx, ny, nz, du, wi, wj, out):
     out[0] = -(x_a * un * nx + y_a * utx) + y_b_ii * cix + y_b_ji * cjx
     out[1] = -(x_a * un * ny + y_a * uty) + y_b_ii * ciy + y_b_ji * cjy
     out[2] = -(x_a * un * nz + y_a * utz) + y_b_ii * ciz + y_b_ji * cjz
-    dnx, dny, dnz = cross(du[0], du[1], du[2], nx, ny, nz)
-    # tangential projections of the spin combinations
+    dn = cross(du[0], du[1], du[2], nx, ny, nz)
+    out[3], out[4], out[5] = lubrication_torque(y_b_ii, dn, y_c_ii, wi, y_c_ij, wj, nx, ny, nz)
+    out[6], out[7], out[8] = lubrication_torque(y_b_ji, dn, y_c_jj, wj, y_c_ij, wi, nx, ny, nz)
+
+
+@nb.njit(cache=True, inline="always")
+def lubrication_torque(y_b, dn, y_c_self, w_self, y_c_other, w_other, nx, ny, nz):
+    """Lubrication torque on one sphere of a pair: -Y_B (du x n) - (1 - n n)(Y_C w_self +
+    Y_C' w_other), ``dn = du x n`` (du = u_i - u_j for both spheres), Y_B = Y_B_ii or Y_B_ji,
+    (Y_C, Y_C') = (Y_C_ii, Y_C_ij) for i and (Y_C_jj, Y_C_ij) for j."""
     sx, sy, sz = tangential_part(
-        y_c_ii * wi[0] + y_c_ij * wj[0],
-        y_c_ii * wi[1] + y_c_ij * wj[1],
-        y_c_ii * wi[2] + y_c_ij * wj[2],
+        y_c_self * w_self[0] + y_c_other * w_other[0],
+        y_c_self * w_self[1] + y_c_other * w_other[1],
+        y_c_self * w_self[2] + y_c_other * w_other[2],
         nx,
         ny,
         nz,
     )
-    out[3] = -y_b_ii * dnx - sx
-    out[4] = -y_b_ii * dny - sy
-    out[5] = -y_b_ii * dnz - sz
-    sx, sy, sz = tangential_part(
-        y_c_ij * wi[0] + y_c_jj * wj[0],
-        y_c_ij * wi[1] + y_c_jj * wj[1],
-        y_c_ij * wi[2] + y_c_jj * wj[2],
-        nx,
-        ny,
-        nz,
-    )
-    out[6] = -y_b_ji * dnx - sx
-    out[7] = -y_b_ji * dny - sy
-    out[8] = -y_b_ji * dnz - sz
+    return -y_b * dn[0] - sx, -y_b * dn[1] - sy, -y_b * dn[2] - sz
 
 
 # --------------------------------------------------------------------------------------------
@@ -187,6 +182,17 @@ def vdw_energy(hamaker, a_i, a_j, gap, eps, h_outer):
 # --------------------------------------------------------------------------------------------
 # Vector helpers
 # --------------------------------------------------------------------------------------------
+
+
+@nb.njit(cache=True, inline="always")
+def add_pair_force(out, i, j, fx, fy, fz):
+    """out[i] += F, out[j] -= F for the force F on i by j (columns 0-2 of ``out``)."""
+    out[i, 0] += fx
+    out[i, 1] += fy
+    out[i, 2] += fz
+    out[j, 0] -= fx
+    out[j, 1] -= fy
+    out[j, 2] -= fz
 
 
 @nb.njit(cache=True, inline="always")

@@ -60,21 +60,11 @@ def pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
     fx += y_b_ii * cix + y_b_ji * cjx
     fy += y_b_ii * ciy + y_b_ji * cjy
     fz += y_b_ii * ciz + y_b_ji * cjz
-    dnx, dny, dnz = law.cross(dux, duy, duz, nx, ny, nz)
-    sx, sy, sz = law.tangential_part(
-        y_c_ii * wix + y_c_ij * wjx, y_c_ii * wiy + y_c_ij * wjy, y_c_ii * wiz + y_c_ij * wjz,
-        nx, ny, nz,
-    )  # fmt: skip
-    tix = -y_b_ii * dnx - sx
-    tiy = -y_b_ii * dny - sy
-    tiz = -y_b_ii * dnz - sz
-    sx, sy, sz = law.tangential_part(
-        y_c_ij * wix + y_c_jj * wjx, y_c_ij * wiy + y_c_jj * wjy, y_c_ij * wiz + y_c_jj * wjz,
-        nx, ny, nz,
-    )  # fmt: skip
-    tjx = -y_b_ji * dnx - sx
-    tjy = -y_b_ji * dny - sy
-    tjz = -y_b_ji * dnz - sz
+    dn = law.cross(dux, duy, duz, nx, ny, nz)
+    wi = (wix, wiy, wiz)
+    wj = (wjx, wjy, wjz)
+    tix, tiy, tiz = law.lubrication_torque(y_b_ii, dn, y_c_ii, wi, y_c_ij, wj, nx, ny, nz)
+    tjx, tjy, tjz = law.lubrication_torque(y_b_ji, dn, y_c_jj, wj, y_c_ij, wi, nx, ny, nz)
     if kt_dt > 0.0:
         wx, wy, wz = law.contact_spin(a_i, wix, wiy, wiz, a_j, wjx, wjy, wjz)
         px, py, pz = law.tangential_slip(dux, duy, duz, wx, wy, wz, nx, ny, nz)
@@ -125,12 +115,7 @@ def apply_resistance(x, radius, act_k, act, m, pairs, y):
             x[j, 4],
             x[j, 5],
         )
-        y[i, 0] -= fx
-        y[i, 1] -= fy
-        y[i, 2] -= fz
-        y[j, 0] += fx
-        y[j, 1] += fy
-        y[j, 2] += fz
+        law.add_pair_force(y, j, i, fx, fy, fz)  # y = -F: minus the force on i
         y[i, 3] -= tix
         y[i, 4] -= tiy
         y[i, 5] -= tiz
@@ -186,12 +171,7 @@ def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
             b[j, 3] += ojx
             b[j, 4] += ojy
             b[j, 5] += ojz
-        b[i, 0] += fx
-        b[i, 1] += fy
-        b[i, 2] += fz
-        b[j, 0] -= fx
-        b[j, 1] -= fy
-        b[j, 2] -= fz
+        law.add_pair_force(b, i, j, fx, fy, fz)
 
 
 @nb.njit(cache=True)

@@ -49,13 +49,10 @@ def solve_stage(
     dt = 0 the springs are explicit (the instantaneous force balance of a sampling instant).
     ``gap_override`` see :func:`sheared.kernels.active_set.collect_pairs`.
     Returns (status, number of active pairs)."""
-    radius = model[kl.M_RADIUS]
-    params = model[kl.M_PARAMS]
-    flags = model[kl.M_FLAGS]
+    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
     pairs = plist[kl.PL_PAIRS]
     stretch = plist[kl.PL_STRETCH]
-    act_k = solver[kl.SV_ACT_K]
-    act = solver[kl.SV_ACT]
+    act_k, act, blocks, work, rhs, _, _ = solver  # layout.SOLVER_FIELDS
     stats = tally[kl.T_STATS]
     box = params[kf.P_BOX]
     use_friction = (flags & kf.USE_FRICTION) != 0
@@ -66,19 +63,19 @@ def solve_stage(
         return kf.STATUS_OVERLAP, m
     ka.set_spring_terms(act, act_k, m, dt, params[kf.P_KT], use_friction, stretch)
     for sweep in range(MAX_SWEEPS):
-        build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, solver[kl.SV_RHS])
+        build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
         iters, residual = solve_velocities(
             radius,
             act_k,
             act,
             m,
             pairs,
-            solver[kl.SV_RHS],
+            rhs,
             vel,
-            solver[kl.SV_BLOCKS],
+            blocks,
             control[C_CG_TOL],
             int(control[C_CG_MAXITER]),
-            solver[kl.SV_WORK],
+            work,
             refactor and sweep == 0,
         )
         if iters < 0:

@@ -121,13 +121,7 @@ def advance(n_steps, t_start, dt, motion, model, inertia, shear, plist, out, tal
 def _drift(dt, gdot_mid, motion, disp, box):
     """Positions to x(n+1), predicted velocities and spins v(n+1/2); the non-affine
     displacements since the last list build. Returns the largest |disp|^2."""
-    pos = motion[kl.V_POS]
-    vel = motion[kl.V_VEL]
-    acc = motion[kl.V_ACC]
-    spin = motion[kl.V_SPIN]
-    ang_acc = motion[kl.V_ANG_ACC]
-    vel_pred = motion[kl.V_VEL_PRED]
-    spin_pred = motion[kl.V_SPIN_PRED]
+    pos, vel, spin, acc, ang_acc, vel_pred, spin_pred = motion  # layout.MOTION_FIELDS
     half = 0.5 * box
     max_disp2 = 0.0
     for i in range(pos.shape[0]):
@@ -151,20 +145,11 @@ def _kick(dt, gdot, gdot_rate, motion, model, inertia, out, box):
     """Velocities and spins to v(n+1) from the new forces; returns the per-sphere power sums
     at the predicted velocities (relative ones: ux, wz): the inertial power (see
     :func:`inertial_power`) and those that :func:`finish_powers` needs."""
-    pos = motion[kl.V_POS]
-    vel = motion[kl.V_VEL]
-    spin = motion[kl.V_SPIN]
-    acc = motion[kl.V_ACC]
-    ang_acc = motion[kl.V_ANG_ACC]
-    vel_pred = motion[kl.V_VEL_PRED]
-    spin_pred = motion[kl.V_SPIN_PRED]
+    pos, vel, spin, acc, ang_acc, vel_pred, spin_pred = motion  # layout.MOTION_FIELDS
+    mass, moment, inv_mass, inv_moment = inertia  # layout.INERTIA_FIELDS
     force = out[kl.F_FORCE]
     torque = out[kl.F_TORQUE]
     radius = model[kl.M_RADIUS]
-    mass = inertia[kl.I_MASS]
-    moment = inertia[kl.I_MOMENT]
-    inv_mass = inertia[kl.I_INV_MASS]
-    inv_moment = inertia[kl.I_INV_MOMENT]
     half = 0.5 * box
     p_inertial = 0.0
     net_power = 0.0
