@@ -21,27 +21,25 @@ from pathlib import Path
 
 from sheared.simulation import simulate
 
+_BASE = {
+    "phi": 0.45,
+    "protocol": "oscillatory",
+    "gamma0": 0.05,
+    "Sr": 1.0,
+    "mu_c": 0.5,
+    "seed": 2,
+}
 CASES = {
     "implicit_N500_5periods": {
+        **_BASE,
         "N": 500,
-        "phi": 0.45,
-        "protocol": "oscillatory",
-        "gamma0": 0.05,
-        "Sr": 1.0,
-        "mu_c": 0.5,
-        "seed": 2,
         "length": {"periods": 5},
         "integrator": {"scheme": "implicit"},
         "sampling": {"per_period": 20},
     },
     "verlet_N100_3periods": {
+        **_BASE,
         "N": 100,
-        "phi": 0.45,
-        "protocol": "oscillatory",
-        "gamma0": 0.05,
-        "Sr": 1.0,
-        "mu_c": 0.5,
-        "seed": 2,
         "length": {"periods": 3},
         "integrator": {"scheme": "verlet", "St": 0.05, "dt": 2e-5},
         "sampling": {"per_period": 10},

@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 import xarray as xr
 from forcefield import ForceField
-from test_simulation import base_config
+from test_simulation import base_config, initialised_stepper
 
 from sheared.config import ConfigError
-from sheared.dimensionless import code_parameters
 from sheared.kernels import forces as kf
 from sheared.kernels import pair_laws as law
 from sheared.kernels import protocol as kp
@@ -25,7 +24,7 @@ from sheared.kernels.sampling import sample_state
 from sheared.kernels.stage import stage_power
 from sheared.packing import Packing, write_seed_file
 from sheared.runfile import energy_imbalance
-from sheared.simulation import Schedule, Setup, State, Stepper, load_run_config, simulate
+from sheared.simulation import simulate
 
 
 def drag_of(pos, vel, spin, radius, box, gdot):
@@ -122,12 +121,7 @@ def pair_run(tmp_path, a_j, across_faces, *, t=0.3):
         mu_c=0.0,
         integrator={"scheme": "implicit", "cg_tolerance": 1e-13},
     )
-    run = load_run_config(config)
-    params = code_parameters(run)
-    setup = Setup(packing, params, run)
-    state = State(packing, setup.capacity)
-    stepper = Stepper(setup, state, Schedule(run, params))
-    stepper.initialise()
+    setup, state, stepper = initialised_stepper(config, packing)
     shift_t, u_shift = kp.lees_edwards_shift(t, box, setup.shear)
     assert shift_t == pytest.approx(shift)
     state.n_pairs[0] = build_pair_list(

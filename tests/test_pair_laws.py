@@ -11,9 +11,8 @@ import math
 
 import numpy as np
 import pytest
-from test_simulation import base_config
+from test_simulation import base_config, initialised_stepper
 
-from sheared.dimensionless import code_parameters
 from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
@@ -23,7 +22,6 @@ from sheared.kernels import resistance as kr
 from sheared.kernels.sampling import add_pair_stresslets
 from sheared.kernels.solver import pair_response
 from sheared.packing import Packing, write_seed_file
-from sheared.simulation import Schedule, Setup, State, Stepper, load_run_config
 
 
 def test_stokes_drag_coefficients():
@@ -137,12 +135,7 @@ def three_sphere_state(tmp_path):
         integrator={"scheme": "implicit"},
         limits={"max_overlap": 0.5},
     )
-    run = load_run_config(config)
-    params = code_parameters(run)
-    setup = Setup(packing, params, run)
-    state = State(packing, setup.capacity)
-    stepper = Stepper(setup, state, Schedule(run, params))
-    stepper.initialise()
+    setup, state, stepper = initialised_stepper(config, packing)
     return setup, state, stepper
 
 

@@ -10,9 +10,19 @@ import xarray as xr
 from scipy.integrate import solve_ivp
 
 from sheared.config import ConfigError
+from sheared.dimensionless import code_parameters
 from sheared.kernels import resistance as kr
 from sheared.packing import Packing, write_seed_file
-from sheared.simulation import SimulationError, checkpoint_path, load_run_config, simulate
+from sheared.simulation import (
+    Schedule,
+    Setup,
+    SimulationError,
+    State,
+    Stepper,
+    checkpoint_path,
+    load_run_config,
+    simulate,
+)
 
 
 def lattice_seed(tmp_path, box=20.0, per_side=2, name="lattice.dat"):
@@ -39,6 +49,17 @@ def base_config(seed_file, packing, **overrides):
         else:
             config[key] = value
     return config
+
+
+def initialised_stepper(config, packing):
+    """(Setup, State, Stepper) of a run config, initialised at t = 0 (for kernel tests)."""
+    run = load_run_config(config)
+    params = code_parameters(run)
+    setup = Setup(packing, params, run)
+    state = State(packing, setup.capacity)
+    stepper = Stepper(setup, state, Schedule(run, params))
+    stepper.initialise()
+    return setup, state, stepper
 
 
 def project(ds, contribution=None):
@@ -244,7 +265,7 @@ def test_run_file_carries_parameters_and_health(tmp_path):
 
 
 def test_sr_inf_is_a_float_in_the_run_file(tmp_path):
-    config = small_run(tmp_path, Sr="inf", length={"periods": 1}, sampling={"per_period": 4})
+    config = small_run(tmp_path, Sr="inf", length={"periods": 1}, sampling={"per_period": 8})
     out = tmp_path / "inf.nc"
     simulate(config, out)
     with xr.open_dataset(out) as ds:
