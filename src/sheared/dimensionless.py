@@ -25,6 +25,8 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from sheared.steps import equal_steps
+
 OSCILLATORY = "oscillatory"
 STEADY = "steady"
 
@@ -38,10 +40,8 @@ def implicit_strain_per_step(gamma0: float, samples_per_period: int, dt_max: flo
     """Strain per step of the implicit integrator at the peak rate, in oscillation, where no
     close pair shortens it: a sampling interval spans 2 pi gamma0 / samples of strain (time
     unit 1/(gamma0 omega), so a period is 2 pi gamma0), and the schedule cuts it into the
-    fewest equal steps of at most ``dt_max`` (:func:`sheared.kernels.protocol.equal_steps`, as
-    the implicit kernel does)."""
-    from sheared.kernels.protocol import equal_steps  # (numba: imported only when needed)
-
+    fewest equal steps of at most ``dt_max`` (:func:`sheared.steps.equal_steps`, as the
+    implicit kernel does)."""
     interval = 2.0 * math.pi * gamma0 / samples_per_period
     return interval / equal_steps(interval, dt_max)
 

@@ -1,7 +1,7 @@
 """The sampling schedule of a run: sampling instants, stroboscopic frames and fixed steps.
 
 All instants are exact multiples of one sampling interval. The steps inside an interval are
-cut by :func:`sheared.kernels.protocol.equal_steps`, the one step-schedule rule of the package
+cut by :func:`sheared.steps.equal_steps`, the one step-schedule rule of the package
 (the Verlet scheme's fixed step here, the implicit scheme's adaptive steps in its kernel).
 The run file records the schedule (``samples_per_period``, ``sampling_interval``,
 ``steps_per_sample``), so that the analysis reads it rather than re-inferring it.
@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from sheared.dimensionless import OSCILLATORY, CodeParameters
-from sheared.kernels.protocol import equal_steps
+from sheared.steps import equal_steps
 
 
 class Schedule:
@@ -33,7 +33,7 @@ class Schedule:
             self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
         self.scheme = config["integrator"]["scheme"]
         if self.scheme == "verlet":
-            self.steps_per_sample = int(equal_steps(self.interval, params.dt_max))
+            self.steps_per_sample = equal_steps(self.interval, params.dt_max)
             self.dt = self.interval / self.steps_per_sample
         else:
             self.steps_per_sample = 0  # adaptive

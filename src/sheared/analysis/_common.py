@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from sheared.kernels.layout import COMPONENTS, CONTRIBUTIONS
+from sheared.labels import COMPONENTS, CONTRIBUTIONS
 
 #: What the functions accept as a run: an open dataset or the path of a run file.
 RunLike = xr.Dataset | str | os.PathLike[str]

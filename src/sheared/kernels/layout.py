@@ -8,6 +8,11 @@ Python driver (simulation.py) builds them once per run from the arrays of its ``
 
 from __future__ import annotations
 
+# the names of the accumulators' entries, defined with the run file's coordinates
+from sheared.labels import COMPONENTS, CONTRIBUTIONS, STORES
+
+__all__ = ["COMPONENTS", "CONTRIBUTIONS", "STORES"]
+
 #: The model: what fixes the forces of a run (``model`` tuple).
 #: radius (N,), species (N,) int, lubrication table (S, S, resistance.N_TABLE),
 #: params (forces.N_PARAMS), interaction flags (int, forces.USE_* bits).
@@ -71,11 +76,3 @@ I_MASS, I_MOMENT, I_INV_MASS, I_INV_MOMENT = range(len(INERTIA_FIELDS))
 #: energy balance.
 SOLVER_FIELDS = ("act_k", "act", "blocks", "work", "rhs", "attraction", "special")
 SV_ACT_K, SV_ACT, SV_BLOCKS, SV_WORK, SV_RHS, SV_ATTRACTION, SV_SPECIAL = range(len(SOLVER_FIELDS))
-
-#: Stress contributions: the first axis of the stress accumulator and the run file's
-#: ``contribution`` coordinate (forces.C_* are their indices). Read by the analysis too.
-CONTRIBUTIONS = ("stk", "lub", "ctt", "vdw")
-#: Stress tensor components, in the order of the last axis (``xy = F_x r_y``).
-COMPONENTS = ("xx", "yy", "zz", "xy", "xz", "yz")
-#: Energy stores (forces.S_* indices) of the run file's ``store`` coordinate.
-STORES = ("spring_normal", "spring_tangential", "vdw", "kinetic")

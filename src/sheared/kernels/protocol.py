@@ -17,6 +17,8 @@ import math
 import numba as nb
 import numpy as np
 
+from sheared.steps import equal_steps as _equal_steps
+
 # Shear protocols (the value of shear[S_PROTOCOL]).
 STEADY, OSCILLATORY = range(2)
 
@@ -85,15 +87,8 @@ def protocol_series(times, shear):
     return strain, rate, total
 
 
-@nb.njit(cache=True)
-def equal_steps(span, dt_target):
-    """Fewest equal steps of at most ``dt_target`` that cover ``span`` (at least one).
-
-    The relative slack 1e-12 keeps a span that is a whole multiple of ``dt_target`` up to
-    rounding at that multiple. Every step schedule of the package is this one: the Verlet
-    steps per sample, the implicit steps of an interval, and the report's strain per step.
-    """
-    return max(1, math.ceil(span / dt_target * (1.0 - 1e-12)))
+#: :func:`sheared.steps.equal_steps` compiled for the kernels (one rule, one definition).
+equal_steps = nb.njit(cache=True)(_equal_steps)
 
 
 def shear_vector(
