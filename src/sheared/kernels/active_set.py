@@ -55,10 +55,12 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     their number, the rows in ``special[1:]``).
     Returns the number of active pairs written to the solver's ``act_k`` / ``act``.
     """
-    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    radius, species, lub_table, params, flags = model  # layout.MODEL_FIELDS
     pairs, n_pairs, stretch, touching = pair_history(plist)
     act_k, act, _, _, _, attraction, special = solver  # layout.SOLVER_FIELDS
-    diag = tally[kl.T_DIAG]
+    diag, active, _, _ = tally  # layout.TALLY_FIELDS
+    h_inner = params[kf.P_H_INNER]
+    use_lub = (flags & kf.USE_LUBRICATION) != 0
     box = params[kf.P_BOX]
     h_outer = params[kf.P_H_OUTER]
     k_t = params[kf.P_KT]
@@ -82,7 +84,11 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
         ny = dy / dist
         nz = dz / dist
         row = act[m]
-        _reset_row(row, nx, ny, nz, gap, image * u_shift, model, i, j, res)
+        _reset_row(row, nx, ny, nz, gap, image * u_shift)
+        if use_lub:
+            law.lubrication_scalars(lub_table[species[i], species[j]], gap, h_inner, res)
+            for c in range(law.N_LUB):
+                row[A_RES + c] = res[c]
         fnx = 0.0
         fny = 0.0
         fnz = 0.0
@@ -90,7 +96,9 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
             diag[kf.D_MIN_GAP] = gap
         if gap < 0.0:
             n_contacts += 1
-            fnx, fny, fnz = _contact_row(row, k, i, j, -gap, model, plist, tally)
+            fnx, fny, fnz = _contact_row(
+                row, k, i, j, -gap, params, flags, stretch, touching, active, diag
+            )
             touching[k] = 1
         else:
             if use_friction and touching[k] != 0:
@@ -120,26 +128,15 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
 
 
 @nb.njit(cache=True, inline="always")
-def _reset_row(row, nx, ny, nz, gap, offset, model, i, j, res):
-    """Geometry and lubrication scalars of a fresh active row; forces and springs zeroed."""
+def _reset_row(row, nx, ny, nz, gap, offset):
+    """Geometry of a fresh active row; lubrication scalars, forces and springs zeroed."""
     row[A_NX] = nx
     row[A_NY] = ny
     row[A_NZ] = nz
     row[A_GAP] = gap
     row[A_OFF] = offset
-    if (model[kl.M_FLAGS] & kf.USE_LUBRICATION) != 0:
-        species = model[kl.M_SPECIES]
-        law.lubrication_scalars(
-            model[kl.M_LUB_TABLE][species[i], species[j]],
-            gap,
-            model[kl.M_PARAMS][kf.P_H_INNER],
-            res,
-        )
-        for c in range(law.N_LUB):
-            row[A_RES + c] = res[c]
-    else:
-        for c in range(law.N_LUB):
-            row[A_RES + c] = 0.0
+    for c in range(law.N_LUB):
+        row[A_RES + c] = 0.0
     row[A_FT] = 0.0
     row[A_FT + 1] = 0.0
     row[A_FT + 2] = 0.0
@@ -149,15 +146,14 @@ def _reset_row(row, nx, ny, nz, gap, offset, model, i, j, res):
 
 
 @nb.njit(cache=True, inline="always")
-def _contact_row(row, k, i, j, overlap, model, plist, tally):
+def _contact_row(row, k, i, j, overlap, params, flags, stretch, touching, active, diag):
     """Diagnostics and explicit spring forces of a touching pair's row; returns the normal
     spring force on i (the tangential one goes to A_FT). New contacts start unstretched; the
-    stretch of an old one is projected onto the current tangent plane."""
-    params = model[kl.M_PARAMS]
-    flags = model[kl.M_FLAGS]
-    tally[kl.T_ACTIVE][i] = 1
-    tally[kl.T_ACTIVE][j] = 1
-    kf.record_overlap(tally[kl.T_DIAG], i, j, overlap, params)
+    stretch of an old one is projected onto the current tangent plane. (Arrays, not the state
+    tuples, per pair: taking an array out of a tuple costs a reference count.)"""
+    active[i] = 1
+    active[j] = 1
+    kf.record_overlap(diag, i, j, overlap, params)
     fnx = 0.0
     fny = 0.0
     fnz = 0.0
@@ -173,8 +169,7 @@ def _contact_row(row, k, i, j, overlap, model, plist, tally):
     fny -= law.normal_spring(k_n, overlap) * ny
     fnz -= law.normal_spring(k_n, overlap) * nz
     if (flags & kf.USE_FRICTION) != 0:
-        stretch = plist[kl.PL_STRETCH]
-        if plist[kl.PL_TOUCHING][k] == 0:
+        if touching[k] == 0:
             stretch[k, 0] = 0.0
             stretch[k, 1] = 0.0
             stretch[k, 2] = 0.0
@@ -311,14 +306,14 @@ def update_stretch(act, act_k, m, pairs, radius, vel, stretch, dt, k_t, tally):
 
     A contact opened by the active set loses its stretch; the energy it held goes to
     ``energy[E_FRICTION]``. Call only with friction on."""
-    diag = tally[kl.T_DIAG]
+    diag, _, energy, _ = tally  # layout.TALLY_FIELDS
     for p in range(m):
         row = act[p]
         if row[A_KN] == 0.0:
             continue
         k = act_k[p]
         if row[A_KT_DT] == CONTACT_OPENED:
-            tally[kl.T_ENERGY][kf.E_FRICTION] += clear_stretch(stretch, k, k_t)
+            energy[kf.E_FRICTION] += clear_stretch(stretch, k, k_t)
         elif row[A_KT_DT] == CONTACT_SLIDING:
             stretch[k, 0] = -row[A_FT] / k_t
             stretch[k, 1] = -row[A_FT + 1] / k_t

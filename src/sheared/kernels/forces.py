@@ -138,58 +138,41 @@ def record_overlap(diag, i, j, overlap, params):
 
 
 @nb.njit(cache=True, inline="always")
-def _contact(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, ctt):
-    """Normal spring plus Coulomb stick/slide tangential spring of touching pair k.
-
-    ``geom`` = (nx, ny, nz, rx, ry, rz). Adds the torques n x F_t (a_i on i, a_j on j) and,
-    with ``want_stress``, the contact stresslet. ``ctt``: out[0:3] the force on i, [3:6] the
-    tangential force, [6] the power it absorbs (-F_t . v_t) and [7] the Coulomb dissipation
-    of this step of length ``dt`` (nonzero only when the contact slides: the tangential work
-    minus the change of the stretch energy, which is never negative). Updates the stretch of
-    pair k in place; returns |xi| after the update.
+def _contact(
+    pair, overlap, geom, du, spin, radius, params, use_friction, stretch, touched, dt, ctt
+):
+    """Normal spring plus Coulomb stick/slide tangential spring of touching pair ``pair`` =
+    (k, i, j), ``geom`` = (nx, ny, nz, rx, ry, rz), ``touched``: whether it touched at the last
+    evaluation. ``ctt``: [0:3] the force on i, [3:6] the tangential force, [6] the power it
+    absorbs (-F_t . v_t) and [7] the Coulomb dissipation of this step of length ``dt``
+    (nonzero only when the contact slides: the tangential work minus the change of the
+    stretch energy, which is never negative). Updates the stretch of pair k in place; returns
+    |xi| after the update. (Arrays, not the state tuples, are passed per pair: taking an
+    array out of a tuple costs a reference count in the innermost loop.)
     """
-    nx, ny, nz, rx, ry, rz = geom
-    params = model[kl.M_PARAMS]
+    nx, ny, nz, _, _, _ = geom
     fn = law.normal_spring(params[P_KN], overlap)
     ctt[0] = -fn * nx
     ctt[1] = -fn * ny
     ctt[2] = -fn * nz
     for c in range(3, 8):
         ctt[c] = 0.0
-    xi = 0.0
-    if (model[kl.M_FLAGS] & USE_FRICTION) != 0:
-        xi = _tangential_spring(k, fn, nx, ny, nz, du, spin, model, plist, dt, ctt)
-    i = plist[kl.PL_PAIRS][0, k]
-    j = plist[kl.PL_PAIRS][1, k]
-    torque = out[kl.F_TORQUE]
-    radius = model[kl.M_RADIUS]
-    # n x F_t, same sign on both spheres
-    tx, ty, tz = law.cross(nx, ny, nz, ctt[3], ctt[4], ctt[5])
-    torque[i, 0] += radius[i] * tx
-    torque[i, 1] += radius[i] * ty
-    torque[i, 2] += radius[i] * tz
-    torque[j, 0] += radius[j] * tx
-    torque[j, 1] += radius[j] * ty
-    torque[j, 2] += radius[j] * tz
-    if want_stress:
-        add_stress(out[kl.F_STRESS], C_CTT, ctt[0], ctt[1], ctt[2], rx, ry, rz, False)
-    return xi
-
-
-@nb.njit(cache=True, inline="always")
-def _tangential_spring(k, fn, nx, ny, nz, du, spin, model, plist, dt, ctt):
-    """The tangential spring of :func:`_contact` (friction on); a new contact starts
-    unstretched. Returns |xi| after the update."""
-    stretch = plist[kl.PL_STRETCH]
-    if plist[kl.PL_TOUCHING][k] == 0:
+    if not use_friction:
+        return 0.0
+    k = pair[0]
+    if not touched:
+        # A new contact starts unstretched.
         stretch[k, 0] = 0.0
         stretch[k, 1] = 0.0
         stretch[k, 2] = 0.0
         return 0.0
-    params = model[kl.M_PARAMS]
-    radius = model[kl.M_RADIUS]
-    i = plist[kl.PL_PAIRS][0, k]
-    j = plist[kl.PL_PAIRS][1, k]
+    return _tangential_spring(pair, fn, nx, ny, nz, du, spin, radius, params, stretch, dt, ctt)
+
+
+@nb.njit(cache=True, inline="always")
+def _tangential_spring(pair, fn, nx, ny, nz, du, spin, radius, params, stretch, dt, ctt):
+    """The tangential spring of :func:`_contact` (friction on, an old contact)."""
+    k, i, j = pair
     wx, wy, wz = law.contact_spin(
         radius[i], spin[i, 0], spin[i, 1], spin[i, 2], radius[j], spin[j, 0], spin[j, 1], spin[j, 2]
     )
@@ -230,26 +213,29 @@ def _tangential_spring(k, fn, nx, ny, nz, du, spin, model, plist, dt, ctt):
 
 
 @nb.njit(cache=True, inline="always")
-def _lubrication(k, gap, geom, du, spin, model, plist, want_stress, out, res, lub):
-    """Lubrication of pair k: torques added to ``out``, the stresslet if ``want_stress``;
-    the force on i is left in lub[0:3]."""
-    nx, ny, nz, rx, ry, rz = geom
-    i = plist[kl.PL_PAIRS][0, k]
-    j = plist[kl.PL_PAIRS][1, k]
-    species = model[kl.M_SPECIES]
-    law.lubrication_scalars(
-        model[kl.M_LUB_TABLE][species[i], species[j]], gap, model[kl.M_PARAMS][P_H_INNER], res
-    )
-    law.lubrication_action(res, nx, ny, nz, du, spin[i], spin[j], lub)
-    torque = out[kl.F_TORQUE]
+def _contact_torques(i, j, geom, radius, torque, ctt):
+    """The torques n x F_t of a contact's tangential force ctt[3:6], a_i on i and a_j on j."""
+    tx, ty, tz = law.cross(geom[0], geom[1], geom[2], ctt[3], ctt[4], ctt[5])
+    torque[i, 0] += radius[i] * tx
+    torque[i, 1] += radius[i] * ty
+    torque[i, 2] += radius[i] * tz
+    torque[j, 0] += radius[j] * tx
+    torque[j, 1] += radius[j] * ty
+    torque[j, 2] += radius[j] * tz
+
+
+@nb.njit(cache=True, inline="always")
+def _lubrication(i, j, gap, geom, du, spin, coef, h_inner, torque, res, lub):
+    """Lubrication of pair (i, j) with resistance-table row ``coef``: torques added to
+    ``torque``; the force on i is left in lub[0:3]."""
+    law.lubrication_scalars(coef, gap, h_inner, res)
+    law.lubrication_action(res, geom[0], geom[1], geom[2], du, spin[i], spin[j], lub)
     torque[i, 0] += lub[3]
     torque[i, 1] += lub[4]
     torque[i, 2] += lub[5]
     torque[j, 0] += lub[6]
     torque[j, 1] += lub[7]
     torque[j, 2] += lub[8]
-    if want_stress:
-        add_stress(out[kl.F_STRESS], C_LUB, lub[0], lub[1], lub[2], rx, ry, rz, True)
 
 
 @nb.njit(cache=True, inline="always")
@@ -342,13 +328,14 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
     """The pair terms of :func:`compute_forces`, added to its force and torque. Returns
     (status, power absorbed by the contacts and by the attraction, Coulomb dissipation of the
     step, sum_pairs F_x r_y)."""
-    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    radius, species, lub_table, params, flags = model  # layout.MODEL_FIELDS
     pairs, n_pairs, stretch, touching = pair_history(plist)
-    diag = tally[kl.T_DIAG]
+    force, torque, stress = out  # layout.FORCE_OUT_FIELDS
+    diag, active, _, _ = tally  # layout.TALLY_FIELDS
     shift, u_shift, _ = flow
     box = params[P_BOX]
     h_outer = params[P_H_OUTER]
-    use_contact = (flags & USE_CONTACT) != 0
+    h_inner = params[P_H_INNER]
     use_friction = (flags & USE_FRICTION) != 0
     status = STATUS_OK
     du = np.empty(3)
@@ -377,17 +364,32 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
         fy = 0.0
         fz = 0.0
         if (flags & USE_LUBRICATION) != 0:
-            _lubrication(k, gap, geom, du, spin, model, plist, want_stress, out, res, lub)
+            coef = lub_table[species[i], species[j]]
+            _lubrication(i, j, gap, geom, du, spin, coef, h_inner, torque, res, lub)
+            if want_stress:
+                add_stress(stress, C_LUB, lub[0], lub[1], lub[2], dx, dy, dz, True)
             fx += lub[0]
             fy += lub[1]
             fz += lub[2]
         if gap < 0.0:
+            overlap = -gap
             n_contacts += 1
-            if _touching(k, -gap, geom, du, spin, model, plist, dt, want_stress, out, tally, ctt):
+            active[i] = 1
+            active[j] = 1
+            if record_overlap(diag, i, j, overlap, params):
                 status = STATUS_OVERLAP
-            if use_contact:
+            if (flags & USE_CONTACT) != 0:
+                xi = _contact(
+                    (k, i, j), overlap, geom, du, spin, radius, params, use_friction, stretch,
+                    touching[k] != 0, dt, ctt,
+                )  # fmt: skip
+                if xi > diag[D_MAX_STRETCH]:
+                    diag[D_MAX_STRETCH] = xi
+                _contact_torques(i, j, geom, radius, torque, ctt)
+                if want_stress:
+                    add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
                 # -F_C . du - T_i . w_i - T_j . w_j = k_n overlap (du . n) - F_t . v_t
-                w_contact += law.normal_spring(params[P_KN], -gap) * (
+                w_contact += law.normal_spring(params[P_KN], overlap) * (
                     du[0] * nx + du[1] * ny + du[2] * nz
                 )
                 w_contact += ctt[6]
@@ -395,6 +397,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
                 fx += ctt[0]
                 fy += ctt[1]
                 fz += ctt[2]
+            touching[k] = 1
         else:
             if touching[k] != 0 and use_friction:
                 # the contact opened: its stretch energy is released (and never used again)
@@ -403,43 +406,17 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
                 )
             touching[k] = 0
         if (flags & USE_ATTRACTION) != 0:
-            fa = _attraction(i, j, gap, geom, params, radius, want_stress, out)
+            fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
+            if want_stress:
+                add_stress(stress, C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)
             w_vdw -= fa * (du[0] * nx + du[1] * ny + du[2] * nz)
             fx += fa * nx
             fy += fa * ny
             fz += fa * nz
-        law.add_pair_force(out[kl.F_FORCE], i, j, fx, fy, fz)
+        law.add_pair_force(force, i, j, fx, fy, fz)
         shear_moment += fx * dy
     diag[D_N_CONTACTS] = n_contacts
     return status, w_contact, w_vdw, friction, shear_moment
-
-
-@nb.njit(cache=True, inline="always")
-def _touching(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, tally, ctt):
-    """Bookkeeping and (contacts on) spring forces of touching pair k, see :func:`_contact`.
-    Returns True if the overlap is beyond the limit P_OVERLAP_LIMIT."""
-    i = plist[kl.PL_PAIRS][0, k]
-    j = plist[kl.PL_PAIRS][1, k]
-    diag = tally[kl.T_DIAG]
-    tally[kl.T_ACTIVE][i] = 1
-    tally[kl.T_ACTIVE][j] = 1
-    beyond = record_overlap(diag, i, j, overlap, model[kl.M_PARAMS])
-    if (model[kl.M_FLAGS] & USE_CONTACT) != 0:
-        xi = _contact(k, overlap, geom, du, spin, model, plist, dt, want_stress, out, ctt)
-        if xi > diag[D_MAX_STRETCH]:
-            diag[D_MAX_STRETCH] = xi
-    plist[kl.PL_TOUCHING][k] = 1
-    return beyond
-
-
-@nb.njit(cache=True, inline="always")
-def _attraction(i, j, gap, geom, params, radius, want_stress, out):
-    """van der Waals force magnitude of pair (i, j) along n; adds its stresslet."""
-    nx, ny, nz, rx, ry, rz = geom
-    fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
-    if want_stress:
-        add_stress(out[kl.F_STRESS], C_VDW, fa * nx, fa * ny, fa * nz, rx, ry, rz, False)
-    return fa
 
 
 @nb.njit(cache=True, inline="always")

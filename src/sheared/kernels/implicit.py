@@ -304,64 +304,61 @@ def predict(dt, m, pos, vel, model, plist, solver, tally, heun):
 def average_stretches(dt, m2, model, plist, solver, tally, heun):
     """The stretches at the end of the step: the average of both stages' slips; a contact
     that slid in the corrector keeps its Coulomb force, and the stretches of contacts opened
-    by the end of the step are cleared. Adds each sliding contact's Coulomb dissipation."""
-    for p in range(m2):
-        if solver[kl.SV_ACT][p][ka.A_KN] != 0.0:
-            _average_contact(p, dt, model, plist, solver, tally, heun)
-
-
-@nb.njit(cache=True, inline="always")
-def _average_contact(p, dt, model, plist, solver, tally, heun):
-    """:func:`average_stretches` for active row p, a touching pair."""
+    by the end of the step are cleared. Adds each sliding contact's Coulomb dissipation.
+    (The arrays are taken out of the state tuples once, outside the loop over contacts.)"""
     params = model[kl.M_PARAMS]
     k_t = params[kf.P_KT]
-    row = solver[kl.SV_ACT][p]
-    k = solver[kl.SV_ACT_K][p]
-    stretch = plist[kl.PL_STRETCH]
+    mu_c = params[kf.P_MU_C]
+    pairs, _, stretch, _ = pair_history(plist)
+    act_k = solver[kl.SV_ACT_K]
+    act = solver[kl.SV_ACT]
+    diag, _, energy, _ = tally  # layout.TALLY_FIELDS
     old = heun[H_STRETCH_OLD]
     tpow = heun[H_TPOW]
     slip = heun[H_SLIP]
     gap_pred = heun[H_GAP_PRED]
     gap_now = heun[H_GAP_NOW]
-    energy = tally[kl.T_ENERGY]
-    # energy bookkeeping: the tangential work of both stages and the stretch energy at
-    # the start of the step (a contact new in the corrector had neither in stage 1)
-    in_stage1 = math.isfinite(gap_pred[k]) and gap_now[k] < 0.0  # a stage-1 contact
-    work_t = 0.5 * dt * ((tpow[k, 0] if in_stage1 else 0.0) + tpow[k, 1])
-    e_old = law.stretch_energy(k_t, old[k, 0], old[k, 1], old[k, 2])
-    if row[ka.A_KT_DT] == ka.CONTACT_OPENED:
-        stretch[k, 0] = 0.0
-        stretch[k, 1] = 0.0
-        stretch[k, 2] = 0.0
-        energy[kf.E_FRICTION] += work_t + e_old
-        return
-    slid = in_stage1 and tpow[k, 2] != 0.0
-    xx = old[k, 0] + 0.5 * dt * slip[k, 0]
-    xy = old[k, 1] + 0.5 * dt * slip[k, 1]
-    xz = old[k, 2] + 0.5 * dt * slip[k, 2]
-    xi = math.sqrt(xx * xx + xy * xy + xz * xz)
-    # the normal force at the end of the step: gap h_n - dt (closing_1 + closing_2) / 2
-    pairs = plist[kl.PL_PAIRS]
-    closing2 = ka.closing_speed(row, heun[H_VEL_PRED], pairs[0, k], pairs[1, k])
-    if math.isfinite(gap_pred[k]):
-        gap_end = gap_now[k] - 0.5 * (gap_now[k] - row[ka.A_GAP] + dt * closing2)
-    else:
-        gap_end = row[ka.A_GAP]  # a contact new in the corrector: its gap at x*
-    fn = law.normal_spring(row[ka.A_KN], max(-gap_end, 0.0))
-    cap = params[kf.P_MU_C] * fn / k_t
-    if row[ka.A_KT_DT] == ka.CONTACT_SLIDING or xi > cap:
-        xx, xy, xz = law.coulomb_cap(xx, xy, xz, xi, cap)
-        xi = cap
-        slid = True
-    if slid:
-        # Coulomb dissipation: tangential work less the change of the stretch energy
-        energy[kf.E_FRICTION] += work_t - (0.5 * k_t * xi * xi - e_old)
-    stretch[k, 0] = xx
-    stretch[k, 1] = xy
-    stretch[k, 2] = xz
-    diag = tally[kl.T_DIAG]
-    if xi > diag[kf.D_MAX_STRETCH]:
-        diag[kf.D_MAX_STRETCH] = xi
+    vel_pred = heun[H_VEL_PRED]
+    for p in range(m2):
+        row = act[p]
+        if row[ka.A_KN] == 0.0:
+            continue
+        k = act_k[p]
+        # energy bookkeeping: the tangential work of both stages and the stretch energy at
+        # the start of the step (a contact new in the corrector had neither in stage 1)
+        in_stage1 = math.isfinite(gap_pred[k]) and gap_now[k] < 0.0  # a stage-1 contact
+        work_t = 0.5 * dt * ((tpow[k, 0] if in_stage1 else 0.0) + tpow[k, 1])
+        e_old = law.stretch_energy(k_t, old[k, 0], old[k, 1], old[k, 2])
+        if row[ka.A_KT_DT] == ka.CONTACT_OPENED:
+            stretch[k, 0] = 0.0
+            stretch[k, 1] = 0.0
+            stretch[k, 2] = 0.0
+            energy[kf.E_FRICTION] += work_t + e_old
+            continue
+        slid = in_stage1 and tpow[k, 2] != 0.0
+        xx = old[k, 0] + 0.5 * dt * slip[k, 0]
+        xy = old[k, 1] + 0.5 * dt * slip[k, 1]
+        xz = old[k, 2] + 0.5 * dt * slip[k, 2]
+        xi = math.sqrt(xx * xx + xy * xy + xz * xz)
+        # the normal force at the end of the step: gap h_n - dt (closing_1 + closing_2) / 2
+        closing2 = ka.closing_speed(row, vel_pred, pairs[0, k], pairs[1, k])
+        if math.isfinite(gap_pred[k]):
+            gap_end = gap_now[k] - 0.5 * (gap_now[k] - row[ka.A_GAP] + dt * closing2)
+        else:
+            gap_end = row[ka.A_GAP]  # a contact new in the corrector: its gap at x*
+        cap = mu_c * law.normal_spring(row[ka.A_KN], max(-gap_end, 0.0)) / k_t
+        if row[ka.A_KT_DT] == ka.CONTACT_SLIDING or xi > cap:
+            xx, xy, xz = law.coulomb_cap(xx, xy, xz, xi, cap)
+            xi = cap
+            slid = True
+        if slid:
+            # Coulomb dissipation: tangential work less the change of the stretch energy
+            energy[kf.E_FRICTION] += work_t - (0.5 * k_t * xi * xi - e_old)
+        stretch[k, 0] = xx
+        stretch[k, 1] = xy
+        stretch[k, 2] = xz
+        if xi > diag[kf.D_MAX_STRETCH]:
+            diag[kf.D_MAX_STRETCH] = xi
 
 
 @nb.njit(cache=True)

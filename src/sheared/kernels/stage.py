@@ -143,18 +143,17 @@ def stage_power(pos, vel, model, gdot, pairs, solver, rates, tpow, phase):
     ``tpow[k, phase]`` receives the tangential power -F_t . v_t of contact k; with phase 0
     also ``tpow[k, 2]`` = 1 if the contact slides in this stage, else 0 (other pairs: unset).
     """
-    radius = model[kl.M_RADIUS]
-    box = model[kl.M_PARAMS][kf.P_BOX]
-    special = solver[kl.SV_SPECIAL]
+    radius, _, _, params, flags = model  # layout.MODEL_FIELDS
+    box = params[kf.P_BOX]
+    act_k, act, _, _, _, _, special = solver  # layout.SOLVER_FIELDS
     u_shift = gdot * box
-    w_contact = 0.0
-    image_fx = 0.0
-    image_fa = 0.0
+    # (arrays, not the state tuples, go to the per-row function: a reference count each)
+    coefficients = (params[kf.P_KN], (flags & kf.USE_FRICTION) != 0, u_shift, phase)
+    sums = (0.0, 0.0, 0.0)
     for q in range(special[0]):
-        w_contact, image_fx, image_fa = _special_row_power(
-            special[1 + q], vel, model, pairs, solver, u_shift, tpow, phase,
-            w_contact, image_fx, image_fa,
-        )  # fmt: skip
+        p = special[1 + q]
+        sums = _special_row_power(act[p], act_k[p], vel, radius, pairs, coefficients, tpow, sums)
+    w_contact, image_fx, image_fa = sums
     d_drag, residual_power, moment, attraction_power = _sphere_power_sums(
         pos, vel, radius, box, gdot, solver[kl.SV_WORK][0], solver[kl.SV_ATTRACTION]
     )
@@ -169,13 +168,12 @@ def stage_power(pos, vel, model, gdot, pairs, solver, rates, tpow, phase):
 
 
 @nb.njit(cache=True, inline="always")
-def _special_row_power(
-    p, vel, model, pairs, solver, u_shift, tpow, phase, w_contact, image_fx, image_fa
-):
-    """Add one contact or cross-face row's terms to the sums of :func:`stage_power`."""
-    radius = model[kl.M_RADIUS]
-    row = solver[kl.SV_ACT][p]
-    k = solver[kl.SV_ACT_K][p]
+def _special_row_power(row, k, vel, radius, pairs, coefficients, tpow, sums):
+    """Add one contact or cross-face row's terms to ``sums`` = (W_contact, sum image F_x,
+    sum image F_A,x) of :func:`stage_power`; ``coefficients`` = (k_n, friction on, u_sh,
+    phase). Returns the new sums."""
+    k_n, use_friction, u_shift, phase = coefficients
+    w_contact, image_fx, image_fa = sums
     i = pairs[0, k]
     j = pairs[1, k]
     a_i = radius[i]
@@ -191,9 +189,9 @@ def _special_row_power(
     slides = 0.0
     spring = 0.0  # explicit normal spring force magnitude held in A_FN
     if ka.is_contact(row):
-        spring = law.normal_spring(model[kl.M_PARAMS][kf.P_KN], -row[ka.A_GAP])
+        spring = law.normal_spring(k_n, -row[ka.A_GAP])
         w_contact += (spring + row[ka.A_KN_DT] * un) * un
-        if (model[kl.M_FLAGS] & kf.USE_FRICTION) != 0:
+        if use_friction:
             wx, wy, wz = law.contact_spin(
                 a_i, vel[i, 3], vel[i, 4], vel[i, 5], a_j, vel[j, 3], vel[j, 4], vel[j, 5]
             )
