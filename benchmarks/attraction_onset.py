@@ -19,6 +19,7 @@ error alone makes a first contact after some hundreds of periods at coarser step
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/attraction_onset.py [--quick]
   [--phi 0.5] [--sr 30 100] [--samples 400] [--max-periods 800] [--name NAME]
+  [--stepper trapezoidal --taper 0.02 --cg-tolerance 1e-9 --samples 50]
 Writes results/benchmarks/NAME.{nc,pdf,png} (default NAME: attraction_onset).
 """
 
@@ -67,14 +68,34 @@ def main() -> None:
     parser.add_argument(
         "--no-control", action="store_true", help="leave out the Sr = inf control run"
     )
+    parser.add_argument(
+        "--stepper",
+        choices=["heun", "trapezoidal"],
+        default=None,
+        help="implicit stepper (default: the package's); trapezoidal runs one step per sample",
+    )
+    parser.add_argument(
+        "--taper", type=float, default=0.0, help="lubrication_taper (a_1) of the runs"
+    )
     parser.add_argument("--quick", action="store_true", help="Sr = 0.3 and 1 only")
     args = parser.parse_args()
     srs = [0.3, 1.0] if args.quick else sorted(args.sr)
     integrator, sampling = package_defaults("implicit")
     if args.cg_tolerance is not None:
         integrator["cg_tolerance"] = args.cg_tolerance
+    if args.stepper is not None:
+        integrator["stepper"] = args.stepper
+    if args.stepper == "trapezoidal":
+        # one step per sample: the symmetric ladder at the sampling instants
+        integrator["tolerance"] = 1.0
+        integrator["dt_max"] = 1.0001 * 2 * math.pi * 0.05 / args.samples
     sampling = {**sampling, "per_period": args.samples}
-    periods = [max(args.min_periods, math.ceil(args.periods_per_sr * sr)) for sr in srs]
+    periods = [
+        args.min_periods
+        if math.isinf(sr)
+        else max(args.min_periods, math.ceil(args.periods_per_sr * sr))
+        for sr in srs
+    ]
     if args.max_periods is not None:
         periods = [min(m, args.max_periods) for m in periods]
     if not args.no_control:
@@ -89,6 +110,7 @@ def main() -> None:
     cpu = np.full(len(srs), np.nan)
     for s, (sr, m) in enumerate(zip(srs, periods, strict=True)):
         config = seed_run_config(sr, 0.05, m, integrator, sampling["per_period"], args.phi)
+        config["lubrication_taper"] = args.taper
         cpu[s], ds = timed_run(config)
         fa, first[s] = active_per_period(ds)
         active[s, :m] = fa
@@ -142,6 +164,7 @@ def main() -> None:
                 "integrator": integrator,
                 "sampling": sampling,
                 "seed_file": SEED_FILES[args.phi].name,
+                "lubrication_taper": args.taper,
             },
             "onset of attraction-driven contacts against Sr and run length",
             extra={"machine": json.dumps(machine())},

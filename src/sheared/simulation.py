@@ -194,6 +194,12 @@ class Setup:
         vector[kf.P_EPS2] = params.eps2
         vector[kf.P_LARGE_OVERLAP] = config["limits"]["large_overlap"]
         vector[kf.P_OVERLAP_LIMIT] = config["limits"]["max_overlap"]
+        vector[kf.P_LUB_TAPER] = taper = config["lubrication_taper"]
+        if taper >= 2.0 * (params.h_outer - params.h_inner):
+            raise ConfigError(
+                f"run config: lubrication_taper = {taper} must be below "
+                f"2 (h_outer - h_inner) = {2.0 * (params.h_outer - params.h_inner):g}"
+            )
         self.params = vector
         flags = 0
         if config["interactions"]["lubrication"]:
@@ -211,7 +217,7 @@ class Setup:
             params.gamma0,
             params.omega,
             params.rate,
-            2.0 * self.radius.max() + params.h_outer + skin,
+            2.0 * self.radius.max() + params.h_outer + 0.5 * taper + skin,
             skin,
         )
         integrator = config["integrator"]
@@ -221,6 +227,10 @@ class Setup:
         control[ks.C_DT_MIN] = integrator["dt_min"]
         control[ks.C_CG_TOL] = integrator["cg_tolerance"]
         control[ks.C_CG_MAXITER] = 20 * packing.n_particles
+        if integrator["stepper"] == "trapezoidal":
+            control[ks.C_FP_TOL] = integrator["fp_tolerance"]
+            control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]
+            control[ks.C_FP_DEPTH] = integrator["fp_anderson_depth"]
         self.control = control
         self.capacity = max(64, config["limits"]["max_neighbours"] * packing.n_particles // 2)
         #: the kernels' model tuple (layout.MODEL_FIELDS)

@@ -1,6 +1,7 @@
 """The active set of the implicit scheme: the table of close pairs and their contact states.
 
-:func:`collect_pairs` writes one row per pair with gap < h_outer: its geometry, lubrication
+:func:`collect_pairs` writes one row per pair within reach (gap < h_outer, plus half the
+lubrication taper when there is one): its geometry, lubrication
 scalars and explicit forces (columns ``A_*``). The implicit spring terms of a step are then set
 (:func:`set_spring_terms`), and after each solve :func:`contact_check` opens contacts that
 would be gone by the end of the step and lets sticking contacts that exceed the Coulomb limit
@@ -63,6 +64,8 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     use_lub = (flags & kf.USE_LUBRICATION) != 0
     box = params[kf.P_BOX]
     h_outer = params[kf.P_H_OUTER]
+    taper = params[kf.P_LUB_TAPER]
+    reach = kf.interaction_range(params)
     k_t = params[kf.P_KT]
     use_friction = (flags & kf.USE_FRICTION) != 0
     use_vdw = (flags & kf.USE_ATTRACTION) != 0
@@ -75,7 +78,7 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     for k in range(n_pairs):
         i, j, dx, dy, dz, image, dist = listed_pair(pos, pairs, k, box, shift)
         gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
-        if gap >= h_outer:
+        if gap >= reach:
             if use_friction and touching[k] != 0:
                 released += clear_stretch(stretch, k, k_t)
             touching[k] = 0
@@ -86,7 +89,9 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
         row = act[m]
         _reset_row(row, nx, ny, nz, gap, image * u_shift)
         if use_lub:
-            law.lubrication_scalars(lub_table[species[i], species[j]], gap, h_inner, res)
+            law.cutoff_lubrication_scalars(
+                lub_table[species[i], species[j]], gap, h_inner, h_outer, taper, res
+            )
             for c in range(law.N_LUB):
                 row[A_RES + c] = res[c]
         fnx = 0.0
@@ -107,7 +112,7 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
                 # of the pair first seen in a corrector stage would start from it.
                 released += clear_stretch(stretch, k, k_t)
             touching[k] = 0
-        if use_vdw:
+        if use_vdw and gap < h_outer:
             fa = law.vdw_force(params[kf.P_HAMAKER], radius[i], radius[j], gap, params[kf.P_EPS2])
             fnx += fa * nx
             fny += fa * ny

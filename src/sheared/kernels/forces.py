@@ -44,8 +44,9 @@ __all__ = ["COMPONENTS", "CONTRIBUTIONS", "STORES"]
     P_EPS2,
     P_LARGE_OVERLAP,
     P_OVERLAP_LIMIT,
-) = range(10)
-N_PARAMS = 10
+    P_LUB_TAPER,  # width (a_1), centred on h_outer, of the lubrication taper (0: a jump)
+) = range(11)
+N_PARAMS = 11
 
 # Interaction flag bits.
 USE_LUBRICATION = 1
@@ -225,10 +226,19 @@ def _contact_torques(i, j, geom, radius, torque, ctt):
 
 
 @nb.njit(cache=True, inline="always")
-def _lubrication(i, j, gap, geom, du, spin, coef, h_inner, torque, res, lub):
+def interaction_range(params):
+    """Largest gap (a_1) at which a pair interacts: h_outer plus half the lubrication taper
+    (van der Waals attraction stays truncated at h_outer)."""
+    return params[P_H_OUTER] + 0.5 * params[P_LUB_TAPER]
+
+
+@nb.njit(cache=True, inline="always")
+def _lubrication(i, j, gap, geom, du, spin, coef, params, torque, res, lub):
     """Lubrication of pair (i, j) with resistance-table row ``coef``: torques added to
     ``torque``; the force on i is left in lub[0:3]."""
-    law.lubrication_scalars(coef, gap, h_inner, res)
+    law.cutoff_lubrication_scalars(
+        coef, gap, params[P_H_INNER], params[P_H_OUTER], params[P_LUB_TAPER], res
+    )
     law.lubrication_action(res, geom[0], geom[1], geom[2], du, spin[i], spin[j], lub)
     torque[i, 0] += lub[3]
     torque[i, 1] += lub[4]
@@ -335,7 +345,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
     shift, u_shift, _ = flow
     box = params[P_BOX]
     h_outer = params[P_H_OUTER]
-    h_inner = params[P_H_INNER]
+    reach = interaction_range(params)
     use_friction = (flags & USE_FRICTION) != 0
     status = STATUS_OK
     du = np.empty(3)
@@ -347,7 +357,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
     for k in range(n_pairs):
         i, j, dx, dy, dz, image, dist = listed_pair(pos, pairs, k, box, shift)
         gap = dist - radius[i] - radius[j]
-        if gap >= h_outer:
+        if gap >= reach:
             # (a contact cannot open beyond h_outer in one step: no stretch energy to release)
             touching[k] = 0
             continue
@@ -365,7 +375,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
         fz = 0.0
         if (flags & USE_LUBRICATION) != 0:
             coef = lub_table[species[i], species[j]]
-            _lubrication(i, j, gap, geom, du, spin, coef, h_inner, torque, res, lub)
+            _lubrication(i, j, gap, geom, du, spin, coef, params, torque, res, lub)
             if want_stress:
                 add_stress(stress, C_LUB, lub[0], lub[1], lub[2], dx, dy, dz, True)
             fx += lub[0]
@@ -405,7 +415,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
                     params[P_KT], stretch[k, 0], stretch[k, 1], stretch[k, 2]
                 )
             touching[k] = 0
-        if (flags & USE_ATTRACTION) != 0:
+        if (flags & USE_ATTRACTION) != 0 and gap < h_outer:
             fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
             if want_stress:
                 add_stress(stress, C_VDW, fa * nx, fa * ny, fa * nz, dx, dy, dz, False)

@@ -40,13 +40,18 @@ from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
 from sheared.kernels.lees_edwards import wrap_into_box
 from sheared.kernels.neighbours import pair_history, refresh_pair_list
-from sheared.kernels.protocol import equal_steps, lees_edwards_shift, shear_rate
+from sheared.kernels.protocol import box_strain, equal_steps, lees_edwards_shift, shear_rate
 from sheared.kernels.stage import (
     C_DT_MAX,
     C_DT_MIN,
+    C_FP_DEPTH,
+    C_FP_MAXITER,
+    C_FP_TOL,
     C_TOL,
     I_DT_MAX,
     I_DT_MIN,
+    I_FP_ITERS,
+    I_FP_LEFT,
     I_LAST_DT,
     I_RESOLVES,
     I_STEPS,
@@ -247,6 +252,13 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
     )  # fmt: skip
     if status != kf.STATUS_OK:
         return status
+    if control[C_FP_TOL] > 0.0:
+        status, m2 = trapezoidal_iteration(
+            times, m2, pos, vel, pos_pred, vel_pred, model, shear, control, plist, solver,
+            tally, heun[H_NO_OVERRIDE],
+        )  # fmt: skip
+        if status != kf.STATUS_OK:
+            return status
     stage_power(pos_pred, vel_pred, model, gdot_new, pairs, solver, rates2, heun[H_TPOW], 1)
     for c in range(kf.N_POWERS):
         energy[c] += 0.5 * dt * (rates1[c] + rates2[c])
@@ -365,18 +377,28 @@ def average_stretches(dt, m2, model, plist, solver, tally, heun):
 def advance_positions(
     dt, gdot, gdot_new, pos, vel, pos_pred, vel_pred, model, shear, t_new, plist, no_velocity
 ):
-    """x_{n+1} = x_n + dt (u1 + u2) / 2, the non-affine displacements since the last list
-    build, ``vel`` <- ``vel_pred`` (the next warm start), wrapping into the box at t_new and
-    the pair-list refresh. Returns False on neighbour overflow."""
+    """x_{n+1} = x_n + dt (u1 + u2) / 2 with the flow-direction advection by the imposed shear
+    taken exactly (:func:`affine_advection`), the non-affine displacements since the last
+    list build, ``vel`` <- ``vel_pred`` (the next warm start), wrapping into the box at t_new
+    and the pair-list refresh. Returns False on neighbour overflow."""
     box = model[kl.M_PARAMS][kf.P_BOX]
     half = 0.5 * box
     disp = plist[kl.PL_DISP]
+    t = t_new - dt
+    dgamma = box_strain(t_new, shear) - box_strain(t, shear)
     max_disp2 = 0.0
     for i in range(pos.shape[0]):
-        ux = 0.5 * (vel[i, 0] + vel_pred[i, 0])
-        affine = 0.5 * (gdot * (pos[i, 1] - half) + gdot_new * (pos_pred[i, 1] - half))
-        disp[i, 0] += dt * (ux - affine)
-        pos[i, 0] += dt * ux
+        y_new = pos[i, 1] + 0.5 * dt * (vel[i, 1] + vel_pred[i, 1])
+        non_affine = (
+            0.5
+            * dt
+            * (
+                non_affine_x(vel[i, 0], gdot, pos[i, 1], half)
+                + non_affine_x(vel_pred[i, 0], gdot_new, pos_pred[i, 1], half)
+            )
+        )
+        disp[i, 0] += non_affine
+        pos[i, 0] += affine_advection(dgamma, pos[i, 1], y_new, half) + non_affine
         for c in range(1, 3):
             d = 0.5 * dt * (vel[i, c] + vel_pred[i, c])
             disp[i, c] += d
@@ -401,3 +423,135 @@ def _count_step(stats, dt):
     if dt > stats[I_DT_MAX]:
         stats[I_DT_MAX] = dt
     stats[I_LAST_DT] = dt
+
+
+@nb.njit(cache=True, inline="always")
+def non_affine_x(u_x, gdot, y, half):
+    """Flow-direction velocity of a sphere at height ``y`` relative to the imposed shear."""
+    return u_x - gdot * (y - half)
+
+
+@nb.njit(cache=True, inline="always")
+def affine_advection(dgamma, y_start, y_end, half):
+    """Flow-direction advection of a step by the imposed shear: the exact strain increment
+    times the mean height above the box centre.
+
+    The trapezoidal quadrature of gdot(t) (y - L/2) would carry an O(dt^3) error in the
+    strain, while the Lees-Edwards images sit at the exact gamma(t) L: a sphere crossing a
+    sheared face is re-imaged with the exact shift, and forward and backward strokes then
+    leave different errors of order dt^3 omega^2 L / 12 (1.4e-4 a_1 at 50 steps per period in
+    the authors' phi = 0.40 box)."""
+    return dgamma * (0.5 * (y_start + y_end) - half)
+
+
+@nb.njit(cache=True)
+def trapezoidal_map(times, pos, vel, pos_stage, vel_stage, half, shear, out):
+    """The trapezoidal update of a step from x_n = ``pos`` with the velocities ``vel`` there
+    and ``vel_stage`` at x* = ``pos_stage`` (the advection by the imposed shear exact, as in
+    :func:`advance_positions`), into ``out``: the map G(x*) whose fixed point is the
+    trapezoidal step. ``times`` = (t, t_new, dt). Returns max |G(x*) - x*| (a_1)."""
+    t, t_new, dt = times
+    gdot = shear_rate(t, shear)
+    gdot_new = shear_rate(t_new, shear)
+    dgamma = box_strain(t_new, shear) - box_strain(t, shear)
+    change = 0.0
+    for i in range(pos.shape[0]):
+        for c in range(1, 3):
+            out[i, c] = pos[i, c] + 0.5 * dt * (vel[i, c] + vel_stage[i, c])
+        out[i, 0] = (
+            pos[i, 0]
+            + affine_advection(dgamma, pos[i, 1], out[i, 1], half)
+            + 0.5
+            * dt
+            * (
+                non_affine_x(vel[i, 0], gdot, pos[i, 1], half)
+                + non_affine_x(vel_stage[i, 0], gdot_new, pos_stage[i, 1], half)
+            )
+        )
+        for c in range(3):
+            change = max(change, abs(out[i, c] - pos_stage[i, c]))
+    return change
+
+
+@nb.njit(cache=True)
+def anderson_update(history_g, history_f, count, g, f, out):
+    """Anderson-accelerated iterate of a fixed-point iteration x = G(x) (Walker & Ni, SIAM J.
+    Numer. Anal. 49, 2011): from the newest map value ``g`` = G(x_k), its residual
+    ``f`` = g - x_k and ``count`` earlier pairs in the histories (oldest first),
+    out = g - dG gamma with gamma the least-squares fit of f by the residual differences dF.
+    Pushes (g, f) into the histories (their first axis is the depth). Returns the new count."""
+    depth = history_g.shape[0]
+    if count == 0:
+        out[:] = g
+    else:
+        size = g.size
+        diff_f = np.empty((size, count))
+        diff_g = np.empty((size, count))
+        for c in range(count):
+            newer_f = f if c == count - 1 else history_f[c + 1]
+            newer_g = g if c == count - 1 else history_g[c + 1]
+            diff_f[:, c] = (newer_f - history_f[c]).ravel()
+            diff_g[:, c] = (newer_g - history_g[c]).ravel()
+        gamma = np.linalg.lstsq(diff_f, f.ravel())[0]
+        out.ravel()[:] = g.ravel() - diff_g @ gamma
+    if count == depth:
+        for c in range(depth - 1):
+            history_g[c] = history_g[c + 1]
+            history_f[c] = history_f[c + 1]
+        count -= 1
+    history_g[count] = g
+    history_f[count] = f
+    return count + 1
+
+
+@nb.njit(cache=True)
+def trapezoidal_iteration(
+    times, m2, pos, vel, pos_pred, vel_pred, model, shear, control, plist, solver, tally,
+    no_override,
+):  # fmt: skip
+    """Iterate the corrector of a Heun step to the fixed point of the trapezoidal rule,
+    x_{n+1} = x_n + dt (u(x_n, t_n) + u(x_{n+1}, t_{n+1})) / 2 (:func:`trapezoidal_map`),
+    Anderson-accelerated (depth ``C_FP_DEPTH``; 0 = plain iteration), until the end point
+    moves by less than ``C_FP_TOL``.
+
+    The converged step is symmetric, Phi(-dt) = Phi(dt)^-1: on the mirror-symmetric step ladder
+    of an oscillation the strokes cancel where the dynamics is reversible (no contact, no
+    attraction, a continuous lubrication cutoff), instead of leaving Heun's O(dt^2) creep per
+    period. On entry ``vel`` holds the first stage's and ``vel_pred`` the first corrector's
+    velocities at the predictor ``pos_pred`` (``m2`` its active pairs); on exit ``pos_pred``
+    is the converged end point and ``vel_pred`` the velocities there (to within the
+    tolerance). Contacts keep Heun's treatment of their springs and stretches. Returns
+    (status, active pairs of the last corrector solve)."""
+    _, t_new, dt = times
+    half = 0.5 * model[kl.M_PARAMS][kf.P_BOX]
+    stats = tally[kl.T_STATS]
+    n = pos.shape[0]
+    depth = int(control[C_FP_DEPTH])
+    g = np.empty((n, 3))
+    f = np.empty((n, 3))
+    history_g = np.empty((depth, n, 3))
+    history_f = np.empty((depth, n, 3))
+    count = 0
+    for _iteration in range(int(control[C_FP_MAXITER])):
+        change = trapezoidal_map(times, pos, vel, pos_pred, vel_pred, half, shear, g)
+        if change <= control[C_FP_TOL]:
+            pos_pred[:] = g
+            return kf.STATUS_OK, m2
+        if depth > 0:
+            for i in range(n):
+                for c in range(3):
+                    f[i, c] = g[i, c] - pos_pred[i, c]
+            count = anderson_update(history_g, history_f, count, g, f, pos_pred)
+        else:
+            pos_pred[:] = g
+        stats[I_FP_ITERS] += 1
+        status, m2 = solve_stage(
+            pos_pred, vel_pred, t_new, dt, model, shear, control, plist, solver, tally,
+            no_override, False,
+        )  # fmt: skip
+        if status != kf.STATUS_OK:
+            return status, m2
+    change = trapezoidal_map(times, pos, vel, pos_pred, vel_pred, half, shear, g)
+    pos_pred[:] = g
+    stats[I_FP_LEFT] = max(stats[I_FP_LEFT], change)
+    return kf.STATUS_OK, m2

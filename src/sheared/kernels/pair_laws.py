@@ -45,6 +45,37 @@ def rotational_drag(a):
 
 
 @nb.njit(cache=True, inline="always")
+def lubrication_taper(gap, h_outer, width):
+    """Factor on the lubrication resistances at the outer cutoff: 1 below h_outer - width/2,
+    0 beyond h_outer + width/2, a half cosine between; width 0 is the plain truncation, a jump
+    at h_outer (the authors' model).
+
+    The jump makes the velocities discontinuous in the positions, so no one-step method is
+    time-symmetric across it; the taper makes them continuous (docs/integrators.md). Centred
+    on h_outer it integrates to the same as the jump, so it leaves the mean lubrication of a
+    smooth pair distribution, and eta', unchanged to first order in the width."""
+    if width <= 0.0:
+        return 1.0 if gap < h_outer else 0.0
+    lower = h_outer - 0.5 * width
+    if gap <= lower:
+        return 1.0
+    if gap >= h_outer + 0.5 * width:
+        return 0.0
+    return 0.5 + 0.5 * math.cos(math.pi * (gap - lower) / width)
+
+
+@nb.njit(cache=True, inline="always")
+def cutoff_lubrication_scalars(coef, gap, h_inner, h_outer, taper, out):
+    """:func:`lubrication_scalars` times :func:`lubrication_taper` (the resistances that both
+    integrators use; with ``taper`` = 0 exactly the plain ones inside h_outer)."""
+    lubrication_scalars(coef, gap, h_inner, out)
+    if taper > 0.0:
+        factor = lubrication_taper(gap, h_outer, taper)
+        for c in range(N_LUB):
+            out[c] *= factor
+
+
+@nb.njit(cache=True, inline="always")
 def lubrication_scalars(coef, gap, h_inner, out):
     """The seven resistances of a pair at surface gap ``gap`` into ``out[0:7]``.
 

@@ -73,6 +73,6 @@ def add_pair_stresslets(vel, model, pairs, solver, m, stress):
                 fn * nx + row[ka.A_FT], fn * ny + row[ka.A_FT + 1], fn * nz + row[ka.A_FT + 2],
                 rx, ry, rz, False,
             )  # fmt: skip
-        if use_vdw:
+        if use_vdw and gap < params[kf.P_H_OUTER]:
             fa = law.vdw_force(params[kf.P_HAMAKER], radius[i], radius[j], gap, params[kf.P_EPS2])
             kf.add_stress(stress, kf.C_VDW, fa * nx, fa * ny, fa * nz, rx, ry, rz, False)

@@ -24,13 +24,28 @@ from sheared.kernels import pair_laws as law
 from sheared.kernels.protocol import lees_edwards_shift, shear_rate
 from sheared.kernels.solver import build_rhs, solve_velocities
 
-# Indices of the integrator control vector.
-C_TOL, C_DT_MAX, C_DT_MIN, C_CG_TOL, C_CG_MAXITER = range(5)
-N_CONTROL = 5
+# Indices of the integrator control vector. C_FP_*: the trapezoidal stepper's corrector
+# iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
+# (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth.
+C_TOL, C_DT_MAX, C_DT_MIN, C_CG_TOL, C_CG_MAXITER, C_FP_TOL, C_FP_MAXITER, C_FP_DEPTH = range(8)
+N_CONTROL = 8
 
-# Integrator statistics vector (``stats`` of the tally, accumulated over a sample).
-I_STEPS, I_CG_ITERS, I_RESOLVES, I_SLIDES, I_DT_MIN, I_DT_MAX, I_LAST_DT, I_MAX_RESIDUAL = range(8)
-N_ISTAT = 8
+# Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
+# extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
+# without reaching C_FP_TOL (a_1; 0 when every step converged).
+(
+    I_STEPS,
+    I_CG_ITERS,
+    I_RESOLVES,
+    I_SLIDES,
+    I_DT_MIN,
+    I_DT_MAX,
+    I_LAST_DT,
+    I_MAX_RESIDUAL,
+    I_FP_ITERS,
+    I_FP_LEFT,
+) = range(10)
+N_ISTAT = 10
 
 STATUS_CG_FAILED = 4
 STATUS_STEP_TOO_SMALL = 5

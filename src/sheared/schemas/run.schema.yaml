@@ -82,6 +82,16 @@ properties:
     maximum: 1.0
     description: Outer cutoff (gap / a_1) of lubrication and van der Waals attraction.
     default: 0.2
+  lubrication_taper:
+    type: number
+    minimum: 0.0
+    maximum: 0.2
+    description: >
+      Width (a_1), centred on h_outer, over which the lubrication resistances fall smoothly
+      (half cosine) to zero. 0 = the authors' plain truncation, a jump at h_outer. The
+      trapezoidal stepper needs a continuous cutoff to be time-symmetric (docs/integrators.md).
+      van der Waals attraction stays truncated at h_outer.
+    default: 0.0
   eps2:
     type: number
     exclusiveMinimum: 0.0
@@ -166,6 +176,36 @@ properties:
           Relative residual at which the conjugate-gradient solve stops (chosen by
           benchmarks/work_precision.py).
         default: 1.0e-5
+      stepper:
+        type: string
+        enum: [heun, trapezoidal]
+        description: >
+          implicit: heun = predictor-corrector, two solves per step; trapezoidal = the corrector
+          iterated to the trapezoidal rule's fixed point, time-symmetric, so an absorbing state
+          does not creep (docs/integrators.md; use it with lubrication_taper > 0).
+        default: heun
+      fp_tolerance:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.01
+        description: >
+          trapezoidal: position change (a_1) at which the corrector iteration stops; what is
+          left is a creep of up to this much per step.
+        default: 1.0e-11
+      fp_max_iterations:
+        type: integer
+        minimum: 1
+        maximum: 100
+        description: "trapezoidal: most extra corrector solves per step."
+        default: 30
+      fp_anderson_depth:
+        type: integer
+        minimum: 0
+        maximum: 10
+        description: >
+          trapezoidal: earlier iterates combined by Anderson acceleration of the corrector
+          iteration (0 = plain fixed-point iteration).
+        default: 3
       skin:
         type: number
         exclusiveMinimum: 0.0

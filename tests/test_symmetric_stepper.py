@@ -1,0 +1,85 @@
+"""The trapezoidal (time-symmetric) implicit stepper and the continuous lubrication cutoff."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+from test_simulation import base_config
+
+from sheared.kernels.pair_laws import lubrication_taper
+from sheared.packing import Packing, write_seed_file
+from sheared.simulation import simulate
+
+
+def test_lubrication_taper_known_values():
+    h_outer, width = 0.2, 0.02
+    assert lubrication_taper(0.1, h_outer, width) == 1.0
+    assert lubrication_taper(0.19, h_outer, width) == 1.0
+    assert lubrication_taper(0.2, h_outer, width) == pytest.approx(0.5, abs=1e-14)
+    assert lubrication_taper(0.205, h_outer, width) == pytest.approx(0.5 - 0.5**1.5, abs=1e-14)
+    assert lubrication_taper(0.21, h_outer, width) == 0.0
+    assert lubrication_taper(0.25, h_outer, width) == 0.0
+    # width 0: the plain truncation
+    assert lubrication_taper(0.1999, h_outer, 0.0) == 1.0
+    assert lubrication_taper(0.2, h_outer, 0.0) == 0.0
+    # continuous at both ends of the taper, and centred: it integrates to the jump's h_outer
+    assert lubrication_taper(0.19 + 1e-9, h_outer, width) == pytest.approx(1.0, abs=1e-12)
+    assert lubrication_taper(0.21 - 1e-9, h_outer, width) == pytest.approx(0.0, abs=1e-12)
+    gaps = np.linspace(0.15, 0.25, 100_001)
+    area = np.trapezoid([lubrication_taper(h, h_outer, width) for h in gaps], gaps)
+    assert area == pytest.approx(h_outer - 0.15, rel=1e-6)
+
+
+def triple_seed(tmp_path, y_offset=0.0):
+    """Three spheres, one pair at gap 2.5e-3, the others beyond or near the cutoff."""
+    box = 12.0
+    pos = np.array([[5.0, 5.0, 6.0], [6.2, 6.6, 6.1], [4.0, 7.05, 6.3]])
+    pos[:, 1] = np.mod(pos[:, 1] + y_offset, box)
+    packing = Packing(positions=pos, radii=np.ones(3), box_length=box)
+    path = tmp_path / "triple.dat"
+    write_seed_file(packing, path)
+    return path, packing
+
+
+def largest_period_displacement(tmp_path, stepper, y_offset=0.0, taper=0.02):
+    seed, packing = triple_seed(tmp_path, y_offset)
+    samples = 50
+    period = 2 * np.pi * 0.1  # units of 1/gdot_ref, gamma0 = 0.1
+    config = base_config(
+        seed,
+        packing,
+        protocol="oscillatory",
+        gamma0=0.1,
+        lubrication_taper=taper,
+        length={"periods": 3},
+        sampling={"per_period": samples},
+        integrator={
+            "scheme": "implicit",
+            "stepper": stepper,
+            "tolerance": 1.0,
+            "dt_max": 1.0001 * period / samples,
+            "cg_tolerance": 1e-12,
+        },
+    )
+    out = tmp_path / f"{stepper}.nc"
+    simulate(config, out)
+    with xr.open_dataset(out) as ds:
+        frames = ds.positions.values
+        assert ds.min_gap.values.min() > 0.0  # contact-free: the exact period map is the identity
+    steps = np.diff(frames, axis=0)
+    steps -= packing.box_length * np.round(steps / packing.box_length)
+    return np.abs(steps).max()
+
+
+@pytest.mark.parametrize("y_offset", [0.0, -5.0])
+def test_trapezoidal_period_map_is_the_identity_in_a_reversible_state(tmp_path, y_offset):
+    """Stokes flow without contact or attraction is reversible, so each period must return
+    every sphere to where it was. The symmetric stepper does so to round-off at 50 steps per
+    period; Heun, at the same steps, leaves an O(dt^2) creep. y_offset = -5 puts the first
+    sphere near the sheared face, which it crosses (the affine advection must match the
+    Lees-Edwards shift)."""
+    trapezoidal = largest_period_displacement(tmp_path, "trapezoidal", y_offset)
+    heun = largest_period_displacement(tmp_path, "heun", y_offset)
+    assert trapezoidal < 1e-11
+    assert heun > 1e-8
