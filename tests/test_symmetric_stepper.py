@@ -67,6 +67,9 @@ def largest_period_displacement(tmp_path, stepper, y_offset=0.0, taper=0.02):
     with xr.open_dataset(out) as ds:
         frames = ds.positions.values
         assert ds.min_gap.values.min() > 0.0  # contact-free: the exact period map is the identity
+        # the corrector iteration is recorded: it ran, and converged at every step
+        assert (ds.fp_iterations.values.sum() > 0) == (stepper == "trapezoidal")
+        assert ds.fp_unconverged.values.max() == 0.0
     steps = np.diff(frames, axis=0)
     steps -= packing.box_length * np.round(steps / packing.box_length)
     return np.abs(steps).max()

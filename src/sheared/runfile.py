@@ -99,6 +99,19 @@ def build_run_dataset(
             "1",
             "conjugate-gradient iterations since the previous sample (implicit)",
         ),
+        "fp_iterations": _var(
+            "sample",
+            recorder.fp_iterations,
+            "1",
+            "extra corrector solves of the trapezoidal stepper since the previous sample",
+        ),
+        "fp_unconverged": _var(
+            "sample",
+            recorder.fp_unconverged,
+            "a_1",
+            "largest end-point change at which a trapezoidal corrector iteration stopped "
+            "without reaching fp_tolerance since the previous sample (0: all converged)",
+        ),
         "max_overlap": _var(
             "sample", recorder.max_overlap, "a_1", "largest overlap -h since the previous sample"
         ),

@@ -134,6 +134,8 @@ class Recorder:
         "dt",
         "steps",
         "cg_iterations",
+        "fp_iterations",
+        "fp_unconverged",
         "max_overlap",
         "max_tangential_stretch",
         "min_gap",
@@ -150,6 +152,8 @@ class Recorder:
         self.dt = np.zeros(n_samples)
         self.steps = np.zeros(n_samples, dtype=np.int64)
         self.cg_iterations = np.zeros(n_samples, dtype=np.int64)
+        self.fp_iterations = np.zeros(n_samples, dtype=np.int64)
+        self.fp_unconverged = np.zeros(n_samples)
         self.max_overlap = np.zeros(n_samples)
         self.max_tangential_stretch = np.zeros(n_samples)
         self.min_gap = np.zeros(n_samples)
@@ -246,6 +250,8 @@ class Stepper:
         self.setup = setup
         self.state = state
         self.schedule = schedule
+        #: (extra corrector solves, largest unconverged change in a_1) of the last sample
+        self.corrector = (0, 0.0)
         n = state.pos.shape[0]
         cap = setup.capacity
         scratch = {
@@ -396,6 +402,7 @@ class Stepper:
             )
         st.steps_done[0] += steps
         st.dt_next[0] = dt_next
+        self.corrector = (int(stats[ks.I_FP_ITERS]), float(stats[ks.I_FP_LEFT]))
         status = sample_state(
             t1, st.pos, st.vel6, su.model, su.shear, su.control, self.plist, self.solver, tally,
             self.stress,
@@ -547,6 +554,7 @@ def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations,
     rec.dt[i] = dt_min
     rec.steps[i] = steps
     rec.cg_iterations[i] = cg_iterations
+    rec.fp_iterations[i], rec.fp_unconverged[i] = stepper.corrector
     rec.max_overlap[i] = diag[kf.D_MAX_OVERLAP]
     rec.max_tangential_stretch[i] = diag[kf.D_MAX_STRETCH]
     rec.min_gap[i] = diag[kf.D_MIN_GAP]
