@@ -1,24 +1,23 @@
-# Snakemake workflow profile for a SLURM cluster (snakemake-executor-plugin-slurm).
-#   snakemake --workflow-profile profiles/slurm            # submit every job to SLURM
-#   snakemake --workflow-profile profiles/slurm -n         # check what would be submitted
-# Each rule already declares threads, mem_mb and runtime (minutes); the values below only
-# raise them where a cluster run of the paper-fidelity config needs more. Set your account and
-# partition with --default-resources slurm_account=... slurm_partition=... or edit below.
+# Snakemake workflow profile for a SLURM cluster (snakemake-executor-plugin-slurm, installed
+# with `pip install -e ".[slurm]"`). docs/cluster.md has the commands; in short:
+#   export SHEARED_SLURM_PARTITION=... SHEARED_SLURM_ACCOUNT=...   # or leave unset: see below
+#   snakemake --workflow-profile profiles/slurm -n    # what would be submitted
+#   snakemake --workflow-profile profiles/slurm       # submit every job with sbatch
+# Partition and account come from those two environment variables, or from the command line
+# (`--default-resources slurm_partition=P slurm_account=A`, which replaces this block). Unset or
+# empty, the plugin takes the cluster's default partition and guesses the account (or submits
+# without one). No file needs editing.
+#
+# Each rule declares its threads, mem_mb and runtime (minutes) once, in workflow/rules/*.smk;
+# this profile declares none. `simulate` scales its memory and time with Snakemake's `attempt`,
+# so with `retries` below a run killed for exceeding its memory or time request is resubmitted
+# with twice the request, and resumes from its checkpoint (RUN.nc.checkpoint.npz).
 executor: slurm
 jobs: 100
-latency-wait: 60
 retries: 1
+latency-wait: 60
 rerun-incomplete: true
 printshellcmds: true
 default-resources:
-  mem_mb: 2000
-  runtime: 60
-  slurm_partition: ""
-  slurm_account: ""
-set-resources:
-  simulate:
-    mem_mb: 4000
-    runtime: 2880
-  benchmark_integrator:
-    mem_mb: 8000
-    runtime: 240
+  slurm_partition: "__import__('os').environ.get('SHEARED_SLURM_PARTITION', '')"
+  slurm_account: "__import__('os').environ.get('SHEARED_SLURM_ACCOUNT', '')"

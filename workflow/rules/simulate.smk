@@ -40,9 +40,10 @@ rule simulate:
     benchmark:
         f"{RESULTS}/benchmarks/rules/simulate/{{run}}.tsv"
     threads: 1
+    # A retry (profiles/slurm: retries) after a kill for memory or time asks for twice as much.
     resources:
-        mem_mb=2000,
-        runtime=24 * 60,
+        mem_mb=lambda wc, attempt: 2000 * attempt,
+        runtime=lambda wc, attempt: 24 * 60 * attempt,
     conda:
         SHEARED_ENV
     shell:
