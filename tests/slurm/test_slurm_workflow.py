@@ -244,7 +244,8 @@ def test_every_job_went_through_sbatch(runs, cluster):
     local_jobs = len(list((runs.local / "results" / "benchmarks").rglob("*.tsv")))
     assert len(submitted) == local_jobs + 1
     print(
-        f"\nlocal run {runs.local_wall:.0f} s; slurm runs (with the rerun) {runs.slurm_wall:.0f} s"
+        f"\nlocal reference run (beside the first SLURM pass) {runs.local_wall:.0f} s;"
+        f" both SLURM passes done after {runs.slurm_wall:.0f} s"
     )
     print(f"{len(submitted)} SLURM jobs, records (jobcomp/filetxt):")
     for job_id in submitted:
