@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from sheared.experiments.trios import StepTable, format_trios5
+from sheared.experiments.trios_writer import StepTable, format_trios5
 
 FIXTURES = Path(__file__).resolve().parent / "fixtures" / "trios"
 ARES = FIXTURES / "test_frequency_sweep_tts_ARES.txt"

@@ -14,18 +14,15 @@ import xarray as xr
 from experiments_helpers import ARES, TRIOS4, manifest_text, osc_step, trios5_text
 
 from sheared.experiments import SYNTHETIC_LABEL
-from sheared.experiments.derive import (
-    fit_onset,
-    ingest,
-    master_curve_dataset,
-    nominal_value,
-    oscillatory_dataset,
-    select_series,
-    window_estimate,
-)
 from sheared.experiments.errors import IngestWarning, ManifestError, MissingColumnError
+from sheared.experiments.exports import read_export
+from sheared.experiments.ingest import ingest
 from sheared.experiments.manifest import load_manifest
-from sheared.experiments.trios import StepTable, read_export
+from sheared.experiments.master_curve import master_curve_dataset, window_estimate
+from sheared.experiments.onset import fit_onset
+from sheared.experiments.oscillatory import nominal_value, oscillatory_dataset
+from sheared.experiments.series import select_series
+from sheared.experiments.trios_writer import StepTable
 from sheared.netcdf import check_metadata
 from sheared.provenance import decode_attribute
 

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from sheared.experiments import SYNTHETIC_LABEL
-from sheared.experiments.trios import read_export
+from sheared.experiments.exports import read_export
 
 FILES = ("synthetic_phi20.txt", "synthetic_phi30.txt", "synthetic_phi40.txt")
 

@@ -20,7 +20,8 @@ from sheared.experiments.errors import (
     PointCountError,
     UnknownUnitError,
 )
-from sheared.experiments.trios import StepTable, read_export
+from sheared.experiments.exports import read_export
+from sheared.experiments.trios_writer import StepTable
 
 
 def read_quietly(path, **kw):

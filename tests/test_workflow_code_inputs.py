@@ -53,7 +53,7 @@ CASES = {
     "analysis/geometry.py": ALL_STAGES - NEVER - {"ingest_experiments", "figure:fig1"},
     "analysis/_common.py": ALL_STAGES - NEVER - {"ingest_experiments", "figure:fig1"},
     "analysis/hamaker_product.py": FITS_AND_DOWNSTREAM,
-    "experiments/trios.py": {
+    "experiments/layouts.py": {
         "ingest_experiments",
         "figure:fig1",
         "hamaker",

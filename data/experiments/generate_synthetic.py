@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from sheared.experiments.trios import StepTable, format_trios5
+from sheared.experiments.trios_writer import StepTable, format_trios5
 
 HERE = Path(__file__).resolve().parent
 GRAM_FORCE_CM = 9.80665e-5  # N m per g.cm

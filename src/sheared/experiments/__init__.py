@@ -1,12 +1,19 @@
 """Experimental data: rheometer exports (TA Instruments TRIOS, CSV), their manifest and the
 derived datasets.
 
-* :mod:`~sheared.experiments.trios` reads TRIOS 5 / TRIOS 4 text exports and bracketed-unit
-  CSV tables, converting every column to SI and checking the rheometric identities;
+* :mod:`~sheared.experiments.exports` reads TRIOS 5 / TRIOS 4 text exports and bracketed-unit
+  CSV tables (:mod:`~sheared.experiments.export_model` the parsed export,
+  :mod:`~sheared.experiments.layouts` the three text layouts,
+  :mod:`~sheared.experiments.columns` the conversion of every column to SI,
+  :mod:`~sheared.experiments.identities` the rheometric identities checked on load;
+  :mod:`~sheared.experiments.trios_writer` writes TRIOS 5 text);
 * :mod:`~sheared.experiments.units` parses units;
 * :mod:`~sheared.experiments.manifest` loads and checks ``data/experiments/manifest.yaml``;
-* :mod:`~sheared.experiments.derive` makes the oscillatory, master-curve and steady-shear
-  products (``sheared ingest``);
+* :mod:`~sheared.experiments.ingest` makes the products (``sheared ingest``) from the steps
+  :mod:`~sheared.experiments.series` selects: :mod:`~sheared.experiments.oscillatory`,
+  :mod:`~sheared.experiments.master_curve` and :mod:`~sheared.experiments.steady`, laid out by
+  :mod:`~sheared.experiments.product_tables`; :mod:`~sheared.experiments.onset` fits the onset
+  of rate dependence on the master curve (``sheared ingest --fit-onset``);
 * Fig. 1 is drawn from them by :mod:`sheared.figures.fig1` (``sheared figure fig1``).
 
 The defaults below are shared by the modules and the command line; they live here so that

@@ -53,7 +53,8 @@ def _report_warnings(caught: list[warnings.WarningMessage]) -> None:
 
 
 def _cmd_ingest(args: argparse.Namespace) -> int:
-    from sheared.experiments.derive import fit_onset, ingest
+    from sheared.experiments.ingest import ingest
+    from sheared.experiments.onset import fit_onset
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
