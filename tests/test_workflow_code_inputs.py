@@ -113,33 +113,43 @@ def test_editing_a_module_reruns_the_rules_that_run_it(module, scratch):
     assert scheduled(module, scratch) == CASES[module]
 
 
-# Each computing rule and the modules its command starts from (as in workflow/rules/*.smk).
+# Each computing rule and the modules its command starts from (as in workflow/rules/*.smk);
+# the one figure rule by its jobs, one per figure, as planned() and _downstream() name them.
 COMMAND_ROOTS = {
     "analyse_run": ("sheared.analysis.cli",),
     **{rule: ("sheared.analysis.workflow_cli",) for rule in WORKFLOW_CLI_RULES},
     "ingest_experiments": ("sheared.experiments.cli",),
-    # the one figure rule, by its wildcard (jobs are counted as figure:<fig>)
     **{f"figure:fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
     "contact_sheet": ("sheared.figures.cli", "sheared.figures.contact_sheet"),
     "numbers": ("sheared.report.cli",),
 }
 
 
+def _job_name(rule: str, wildcards: str) -> str:
+    """A job as :func:`planned` counts it: the rule, or ``figure:<fig>`` for the figure rule."""
+    return f"figure:{wildcards.split(': ', 1)[1]}" if rule == "figure" else rule
+
+
 def _downstream(cwd: Path, config: Path, env: dict[str, str]) -> dict[str, set[str]]:
-    """rule -> the rules that consume its outputs, directly or not (from --rulegraph)."""
-    dot = snakemake("--configfile", str(config), "--rulegraph", cwd=cwd, env=env).stdout
-    names = dict(re.findall(r"^\s*(\d+)\[label = \"(\w+)\"", dot, flags=re.M))
-    consumers: dict[str, set[str]] = {name: set() for name in names.values()}
+    """job name -> the job names that consume its outputs, directly or not (from --dag).
+
+    Job level, not rule level: the one figure rule is five jobs, and a module a single figure
+    imports reruns that figure only (--rulegraph would show one node ``figure``).
+    """
+    dot = snakemake("--configfile", str(config), "--dag", cwd=cwd, env=env).stdout
+    labels = re.findall(r'^\s*(\d+)\[label = "(\w+)(?:\\n([^"]*))?"', dot, flags=re.M)
+    names = {node: _job_name(rule, wildcards) for node, rule, wildcards in labels}
+    consumers: dict[str, set[str]] = {node: set() for node in names}
     for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, flags=re.M):
-        consumers[names[a]].add(names[b])
-    closed = {}
-    for rule in consumers:
-        todo, seen = [rule], set()
+        consumers[a].add(b)
+    closed: dict[str, set[str]] = {name: set() for name in names.values()}
+    for node in consumers:
+        todo, seen = [node], set()
         while todo:
             for nxt in consumers[todo.pop()] - seen:
                 seen.add(nxt)
                 todo.append(nxt)
-        closed[rule] = seen
+        closed[names[node]] |= {names[k] for k in seen}
     return closed
 
 
@@ -157,9 +167,13 @@ def test_every_module_reruns_exactly_the_rules_whose_commands_import_it(scratch)
         for rule, roots in COMMAND_ROOTS.items()
     }
     modules = sorted(p.relative_to(package).as_posix() for p in package.rglob("*.py"))
+    wrong = {}
     for module in modules:
         direct = {rule for rule, files in runs_it.items() if module in files}
         expected = direct.union(*(downstream[r] for r in direct)) if direct else set()
-        assert scheduled(module, scratch) == expected, module
+        got = scheduled(module, scratch)
+        if got != expected:
+            wrong[module] = {"missing": expected - got, "extra": got - expected}
+    assert not wrong, wrong
     rules, _ = planned("--configfile", str(config), cwd=cwd, env=env)
     assert not rules, f"the edits were not undone: {rules}"
