@@ -139,20 +139,30 @@ def record_overlap(diag, i, j, overlap, params):
 
 
 @nb.njit(cache=True, inline="always")
+def _mark_touching(diag, active, i, j, overlap, params):
+    """Flag spheres i and j as in contact, then :func:`record_overlap` (returned)."""
+    active[i] = 1
+    active[j] = 1
+    return record_overlap(diag, i, j, overlap, params)
+
+
+@nb.njit(cache=True, inline="always")
 def _contact(
     pair, overlap, geom, du, spin, radius, params, use_friction, stretch, touched, dt, ctt
 ):
     """Normal spring plus Coulomb stick/slide tangential spring of touching pair ``pair`` =
     (k, i, j), ``geom`` = (nx, ny, nz, rx, ry, rz), ``touched``: whether it touched at the last
     evaluation. ``ctt``: [0:3] the force on i, [3:6] the tangential force, [6] the power it
-    absorbs (-F_t . v_t) and [7] the Coulomb dissipation of this step of length ``dt``
+    absorbs (-F_t . v_t), [7] the Coulomb dissipation of this step of length ``dt``
     (nonzero only when the contact slides: the tangential work minus the change of the
-    stretch energy, which is never negative). Updates the stretch of pair k in place; returns
+    stretch energy, which is never negative) and [8] the power the normal spring absorbs
+    (-F_n . du = k_n overlap (du . n)). Updates the stretch of pair k in place; returns
     |xi| after the update. (Arrays, not the state tuples, are passed per pair: taking an
     array out of a tuple costs a reference count in the innermost loop.)
     """
     nx, ny, nz, _, _, _ = geom
     fn = law.normal_spring(params[P_KN], overlap)
+    ctt[8] = fn * (du[0] * nx + du[1] * ny + du[2] * nz)
     ctt[0] = -fn * nx
     ctt[1] = -fn * ny
     ctt[2] = -fn * nz
@@ -351,7 +361,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
     du = np.empty(3)
     res = np.empty(law.N_LUB)
     lub = np.empty(9)
-    ctt = np.empty(8)
+    ctt = np.empty(9)
     n_contacts = 0
     w_contact = w_vdw = friction = shear_moment = 0.0
     for k in range(n_pairs):
@@ -363,16 +373,12 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
             continue
         if gap < diag[D_MIN_GAP]:
             diag[D_MIN_GAP] = gap
-        nx = dx / dist
-        ny = dy / dist
-        nz = dz / dist
+        nx, ny, nz = dx / dist, dy / dist, dz / dist
         geom = (nx, ny, nz, dx, dy, dz)
         du[0] = vel[i, 0] - (vel[j, 0] + image * u_shift)
         du[1] = vel[i, 1] - vel[j, 1]
         du[2] = vel[i, 2] - vel[j, 2]
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
+        fx = fy = fz = 0.0
         if (flags & USE_LUBRICATION) != 0:
             coef = lub_table[species[i], species[j]]
             _lubrication(i, j, gap, geom, du, spin, coef, params, torque, res, lub)
@@ -384,9 +390,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
         if gap < 0.0:
             overlap = -gap
             n_contacts += 1
-            active[i] = 1
-            active[j] = 1
-            if record_overlap(diag, i, j, overlap, params):
+            if _mark_touching(diag, active, i, j, overlap, params):
                 status = STATUS_OVERLAP
             if (flags & USE_CONTACT) != 0:
                 xi = _contact(
@@ -399,22 +403,18 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
                 if want_stress:
                     add_stress(stress, C_CTT, ctt[0], ctt[1], ctt[2], dx, dy, dz, False)
                 # -F_C . du - T_i . w_i - T_j . w_j = k_n overlap (du . n) - F_t . v_t
-                w_contact += law.normal_spring(params[P_KN], overlap) * (
-                    du[0] * nx + du[1] * ny + du[2] * nz
-                )
+                w_contact += ctt[8]
                 w_contact += ctt[6]
                 friction += ctt[7]
                 fx += ctt[0]
                 fy += ctt[1]
                 fz += ctt[2]
-            touching[k] = 1
-        else:
-            if touching[k] != 0 and use_friction:
-                # the contact opened: its stretch energy is released (and never used again)
-                friction += law.stretch_energy(
-                    params[P_KT], stretch[k, 0], stretch[k, 1], stretch[k, 2]
-                )
-            touching[k] = 0
+        elif touching[k] != 0 and use_friction:
+            # the contact opened: its stretch energy is released (and never used again)
+            friction += law.stretch_energy(
+                params[P_KT], stretch[k, 0], stretch[k, 1], stretch[k, 2]
+            )
+        touching[k] = 1 if gap < 0.0 else 0
         if (flags & USE_ATTRACTION) != 0 and gap < h_outer:
             fa = law.vdw_force(params[P_HAMAKER], radius[i], radius[j], gap, params[P_EPS2])
             if want_stress:
