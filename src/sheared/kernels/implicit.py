@@ -254,9 +254,8 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
         return status
     if control[C_FP_TOL] > 0.0:
         status, m2 = trapezoidal_iteration(
-            times, m2, pos, vel, pos_pred, vel_pred, model, shear, control, plist, solver,
-            tally, heun[H_NO_OVERRIDE],
-        )  # fmt: skip
+            times, m2, pos, vel, model, shear, control, plist, solver, tally, heun
+        )
         if status != kf.STATUS_OK:
             return status
     stage_power(pos_pred, vel_pred, model, gdot_new, pairs, solver, rates2, heun[H_TPOW], 1)
@@ -505,10 +504,7 @@ def anderson_update(history_g, history_f, count, g, f, out):
 
 
 @nb.njit(cache=True)
-def trapezoidal_iteration(
-    times, m2, pos, vel, pos_pred, vel_pred, model, shear, control, plist, solver, tally,
-    no_override,
-):  # fmt: skip
+def trapezoidal_iteration(times, m2, pos, vel, model, shear, control, plist, solver, tally, heun):
     """Iterate the corrector of a Heun step to the fixed point of the trapezoidal rule,
     x_{n+1} = x_n + dt (u(x_n, t_n) + u(x_{n+1}, t_{n+1})) / 2 (:func:`trapezoidal_map`),
     Anderson-accelerated (depth ``C_FP_DEPTH``; 0 = plain iteration), until the end point
@@ -517,12 +513,14 @@ def trapezoidal_iteration(
     The converged step is symmetric, Phi(-dt) = Phi(dt)^-1: on the mirror-symmetric step ladder
     of an oscillation the strokes cancel where the dynamics is reversible (no contact, no
     attraction, a continuous lubrication cutoff), instead of leaving Heun's O(dt^2) creep per
-    period. On entry ``vel`` holds the first stage's and ``vel_pred`` the first corrector's
-    velocities at the predictor ``pos_pred`` (``m2`` its active pairs); on exit ``pos_pred``
-    is the converged end point and ``vel_pred`` the velocities there (to within the
-    tolerance). Contacts keep Heun's treatment of their springs and stretches. Returns
-    (status, active pairs of the last corrector solve)."""
+    period. On entry ``vel`` holds the first stage's velocities and the Heun workspace
+    ``heun`` the first corrector's (``vel_pred``) at the predictor ``pos_pred`` (``m2`` its
+    active pairs); on exit ``pos_pred`` is the converged end point and ``vel_pred`` the
+    velocities there (to within the tolerance). Contacts keep Heun's treatment of their
+    springs and stretches. Returns (status, active pairs of the last corrector solve)."""
     _, t_new, dt = times
+    pos_pred = heun[H_POS_PRED]
+    vel_pred = heun[H_VEL_PRED]
     half = 0.5 * model[kl.M_PARAMS][kf.P_BOX]
     stats = tally[kl.T_STATS]
     n = pos.shape[0]
@@ -547,7 +545,7 @@ def trapezoidal_iteration(
         stats[I_FP_ITERS] += 1
         status, m2 = solve_stage(
             pos_pred, vel_pred, t_new, dt, model, shear, control, plist, solver, tally,
-            no_override, False,
+            heun[H_NO_OVERRIDE], False,
         )  # fmt: skip
         if status != kf.STATUS_OK:
             return status, m2
