@@ -388,16 +388,11 @@ def advance_positions(
     max_disp2 = 0.0
     for i in range(pos.shape[0]):
         y_new = pos[i, 1] + 0.5 * dt * (vel[i, 1] + vel_pred[i, 1])
-        non_affine = (
-            0.5
-            * dt
-            * (
-                non_affine_x(vel[i, 0], gdot, pos[i, 1], half)
-                + non_affine_x(vel_pred[i, 0], gdot_new, pos_pred[i, 1], half)
-            )
+        affine, non_affine = flow_increment(
+            i, dt, dgamma, gdot, gdot_new, pos, vel, pos_pred, vel_pred, y_new, half
         )
         disp[i, 0] += non_affine
-        pos[i, 0] += affine_advection(dgamma, pos[i, 1], y_new, half) + non_affine
+        pos[i, 0] += affine + non_affine
         for c in range(1, 3):
             d = 0.5 * dt * (vel[i, c] + vel_pred[i, c])
             disp[i, c] += d
@@ -443,6 +438,24 @@ def affine_advection(dgamma, y_start, y_end, half):
     return dgamma * (0.5 * (y_start + y_end) - half)
 
 
+@nb.njit(cache=True, inline="always")
+def flow_increment(i, dt, dgamma, gdot, gdot_new, pos, vel, pos_stage, vel_stage, y_end, half):
+    """(affine, non-affine) flow-direction displacement of sphere i over a trapezoidal step
+    from ``pos`` to height ``y_end``: the exact strain increment ``dgamma`` times the mean
+    height (:func:`affine_advection`), and the trapezoidal average of the non-affine
+    velocities at the start and at the stage point ``pos_stage``."""
+    affine = affine_advection(dgamma, pos[i, 1], y_end, half)
+    non_affine = (
+        0.5
+        * dt
+        * (
+            non_affine_x(vel[i, 0], gdot, pos[i, 1], half)
+            + non_affine_x(vel_stage[i, 0], gdot_new, pos_stage[i, 1], half)
+        )
+    )
+    return affine, non_affine
+
+
 @nb.njit(cache=True)
 def trapezoidal_map(times, pos, vel, pos_stage, vel_stage, half, shear, out):
     """The trapezoidal update of a step from x_n = ``pos`` with the velocities ``vel`` there
@@ -457,16 +470,10 @@ def trapezoidal_map(times, pos, vel, pos_stage, vel_stage, half, shear, out):
     for i in range(pos.shape[0]):
         for c in range(1, 3):
             out[i, c] = pos[i, c] + 0.5 * dt * (vel[i, c] + vel_stage[i, c])
-        out[i, 0] = (
-            pos[i, 0]
-            + affine_advection(dgamma, pos[i, 1], out[i, 1], half)
-            + 0.5
-            * dt
-            * (
-                non_affine_x(vel[i, 0], gdot, pos[i, 1], half)
-                + non_affine_x(vel_stage[i, 0], gdot_new, pos_stage[i, 1], half)
-            )
+        affine, non_affine = flow_increment(
+            i, dt, dgamma, gdot, gdot_new, pos, vel, pos_stage, vel_stage, out[i, 1], half
         )
+        out[i, 0] = pos[i, 0] + (affine + non_affine)
         for c in range(3):
             change = max(change, abs(out[i, c] - pos_stage[i, c]))
     return change
