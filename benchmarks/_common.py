@@ -140,3 +140,43 @@ def active_per_period(ds: Any) -> tuple[Any, float]:
     fraction = ds.active.values.astype(bool).mean(axis=1)
     _, onset, _ = contact_onset(fraction)
     return fraction, onset
+
+
+#: integrator keys that can change a run's result, per scheme (None: all of them)
+SCHEME_KEYS = {"verlet": ("scheme", "dt", "St"), "implicit": None, "implicit_inertial": None}
+
+
+def relevant(config: dict) -> dict:
+    """The parts of a filled run config that can change a run's result."""
+    out = {k: v for k, v in config.items() if k != "progress"}
+    keep = SCHEME_KEYS[config["integrator"]["scheme"]]
+    integrator = dict(config["integrator"])
+    out["integrator"] = {k: integrator[k] for k in keep} if keep else integrator
+    return out
+
+
+def run_or_reuse(runs: Path, name: str, config: dict) -> tuple[Any, float]:
+    """(run dataset, CPU seconds) of the run ``name`` kept in ``runs``: reused when the run
+    file's recorded config equals ``config`` in every key that can change the result, else
+    (re)run. The CPU seconds of the run are kept beside it (``<name>.cpu.json``)."""
+    import time
+
+    import xarray as xr
+
+    from sheared.simulation import load_run_config, simulate
+
+    path = runs / f"{name}.nc"
+    cpu_file = runs / f"{name}.cpu.json"
+    wanted = relevant(load_run_config(config))
+    if path.exists() and cpu_file.exists():
+        ds = xr.load_dataset(path)
+        if relevant(json.loads(ds.attrs["config_json"])) == wanted:
+            return ds, float(json.loads(cpu_file.read_text())["cpu_s"])
+        print(f"{path}: config changed, rerunning", flush=True)
+    runs.mkdir(parents=True, exist_ok=True)
+    start = time.process_time()
+    simulate(config, path)
+    cpu = time.process_time() - start
+    with atomic_path(cpu_file) as tmp:
+        Path(tmp).write_text(json.dumps({"cpu_s": cpu, "machine": machine()}))
+    return xr.load_dataset(path), cpu

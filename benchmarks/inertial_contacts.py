@@ -30,13 +30,13 @@ from _common import (
     machine,
     msd_per_period,
     package_defaults,
+    run_or_reuse,
     seed_run_config,
     warm_up,
 )
 
 from sheared.netcdf import write_dataset
 from sheared.provenance import global_attributes
-from sheared.simulation import load_run_config, simulate
 
 RUNS = RESULTS / "inertial_contacts"
 
@@ -54,31 +54,6 @@ def cases() -> dict[str, dict]:
     }
 
 
-SCHEME_KEYS = {"verlet": ("scheme", "dt", "St"), "implicit": None}
-
-
-def relevant(config: dict) -> dict:
-    """The parts of a filled run config that can change a run's result."""
-    out = {k: v for k, v in config.items() if k != "progress"}
-    keep = SCHEME_KEYS[config["integrator"]["scheme"]]
-    integrator = dict(config["integrator"])
-    out["integrator"] = {k: integrator[k] for k in keep} if keep else integrator
-    return out
-
-
-def run_or_reuse(name: str, config: dict) -> xr.Dataset:
-    path = RUNS / f"{name}.nc"
-    wanted = relevant(load_run_config(config))
-    if path.exists():
-        ds = xr.load_dataset(path)
-        if relevant(json.loads(ds.attrs["config_json"])) == wanted:
-            return ds
-        print(f"{path}: config changed, rerunning")
-    RUNS.mkdir(parents=True, exist_ok=True)
-    simulate(config, path)
-    return xr.load_dataset(path)
-
-
 def main() -> None:
     warm_up()
     names = list(cases())
@@ -88,7 +63,7 @@ def main() -> None:
     first = np.full(len(names), np.nan)
     versions = {}
     for k, (name, (sr, periods, integrator)) in enumerate(cases().items()):
-        ds = run_or_reuse(name, seed_run_config(sr, 0.05, periods, integrator, 50))
+        ds, _ = run_or_reuse(RUNS, name, seed_run_config(sr, 0.05, periods, integrator, 50))
         fa, first[k] = active_per_period(ds)
         active[k, :periods] = fa
         msd[k, :periods] = msd_per_period(ds)

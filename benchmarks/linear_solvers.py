@@ -24,6 +24,7 @@ import scipy.sparse.linalg as spla
 from _common import RESULTS, SEED_FILE_PHI40, write_result
 
 from sheared.kernels import forces as kf
+from sheared.kernels import layout as kl
 from sheared.kernels import protocol as kp
 from sheared.kernels.active_set import collect_pairs, set_spring_terms
 from sheared.kernels.solver import apply_resistance, build_rhs, solve_velocities
@@ -101,7 +102,7 @@ def main() -> None:
     out = np.zeros_like(state.vel6)
     for col in range(n6):
         unit.flat[col] = 1.0
-        apply_resistance(unit, setup.radius, stepper.act_k, stepper.act, m, state.pairs, out)
+        apply_resistance(unit, setup.radius, stepper.solver[kl.SV_MASS_DT], stepper.act_k, stepper.act, m, state.pairs, out)
         dense[:, col] = out.ravel()
         unit.flat[col] = 0.0
     asym = np.abs(dense - dense.T).max() / np.abs(dense).max()
@@ -139,6 +140,7 @@ def main() -> None:
         x = warm_start.copy() if warm else np.zeros_like(state.vel6)
         it, _ = solve_velocities(
             setup.radius,
+            stepper.solver[kl.SV_MASS_DT],
             stepper.act_k,
             stepper.act,
             m,

@@ -131,3 +131,23 @@ def code_parameters(run: Mapping[str, Any]) -> CodeParameters:
         density=float(run["integrator"]["St"]),
         dt_max=float(run["integrator"]["dt"]),
     )
+
+
+def contact_damping_ratio(radius: float, params: CodeParameters, density: float) -> float:
+    """Damping ratio of the squeeze mode of two touching spheres of ``radius`` (a_1): the
+    relative coordinate obeys m_red h'' = -(X_A(h_inner) + 3 pi a) h' - k_n (-h), so
+    zeta = (X_A(h_inner) + 3 pi a) / (2 sqrt(m_red k_n)), m_red = rho (4/3) pi a^3 / 2.
+    Above 1 a pressed contact relaxes without bouncing; the implicit-inertia scheme's
+    backward-Euler velocities reproduce such motion at steps far longer than its time scales
+    and would damp a bounce that the physics has (docs/integrators.md)."""
+    from sheared.kernels.resistance import pair_resistances
+
+    x_a = pair_resistances(radius, radius, params.h_inner, params.h_inner)[0]
+    m_red = density * 4.0 / 3.0 * math.pi * radius**3 / 2.0
+    return (x_a + 3.0 * math.pi * radius) / (2.0 * math.sqrt(m_red * params.k_n))
+
+
+def largest_implicit_stokes(radius: float, params: CodeParameters) -> float:
+    """The St (= rho in code units) at which :func:`contact_damping_ratio` reaches 1, the
+    implicit-inertia scheme's upper bound (zeta scales as St^-1/2)."""
+    return params.density * contact_damping_ratio(radius, params, params.density) ** 2

@@ -173,7 +173,7 @@ def build_run_dataset(
         recorder.energy_stored,
         ENERGY_UNITS,
         "energy held at the instant (springs, van der Waals potential, kinetic)",
-        comment="kinetic: of the motion relative to the imposed flow (verlet only)",
+        comment="kinetic: of the motion relative to the imposed flow (inertial schemes only)",
     )
     data["energy_stored_initial"] = _var(
         "store", recorder.energy_initial, ENERGY_UNITS, "energy held at t = 0"
@@ -280,7 +280,8 @@ def build_run_dataset(
             "h_inner": params.h_inner,
             "h_outer": params.h_outer,
             "eps2": params.eps2,
-            "St": params.density,
+            # the overdamped scheme has no inertia, whatever the (unused) St key says
+            "St": 0.0 if config["integrator"]["scheme"] == "implicit" else params.density,
             "integrator": config["integrator"]["scheme"],
             "seed": int(config["seed"]),
             "wall_time_s": float(wall_time),

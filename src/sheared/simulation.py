@@ -20,21 +20,32 @@ import numpy as np
 
 from sheared.checkpoint import checkpoint_path, load_checkpoint, save_checkpoint
 from sheared.config import ConfigError, load_yaml, package_schema, validate
-from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
+from sheared.dimensionless import (
+    OSCILLATORY,
+    SR_DEFINITIONS,
+    CodeParameters,
+    code_parameters,
+    contact_damping_ratio,
+    largest_implicit_stokes,
+)
 from sheared.errors import SimulationError
 from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import implicit as ki
+from sheared.kernels import inertia as kin
 from sheared.kernels import layout as kl
 from sheared.kernels import protocol as kp
 from sheared.kernels import resistance as kr
 from sheared.kernels import stage as ks
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
-from sheared.kernels.sampling import sample_state
+from sheared.kernels.sampling import sample_inertial_state, sample_state
 from sheared.packing import Packing, random_packing, read_seed_file
 from sheared.provenance import config_sha256
 from sheared.schedule import Schedule
+
+#: integrator.scheme values (run.schema.yaml)
+IMPLICIT, IMPLICIT_INERTIAL, VERLET = "implicit", "implicit_inertial", "verlet"
 
 
 def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[str, Any]:
@@ -121,7 +132,7 @@ class State:
 
     def velocities(self, scheme: str) -> tuple[np.ndarray, np.ndarray]:
         """(translational, angular) velocities of the integrator that ran."""
-        if scheme == "verlet":
+        if scheme == VERLET:
             return self.vel, self.spin
         return self.vel6[:, :3].copy(), self.vel6[:, 3:].copy()
 
@@ -205,6 +216,8 @@ class Setup:
                 f"2 (h_outer - h_inner) = {2.0 * (params.h_outer - params.h_inner):g}"
             )
         self.params = vector
+        if config["integrator"]["scheme"] == IMPLICIT_INERTIAL:
+            _check_implicit_stokes(float(self.radius.max()), params)
         flags = 0
         if config["interactions"]["lubrication"]:
             flags |= kf.USE_LUBRICATION
@@ -272,7 +285,7 @@ class Stepper:
         self.out = (self.force, self.torque, self.stress)
         self.fail_step = np.zeros(1, dtype=np.int64)
         self.stats = np.zeros(ks.N_ISTAT)
-        if schedule.scheme == "verlet":
+        if schedule.scheme == VERLET:
             self.vel_pred = np.zeros((n, 3))
             self.spin_pred = np.zeros((n, 3))
             self.motion = (
@@ -290,6 +303,12 @@ class Stepper:
                 np.zeros((n, 6)),
                 np.zeros((n, 3)),  # net van der Waals force per sphere (energy balance)
                 np.zeros(cap + 1, dtype=np.int64),  # contact and cross-face rows (ditto)
+                # masses and moments of inertia: zero for the overdamped scheme
+                np.column_stack((setup.mass, setup.inertia))
+                if schedule.scheme == IMPLICIT_INERTIAL
+                else np.zeros((n, 2)),
+                np.zeros((n, 2)),  # their ratios to the step being solved
+                np.zeros((n, 6)),  # velocities at the start of the step
             )
 
     def tally(self, diag: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -309,7 +328,10 @@ class Stepper:
         st.vel6[:, 0] = st.vel[:, 0]
         st.vel6[:, 5] = -0.5 * gdot0
         st.dt_next[0] = self.schedule.dt
-        if self.schedule.scheme != "verlet":
+        if self.schedule.scheme == IMPLICIT_INERTIAL:
+            # no powers carried into the first step yet (inertia.carried_rates)
+            st.energy[kf.E_RATE : kf.E_RATE + kf.N_POWERS] = np.nan
+        if self.schedule.scheme != VERLET:
             return
         diag = kf.new_diagnostics()
         status, _ = kf.compute_forces(
@@ -347,7 +369,7 @@ class Stepper:
         Returns (steps taken, CG iterations, smallest step used).
         """
         self.stress[...] = 0.0
-        if self.schedule.scheme == "verlet":
+        if self.schedule.scheme == VERLET:
             return self._advance_verlet(k, diag)
         return self._advance_implicit(k, diag)
 
@@ -403,10 +425,16 @@ class Stepper:
         st.steps_done[0] += steps
         st.dt_next[0] = dt_next
         self.corrector = (int(stats[ks.I_FP_ITERS]), float(stats[ks.I_FP_LEFT]))
-        status = sample_state(
-            t1, st.pos, st.vel6, su.model, su.shear, su.control, self.plist, self.solver, tally,
-            self.stress,
-        )  # fmt: skip
+        if self.schedule.scheme == IMPLICIT_INERTIAL:
+            status = sample_inertial_state(
+                t1, st.pos, st.vel6, su.model, su.shear, self.plist, self.solver, tally,
+                self.stress,
+            )  # fmt: skip
+        else:
+            status = sample_state(
+                t1, st.pos, st.vel6, su.model, su.shear, su.control, self.plist, self.solver,
+                tally, self.stress,
+            )  # fmt: skip
         if status == ks.STATUS_CG_FAILED:
             raise SimulationError(
                 f"conjugate gradients did not converge at the sampling instant t = {t1:.9g}"
@@ -422,7 +450,11 @@ class Stepper:
         shift, _ = kp.lees_edwards_shift(t, su.box, su.shear)
         out = np.zeros(kf.N_STORES)
         out[: kf.S_VDW + 1] = kf.stored_energy(st.pos, su.model, self.plist, shift)
-        if self.schedule.scheme == "verlet":
+        if self.schedule.scheme == IMPLICIT_INERTIAL:
+            out[kf.S_KINETIC] = kin.kinetic_energy_6(
+                st.pos, st.vel6, self.solver[kl.SV_MASSES], su.box, kp.shear_rate(t, su.shear)
+            )
+        elif self.schedule.scheme == VERLET:
             gdot = kp.shear_rate(t, su.shear)
             rel = st.vel.copy()
             rel[:, 0] -= gdot * (st.pos[:, 1] - 0.5 * su.box)
@@ -433,6 +465,20 @@ class Stepper:
                 + np.sum(su.inertia * np.sum(rot**2, axis=1))
             )
         return out
+
+
+def _check_implicit_stokes(radius: float, params: CodeParameters) -> None:
+    """Refuse an St at which touching spheres bounce: the implicit-inertia scheme would damp
+    the bounce (dimensionless.contact_damping_ratio)."""
+    largest = largest_implicit_stokes(radius, params)
+    if params.density > largest:
+        raise ConfigError(
+            f"run config: integrator.St = {params.density:g} is beyond the implicit_inertial "
+            f"scheme's range: touching spheres of radius {radius:g} a_1 would bounce (squeeze-"
+            f"mode damping ratio {contact_damping_ratio(radius, params, params.density):.2f} "
+            f"< 1 at h_inner = {params.h_inner:g}, stiffness k_n = {params.k_n:.4g}); use "
+            f"St <= {largest:.3g} or the verlet scheme"
+        )
 
 
 def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) -> str:

@@ -58,7 +58,7 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     """
     radius, species, lub_table, params, flags = model  # layout.MODEL_FIELDS
     pairs, n_pairs, stretch, touching = pair_history(plist)
-    act_k, act, _, _, _, attraction, special = solver  # layout.SOLVER_FIELDS
+    act_k, act, _, _, _, attraction, special, _, _, _ = solver  # layout.SOLVER_FIELDS
     diag, active, _, _ = tally  # layout.TALLY_FIELDS
     h_inner = params[kf.P_H_INNER]
     use_lub = (flags & kf.USE_LUBRICATION) != 0

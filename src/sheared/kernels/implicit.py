@@ -36,11 +36,18 @@ import numpy as np
 
 from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
+from sheared.kernels import inertia as kin
 from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
 from sheared.kernels.lees_edwards import wrap_into_box
 from sheared.kernels.neighbours import pair_history, refresh_pair_list
-from sheared.kernels.protocol import box_strain, equal_steps, lees_edwards_shift, shear_rate
+from sheared.kernels.protocol import (
+    box_strain,
+    equal_steps,
+    lees_edwards_shift,
+    shear_acceleration,
+    shear_rate,
+)
 from sheared.kernels.stage import (
     C_DT_MAX,
     C_DT_MIN,
@@ -142,12 +149,19 @@ def advance_implicit(
     # numerical irreversibility floor ~100-fold (benchmarks/irreversibility_floor.py).
     dt_target = max(min(dt_proposal, dt_max), dt_min)
     allowed = dt_max
+    inertial = kin.is_inertial(solver)
+    vel_old = solver[kl.SV_VEL_OLD]
     while t < t_end:
+        if inertial:
+            vel_old[:] = vel
         status, dt, last, allowed, m = fit_step(
             t, t_end, dt_target, pos, vel, model, shear, control, plist, solver, tally, heun
         )
         if status != kf.STATUS_OK:
             return status, dt
+        if inertial:
+            # the first stage's solve set the step; the trapezoid starts from the state's V_n
+            vel[:] = vel_old
         t_new = t_end if last else t + dt
         status = heun_step(
             (t, t_new, dt), m, pos, vel, model, shear, control, plist, solver, tally, heun
@@ -258,7 +272,21 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
         )
         if status != kf.STATUS_OK:
             return status
+    inertial = kin.is_inertial(solver)
+    if inertial:
+        kin.add_inertial_force(
+            solver[kl.SV_WORK][0], vel_pred, solver[kl.SV_VEL_OLD], solver[kl.SV_MASS_DT]
+        )
     stage_power(pos_pred, vel_pred, model, gdot_new, pairs, solver, rates2, heun[H_TPOW], 1)
+    if inertial:
+        rates2[kf.E_INERTIAL] = kin.inertial_power_6(
+            pos_pred, vel_pred, solver[kl.SV_MASSES], model[kl.M_PARAMS][kf.P_BOX], gdot_new,
+            shear_acceleration(t_new, shear),
+        )  # fmt: skip
+        # the start of the step is the end of the last one (whose solve had its own residual)
+        if not kin.carried_rates(energy, rates1):
+            rates1[:] = rates2
+        kin.carry_rates(rates2, energy)
     for c in range(kf.N_POWERS):
         energy[c] += 0.5 * dt * (rates1[c] + rates2[c])
     ka.store_slip(

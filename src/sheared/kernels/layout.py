@@ -72,7 +72,24 @@ I_MASS, I_MOMENT, I_INV_MASS, I_INV_MOMENT = range(len(INERTIA_FIELDS))
 #: Workspace of the implicit solver (``solver`` tuple): active-pair index (capacity,) and
 #: table (capacity, active_set.N_ACOL), preconditioner blocks (N, 6, 6), CG vectors (4, N, 6)
 #: (the residual b - A V of the last solve is work[0]), right-hand side (N, 6), net van der
-#: Waals force per sphere (N, 3) and the contact and cross-face rows (capacity + 1,) of the
-#: energy balance.
-SOLVER_FIELDS = ("act_k", "act", "blocks", "work", "rhs", "attraction", "special")
-SV_ACT_K, SV_ACT, SV_BLOCKS, SV_WORK, SV_RHS, SV_ATTRACTION, SV_SPECIAL = range(len(SOLVER_FIELDS))
+#: Waals force per sphere (N, 3), the contact and cross-face rows (capacity + 1,) of the
+#: energy balance, then the inertia of the implicit-inertia scheme (inertia.py): the
+#: mass and moment of inertia of each sphere (N, 2; zeros = overdamped), those over the step
+#: being solved (N, 2; the solver's diagonal M/dt) and the velocities at the start of the step
+#: (N, 6; the M u_n / dt of the right-hand side).
+SOLVER_FIELDS = (
+    "act_k", "act", "blocks", "work", "rhs", "attraction", "special",
+    "masses", "mass_dt", "vel_old",
+)  # fmt: skip
+(
+    SV_ACT_K,
+    SV_ACT,
+    SV_BLOCKS,
+    SV_WORK,
+    SV_RHS,
+    SV_ATTRACTION,
+    SV_SPECIAL,
+    SV_MASSES,
+    SV_MASS_DT,
+    SV_VEL_OLD,
+) = range(len(SOLVER_FIELDS))

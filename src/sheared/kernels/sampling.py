@@ -1,5 +1,7 @@
 """Stress sampling of the implicit scheme: the pair stresslets at a sampling instant.
 
+(With inertia, :func:`sample_inertial_state`: the stresslets at the state's velocities.)
+
 At a sampling instant the instantaneous force balance is solved with explicit springs
 (:func:`sheared.kernels.stage.solve_stage` with dt = 0, the same collect-and-solve sequence as
 every step's stage), and each active pair's lubrication, contact and van der Waals stresslets
@@ -15,6 +17,7 @@ from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
 from sheared.kernels import pair_laws as law
+from sheared.kernels.protocol import lees_edwards_shift
 from sheared.kernels.stage import solve_stage
 
 
@@ -31,6 +34,26 @@ def sample_state(t, pos, vel, model, shear, control, plist, solver, tally, stres
     if status == kf.STATUS_OK:
         add_pair_stresslets(vel, model, plist[kl.PL_PAIRS], solver, m, stress)
     return status
+
+
+@nb.njit(cache=True)
+def sample_inertial_state(t, pos, vel, model, shear, plist, solver, tally, stress):
+    """The implicit-inertia scheme's sample: its velocities ``vel`` (N, 6) are part of the state,
+    not the solution of a force balance, so the pairs at time ``t`` are collected (springs
+    explicit) and their stresslets at those velocities added to ``stress``, with no solve.
+    Returns a status (forces.STATUS_*)."""
+    params = model[kl.M_PARAMS]
+    no_override = np.full(plist[kl.PL_STRETCH].shape[0], np.inf)
+    shift, u_shift = lees_edwards_shift(t, params[kf.P_BOX], shear)
+    m = ka.collect_pairs(pos, model, plist, shift, u_shift, solver, no_override, tally)
+    if tally[kl.T_DIAG][kf.D_BAD_I] >= 0:
+        return kf.STATUS_OVERLAP
+    ka.set_spring_terms(
+        solver[kl.SV_ACT], solver[kl.SV_ACT_K], m, 0.0, params[kf.P_KT],
+        (model[kl.M_FLAGS] & kf.USE_FRICTION) != 0, plist[kl.PL_STRETCH],
+    )  # fmt: skip
+    add_pair_stresslets(vel, model, plist[kl.PL_PAIRS], solver, m, stress)
+    return kf.STATUS_OK
 
 
 @nb.njit(cache=True)

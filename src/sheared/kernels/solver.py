@@ -1,4 +1,7 @@
-"""The linear solve of the implicit scheme: (R_S + R_L + dt K_C) V = b by preconditioned CG.
+"""The linear solve of the implicit scheme: (M/dt + R_S + R_L + dt K_C) V = b by preconditioned CG.
+
+M/dt is the inertial scheme's diagonal (``mass_dt`` (N, 2): m_i/dt and I_i/dt, the mass and
+moment of inertia over the step, inertia.py); zero for the overdamped scheme.
 
 The matrix is symmetric positive definite (drag is diagonal and positive, the pair terms are
 positive semi-definite), so the solve is conjugate gradients with a 6x6 block-Jacobi
@@ -85,12 +88,12 @@ def pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
 
 
 @nb.njit(cache=True)
-def apply_resistance(x, radius, act_k, act, m, pairs, y):
-    """y = (R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
+def apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, y):
+    """y = (M/dt + R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
     n = x.shape[0]
     for i in range(n):
-        ct = law.translational_drag(radius[i])
-        cr = law.rotational_drag(radius[i])
+        ct = law.translational_drag(radius[i]) + mass_dt[i, 0]
+        cr = law.rotational_drag(radius[i]) + mass_dt[i, 1]
         y[i, 0] = ct * x[i, 0]
         y[i, 1] = ct * x[i, 1]
         y[i, 2] = ct * x[i, 2]
@@ -175,15 +178,15 @@ def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
 
 
 @nb.njit(cache=True)
-def block_preconditioner(radius, act_k, act, m, pairs, blocks):
+def block_preconditioner(radius, mass_dt, act_k, act, m, pairs, blocks):
     """Cholesky factors of the 6x6 diagonal blocks of the matrix, one per sphere."""
     n = radius.shape[0]
     blocks[:] = 0.0
     for i in range(n):
         a = radius[i]
         for c in range(3):
-            blocks[i, c, c] = law.translational_drag(a)
-            blocks[i, c + 3, c + 3] = law.rotational_drag(a)
+            blocks[i, c, c] = law.translational_drag(a) + mass_dt[i, 0]
+            blocks[i, c + 3, c + 3] = law.rotational_drag(a) + mass_dt[i, 1]
     e = np.zeros(6)
     for p in range(m):
         k = act_k[p]
@@ -258,8 +261,10 @@ def _precondition(blocks, r, z):
 
 
 @nb.njit(cache=True)
-def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work, refactor):
-    """Preconditioned CG for (R_S + R_L + dt K_C) x = b, warm-started from ``x``.
+def solve_velocities(
+    radius, mass_dt, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work, refactor
+):
+    """Preconditioned CG for (M/dt + R_S + R_L + dt K_C) x = b, warm-started from ``x``.
 
     With ``refactor`` False the block preconditioner of the previous call is reused: any
     symmetric positive definite preconditioner keeps CG exact, and within one step the
@@ -271,10 +276,10 @@ def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, w
     z = work[1]
     p = work[2]
     q = work[3]
-    if refactor and not block_preconditioner(radius, act_k, act, m, pairs, blocks):
+    if refactor and not block_preconditioner(radius, mass_dt, act_k, act, m, pairs, blocks):
         return -1, np.inf
     n = b.shape[0]
-    apply_resistance(x, radius, act_k, act, m, pairs, q)
+    apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
     b2 = 0.0
     r2 = 0.0
     for i in range(n):
@@ -298,7 +303,7 @@ def solve_velocities(radius, act_k, act, m, pairs, b, x, blocks, tol, maxiter, w
     while res > tol:
         if it >= maxiter:
             return -1, res
-        apply_resistance(p, radius, act_k, act, m, pairs, q)
+        apply_resistance(p, radius, mass_dt, act_k, act, m, pairs, q)
         pq = 0.0
         for i in range(n):
             for c in range(6):

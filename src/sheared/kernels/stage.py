@@ -67,8 +67,9 @@ def solve_stage(
     radius, _, _, params, flags = model  # layout.MODEL_FIELDS
     pairs = plist[kl.PL_PAIRS]
     stretch = plist[kl.PL_STRETCH]
-    act_k, act, blocks, work, rhs, _, _ = solver  # layout.SOLVER_FIELDS
+    act_k, act, blocks, work, rhs, _, _, masses, mass_dt, vel_old = solver  # layout.SOLVER_FIELDS
     stats = tally[kl.T_STATS]
+    inertial = set_mass_terms(masses, dt, mass_dt)
     box = params[kf.P_BOX]
     use_friction = (flags & kf.USE_FRICTION) != 0
     shift, u_shift = lees_edwards_shift(t, box, shear)
@@ -79,8 +80,11 @@ def solve_stage(
     ka.set_spring_terms(act, act_k, m, dt, params[kf.P_KT], use_friction, stretch)
     for sweep in range(MAX_SWEEPS):
         build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
+        if inertial:
+            add_momentum(mass_dt, vel_old, rhs)
         iters, residual = solve_velocities(
             radius,
+            mass_dt,
             act_k,
             act,
             m,
@@ -107,6 +111,30 @@ def solve_stage(
     if not math.isfinite(vel[0, 0]) or not math.isfinite(vel[vel.shape[0] - 1, 5]):
         return kf.STATUS_NONFINITE, m
     return kf.STATUS_OK, m
+
+
+@nb.njit(cache=True)
+def set_mass_terms(masses, dt, mass_dt):
+    """The solver's inertial diagonal for a step ``dt``: ``mass_dt`` = ``masses`` / dt (m_i/dt,
+    I_i/dt), or zero when the scheme is overdamped (zero masses) or dt = 0 (an instantaneous
+    force balance). Returns whether the step is inertial."""
+    if dt <= 0.0 or masses.shape[0] == 0 or masses[0, 0] == 0.0:
+        mass_dt[:] = 0.0
+        return False
+    inv_dt = 1.0 / dt
+    for i in range(masses.shape[0]):
+        mass_dt[i, 0] = masses[i, 0] * inv_dt
+        mass_dt[i, 1] = masses[i, 1] * inv_dt
+    return True
+
+
+@nb.njit(cache=True)
+def add_momentum(mass_dt, vel_old, rhs):
+    """rhs += (M/dt) V_n: the backward-Euler momentum term of the inertial scheme."""
+    for i in range(rhs.shape[0]):
+        for c in range(3):
+            rhs[i, c] += mass_dt[i, 0] * vel_old[i, c]
+            rhs[i, c + 3] += mass_dt[i, 1] * vel_old[i, c + 3]
 
 
 @nb.njit(cache=True, inline="always")
@@ -160,7 +188,7 @@ def stage_power(pos, vel, model, gdot, pairs, solver, rates, tpow, phase):
     """
     radius, _, _, params, flags = model  # layout.MODEL_FIELDS
     box = params[kf.P_BOX]
-    act_k, act, _, _, _, _, special = solver  # layout.SOLVER_FIELDS
+    act_k, act, _, _, _, _, special, _, _, _ = solver  # layout.SOLVER_FIELDS
     u_shift = gdot * box
     # (arrays, not the state tuples, go to the per-row function: a reference count each)
     coefficients = (params[kf.P_KN], (flags & kf.USE_FRICTION) != 0, u_shift, phase)

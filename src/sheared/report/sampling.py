@@ -60,7 +60,7 @@ def sweep_sampling(config: Mapping[str, Any]) -> Sampling:
                 "dt_max": float(integrator["dt_max"]),
                 "cg_tolerance": float(integrator["cg_tolerance"]),
             }
-            if integrator["scheme"] == "implicit"
+            if integrator["scheme"] in ("implicit", "implicit_inertial")
             else {}
         )
         return Sampling(

@@ -120,11 +120,13 @@ properties:
     properties:
       scheme:
         type: string
-        enum: [implicit, verlet]
+        enum: [implicit, implicit_inertial, verlet]
         description: >
           implicit (the default, and the workflow's) = the overdamped (St -> 0) scheme with
           implicit contact springs and equal steps of at most dt_max per sampling interval
-          (dt_max, dt_min, tolerance, cg_tolerance); verlet = the small-inertia explicit
+          (dt_max, dt_min, tolerance, cg_tolerance); implicit_inertial = the same scheme with
+          particle inertia at Stokes number St (backward-Euler velocities, trapezoidal
+          positions; docs/integrators.md gives its St range and accuracy); verlet = the small-inertia explicit
           reference scheme of docs/model.md (fixed dt, Stokes number St), at the same error
           about 90 times slower in oscillation and 25 times in steady shear (README,
           "Measured speed and accuracy").
@@ -133,7 +135,9 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 1.0
-        description: Stokes number rho gdot_ref a_1^2 / mu of the inertial scheme (authors 0.005).
+        description: >
+          Stokes number rho gdot_ref a_1^2 / mu of the inertial schemes, verlet and
+          implicit_inertial (authors 0.005).
         default: 0.005
       dt:
         type: number

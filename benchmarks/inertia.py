@@ -1,0 +1,203 @@
+"""The implicit-inertia scheme against the reference integrator (velocity Verlet at its
+converged dt) on the quantities inertia produces.
+
+Cases: the authors' seeds (phi = 0.40 and 0.50, N = 500, mu_c = 0.5), gamma0 = 0.05, St = 0.005
+and 0.01, Sr = inf and 10, ``--periods`` periods (default 20). Per case the reference
+(verlet, dt = 1e-6) and the implicit_inertial scheme at a ladder of steps per period (the
+work-precision curve; the compared setting is ``--compare`` steps per period). Quantities
+(all after the first ``--skip`` periods, the start-up transient from affine velocities):
+eta' and eta'' (projection of the total shear stress), the stroboscopic MSD per period, the
+active fraction f_a (particles with a contact in the period) and the contacts per sample,
+the worst per-period energy imbalance; the CPU seconds per period of both, measured in the same
+run (reused runs keep the CPU seconds they were measured with, see _common.run_or_reuse).
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/inertia.py [--cases 0.4:0.005:inf,0.4:0.005:10]
+Writes results/benchmarks/inertia.json and inertia.pdf/png (error against CPU per period).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+from _common import (
+    RESULTS,
+    active_per_period,
+    machine,
+    msd_per_period,
+    run_or_reuse,
+    save_plot,
+    seed_run_config,
+    warm_up,
+    write_result,
+)
+
+RUNS = RESULTS / "inertia"
+GAMMA0 = 0.05
+SAMPLES = 50
+DEFAULT_CASES = "0.4:0.005:inf,0.4:0.005:10"
+#: the issue's agreement targets (relative errors)
+TARGETS = {
+    "eta_prime": 0.002,
+    "eta_double_prime": 0.05,
+    "msd_per_period": 0.20,
+    "active_fraction": 0.20,
+    "contacts_per_sample": 0.20,
+}
+
+
+def verlet() -> dict:
+    return {"scheme": "verlet", "dt": 1e-6}
+
+
+def implicit_inertial(steps_per_period: int, stepper: str) -> dict:
+    # tolerance 1 leaves dt_max in charge: a fixed number of equal steps per period
+    return {
+        "scheme": "implicit_inertial",
+        "stepper": stepper,
+        "tolerance": 1.0,
+        "dt_max": 1.0001 * 2 * math.pi * GAMMA0 / steps_per_period,
+        "cg_tolerance": 1e-8,
+    }
+
+
+def measure(ds, skip: int) -> dict:
+    """The compared quantities of one run, and the standard errors of the per-period ones."""
+    per = int(ds.attrs["samples_per_period"])
+    shear = ds.stress.sel(component="xy").sum("contribution").values
+    phase = float(ds.attrs["omega"]) * ds.time.values
+    keep = slice(skip * per, None)
+    eta1 = 2 * np.mean(shear[keep] * np.cos(phase[keep]))
+    eta2 = 2 * np.mean(shear[keep] * np.sin(phase[keep]))
+    msd = msd_per_period(ds)[skip:]
+    fraction, onset = active_per_period(ds)
+    fraction = fraction[skip:]
+    contacts = ds.n_contacts.values[keep]
+    imbalance = np.abs(ds.energy_imbalance.values)
+
+    def sem(x):
+        return float(np.std(x, ddof=1) / math.sqrt(len(x))) if len(x) > 1 else math.nan
+
+    return {
+        "eta_prime": float(eta1),
+        "eta_double_prime": float(eta2),
+        "msd_per_period": float(np.mean(msd)),
+        "msd_per_period_sem": sem(msd),
+        "active_fraction": float(np.mean(fraction)),
+        "active_fraction_sem": sem(fraction),
+        "contacts_per_sample": float(np.mean(contacts)),
+        "first_contact_period": None if math.isnan(onset) else float(onset),
+        "energy_imbalance_worst": float(np.nanmax(imbalance)),
+        "max_overlap": float(ds.max_overlap.max()),
+    }
+
+
+def relative_error(value: float, reference: float) -> float:
+    return abs(value - reference) / abs(reference) if reference != 0 else math.inf
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", default=DEFAULT_CASES, help="phi:St:Sr,... (Sr may be inf)")
+    parser.add_argument("--periods", type=int, default=20)
+    parser.add_argument("--skip", type=int, default=2)
+    parser.add_argument("--ladder", default="25,50,100,200", help="steps per period")
+    parser.add_argument("--compare", type=int, default=100)
+    parser.add_argument("--stepper", default="heun")
+    args = parser.parse_args()
+    warm_up()
+    ladder = [int(v) for v in args.ladder.split(",")]
+    results = []
+    for spec in args.cases.split(","):
+        phi_s, st_s, sr_s = spec.split(":")
+        phi, st = float(phi_s), float(st_s)
+        sr = "inf" if sr_s == "inf" else float(sr_s)
+        tag = f"phi{phi}_St{st}_Sr{sr_s}_P{args.periods}"
+        config = seed_run_config(sr, GAMMA0, args.periods, {**verlet(), "St": st}, SAMPLES, phi)
+        ds, cpu = run_or_reuse(RUNS, f"verlet_{tag}", config)
+        reference = measure(ds, args.skip)
+        reference["cpu_s_per_period"] = cpu / args.periods
+        print(f"{tag} verlet: {reference}", flush=True)
+        rows = []
+        for steps in ladder:
+            integrator = {**implicit_inertial(steps, args.stepper), "St": st}
+            config = seed_run_config(sr, GAMMA0, args.periods, integrator, SAMPLES, phi)
+            ds, cpu = run_or_reuse(RUNS, f"implicit_{args.stepper}{steps}_{tag}", config)
+            row = measure(ds, args.skip)
+            row["steps_per_period"] = steps
+            row["cpu_s_per_period"] = cpu / args.periods
+            row["relative_error"] = {
+                key: relative_error(row[key], reference[key]) for key in TARGETS
+            }
+            row["speedup"] = reference["cpu_s_per_period"] / row["cpu_s_per_period"]
+            rows.append(row)
+            print(f"{tag} implicit {steps}: {row}", flush=True)
+        compared = next((r for r in rows if r["steps_per_period"] == args.compare), rows[-1])
+        table = [
+            {
+                "quantity": key,
+                "verlet": reference[key],
+                "implicit_inertial": compared[key],
+                "relative_error": compared["relative_error"][key],
+                "target": target,
+                "within_target": compared["relative_error"][key] <= target,
+            }
+            for key, target in TARGETS.items()
+        ]
+        results.append(
+            {
+                "phi": phi,
+                "St": st,
+                "Sr": sr_s,
+                "periods": args.periods,
+                "skip": args.skip,
+                "reference": reference,
+                "ladder": rows,
+                "compared_steps_per_period": compared["steps_per_period"],
+                "table": table,
+                "cpu_s_per_period_verlet": reference["cpu_s_per_period"],
+                "cpu_s_per_period_implicit": compared["cpu_s_per_period"],
+                "speedup": compared["speedup"],
+            }
+        )
+    write_result(
+        "inertia",
+        {
+            "description": __doc__.splitlines()[0],
+            "gamma0": GAMMA0,
+            "samples_per_period": SAMPLES,
+            "stepper": args.stepper,
+            "targets": TARGETS,
+            "cases": results,
+            "machine": machine(),
+        },
+    )
+    plot(results)
+
+
+def plot(results: list[dict]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = ("eta_double_prime", "msd_per_period", "active_fraction")
+    fig, axes = plt.subplots(1, len(keys), figsize=(11, 3.4), constrained_layout=True)
+    for ax, key in zip(axes, keys, strict=True):
+        for case in results:
+            cost = [r["cpu_s_per_period"] for r in case["ladder"]]
+            err = [max(r["relative_error"][key], 1e-4) for r in case["ladder"]]
+            label = f"phi {case['phi']}, St {case['St']}, Sr {case['Sr']}"
+            ax.loglog(cost, err, "o-", label=label)
+            ax.axvline(case["reference"]["cpu_s_per_period"], ls=":", color="grey")
+        ax.axhline(TARGETS[key], ls="--", color="k", lw=0.8)
+        ax.set_xlabel("CPU per period (s)")
+        ax.set_ylabel(f"relative error of {key} vs Verlet")
+    axes[0].legend(fontsize=7)
+    fig.suptitle("implicit_inertial against Verlet (dt = 1e-6); dotted: Verlet's cost")
+    save_plot(fig, "inertia")
+
+
+if __name__ == "__main__":
+    main()
