@@ -102,7 +102,16 @@ def main() -> None:
     out = np.zeros_like(state.vel6)
     for col in range(n6):
         unit.flat[col] = 1.0
-        apply_resistance(unit, setup.radius, stepper.solver[kl.SV_MASS_DT], stepper.act_k, stepper.act, m, state.pairs, out)
+        apply_resistance(
+            unit,
+            setup.radius,
+            stepper.solver[kl.SV_MASS_DT],
+            stepper.act_k,
+            stepper.act,
+            m,
+            state.pairs,
+            out,
+        )
         dense[:, col] = out.ravel()
         unit.flat[col] = 0.0
     asym = np.abs(dense - dense.T).max() / np.abs(dense).max()

@@ -46,7 +46,7 @@ def relaxation_errors(tmp_path, st, dt):
     of both velocities against backward Euler's closed form 0.1 (1 + dt / tau)^-n."""
     tau, tau_r = 2 * st / 9, st / 15
     per_strain = round(1 / (tau / 4))
-    setup, state, stepper = kicked_lattice(tmp_path, st, dt, per_strain)
+    _setup, state, stepper = kicked_lattice(tmp_path, st, dt, per_strain)
     y0 = state.pos[:, 1].copy()
     errors = [0.0, 0.0, 0.0, 0.0]
     steps = 0
@@ -61,9 +61,7 @@ def relaxation_errors(tmp_path, st, dt):
         errors[2] = max(errors[2], np.abs((state.pos[:, 1] - y0) / exact - 1).max())
         closed_v = 0.1 * (1 + step / tau) ** -steps
         closed_w = 0.1 * (1 + step / tau_r) ** -steps
-        errors[3] = max(
-            errors[3], np.abs(v / closed_v - 1).max(), np.abs(w / closed_w - 1).max()
-        )
+        errors[3] = max(errors[3], np.abs(v / closed_v - 1).max(), np.abs(w / closed_w - 1).max())
     return errors
 
 
@@ -89,7 +87,7 @@ def test_steps_far_beyond_the_relaxation_time_stay_stable(tmp_path):
     flips of a merely A-stable (trapezoidal) velocity update."""
     st = 0.05
     tau = 2 * st / 9
-    setup, state, stepper = kicked_lattice(tmp_path, st, 20 * tau, round(1 / (20 * tau)))
+    _setup, state, stepper = kicked_lattice(tmp_path, st, 20 * tau, round(1 / (20 * tau)))
     previous = 0.1
     for k in range(1, 6):
         stepper.advance(k, kf.new_diagnostics())
