@@ -109,6 +109,8 @@ BENCHMARKS = {
     "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
     # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
     "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
+    # Verlet references of 20 periods (~7 CPU minutes each) and the implicit_inertial ladder
+    "inertia": Benchmark(("json", "pdf", "png"), 180, 4000, ()),
 }
 
 
