@@ -111,6 +111,8 @@ BENCHMARKS = {
     "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
     # Verlet references of 20 periods (~7 CPU minutes each) and the implicit_inertial ladder
     "inertia": Benchmark(("json", "pdf", "png"), 180, 4000, ()),
+    # issue #13 experiment 3: 200-period runs, overdamped and inertial, Sr = inf, 100, 10
+    "inertia_onset": Benchmark(("json", "pdf", "png"), 240, 4000, ()),
 }
 
 
