@@ -161,19 +161,21 @@ def main() -> None:
                 "speedup": compared["speedup"],
             }
         )
-    write_result(
-        "inertia",
-        {
-            "description": __doc__.splitlines()[0],
-            "gamma0": GAMMA0,
-            "samples_per_period": SAMPLES,
-            "stepper": args.stepper,
-            "targets": TARGETS,
-            "cases": results,
-            "machine": machine(),
-        },
-    )
-    plot(results)
+        # after every case: a long benchmark leaves what it has measured
+        write_result(
+            "inertia",
+            {
+                "description": __doc__.splitlines()[0],
+                "gamma0": GAMMA0,
+                "samples_per_period": SAMPLES,
+                "stepper": args.stepper,
+                "targets": TARGETS,
+                "cases": results,
+                "cases_requested": args.cases,
+                "machine": machine(),
+            },
+        )
+        plot(results)
 
 
 def plot(results: list[dict]) -> None:
