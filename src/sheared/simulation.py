@@ -41,6 +41,7 @@ from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list
 from sheared.kernels.sampling import sample_inertial_state, sample_state
 from sheared.packing import Packing, random_packing, read_seed_file
+from sheared.preshear import pre_sheared_packing
 from sheared.provenance import config_sha256
 from sheared.schedule import Schedule
 
@@ -528,6 +529,8 @@ def simulate(
     sha = config_sha256(config)
     params = code_parameters(config)
     packing = initial_packing(config)
+    if config["initial"]["pre_shear_strain"] > 0:
+        packing, _ = pre_sheared_packing(config, out_path, simulate, load_run_config)
     schedule = Schedule(config, params)
     setup = Setup(packing, params, config)
     stroboscopic = bool(config["record"]["stroboscopic"])

@@ -295,6 +295,15 @@ properties:
           authors' seeds have none below 0.012). With packing = file it records the gap the
           file was made with, for the run's provenance, and is not used.
         default: 0.01
+      pre_shear_strain:
+        type: integer
+        minimum: 0
+        maximum: 1000
+        description: >
+          Oscillatory runs: whole strain units of steady shear at the peak rate gamma0 omega and
+          the same Hamaker constant applied to the initial packing before the oscillation
+          (0 = none; sheared.preshear). Whole units keep the Lees-Edwards images in register.
+        default: 0
   seed:
     type: integer
     minimum: 0
