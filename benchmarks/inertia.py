@@ -102,7 +102,9 @@ def main() -> None:
     parser.add_argument("--cases", default=DEFAULT_CASES, help="phi:St:Sr,... (Sr may be inf)")
     parser.add_argument("--periods", type=int, default=20)
     parser.add_argument("--skip", type=int, default=2)
-    parser.add_argument("--ladder", default="25,50,100,200", help="steps per period")
+    parser.add_argument(
+        "--ladder", default="50,100,200", help="steps per period (at least the samples, 50)"
+    )
     parser.add_argument("--compare", type=int, default=100)
     parser.add_argument("--stepper", default="heun")
     args = parser.parse_args()
