@@ -170,7 +170,8 @@ def run_or_reuse(runs: Path, name: str, config: dict) -> tuple[Any, float]:
     wanted = relevant(load_run_config(config))
     if path.exists() and cpu_file.exists():
         ds = xr.load_dataset(path)
-        if relevant(json.loads(ds.attrs["config_json"])) == wanted:
+        # filled again: a key added to the schema since, at its default, changes nothing
+        if relevant(load_run_config(json.loads(ds.attrs["config_json"]))) == wanted:
             return ds, float(json.loads(cpu_file.read_text())["cpu_s"])
         print(f"{path}: config changed, rerunning", flush=True)
     runs.mkdir(parents=True, exist_ok=True)

@@ -97,20 +97,31 @@ def main() -> None:
     parser.add_argument("--phi", type=float, choices=[0.4, 0.5], default=0.4)
     parser.add_argument("--steps", type=int, default=100, help="inertial steps per period")
     parser.add_argument("--schemes", default="inertial,overdamped")
+    parser.add_argument(
+        "--taper",
+        type=float,
+        default=0.02,
+        help="lubrication_taper of the inertial runs (0 = the authors' jump at h_outer, whose "
+        "crossings kick the inertial velocities: at 100 steps per period the MSD is then 1.7 "
+        "times Verlet's, against 1.0 with the taper; the overdamped runs always use 0.02)",
+    )
+    parser.add_argument("--name", default="inertia_onset", help="result file name")
     args = parser.parse_args()
     warm_up()
     srs = ["inf", *[f"{v:g}" for v in args.sr]]
     runs = []
     for scheme in args.schemes.split(","):
         integrator = inertial(args.st, args.steps) if scheme == "inertial" else overdamped()
-        taper = 0.02 if scheme == "overdamped" else 0.0
+        taper = 0.02 if scheme == "overdamped" else args.taper
         for sr in srs:
             value = "inf" if sr == "inf" else float(sr)
             config = seed_run_config(value, GAMMA0, args.periods, integrator, SAMPLES, args.phi)
             config["lubrication_taper"] = taper
             tag = f"{scheme}_phi{args.phi}_Sr{sr}_P{args.periods}"
             if scheme == "inertial":
-                tag += f"_St{args.st}_n{args.steps}"
+                tag += f"_St{args.st}_n{args.steps}" + (
+                    f"_taper{args.taper:g}" if args.taper else ""
+                )
             ds, cpu = run_or_reuse(RUNS, tag, config)
             row = summarise(ds, scheme, sr, cpu)
             print(
@@ -127,22 +138,23 @@ def main() -> None:
         f_inf = control["active_fraction_late"]
         row["active_fraction_ratio"] = row["active_fraction_late"] / f_inf if f_inf > 0 else None
     write_result(
-        "inertia_onset",
+        args.name,
         {
             "description": __doc__.splitlines()[0],
             "phi": args.phi,
             "gamma0": GAMMA0,
             "St": args.st,
             "inertial_steps_per_period": args.steps,
+            "inertial_lubrication_taper": args.taper,
             "samples_per_period": SAMPLES,
             "runs": runs,
             "machine": machine(),
         },
     )
-    plot(runs)
+    plot(runs, args.name)
 
 
-def plot(runs: list[dict]) -> None:
+def plot(runs: list[dict], name: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -161,7 +173,7 @@ def plot(runs: list[dict]) -> None:
     axes[1].set_ylabel("stroboscopic MSD per period (a_1^2)")
     axes[0].legend(fontsize=7)
     fig.suptitle("inertia (St > 0) against the overdamped model: contacts and diffusion")
-    save_plot(fig, "inertia_onset")
+    save_plot(fig, name)
 
 
 if __name__ == "__main__":
