@@ -1,8 +1,12 @@
 """The implicit-inertia scheme against the reference integrator (velocity Verlet at its
 converged dt) on the quantities inertia produces.
 
-Cases: the authors' seeds (phi = 0.40 and 0.50, N = 500, mu_c = 0.5), gamma0 = 0.05, St = 0.005
-and 0.01, Sr = inf and 10, ``--periods`` periods (default 20). Per case the reference
+Cases (``--cases`` phi:St:Sr[:N[:taper]]): the authors' seeds (N = 500, mu_c = 0.5) or seeded
+random packings of N spheres, gamma0 = 0.05, ``--periods`` periods (default 20), with the
+authors' lubrication cutoff (a jump at h_outer, taper 0) or a tapered one. The default set:
+the phi = 0.40 seed at St = 0.005, Sr = inf; N = 100 at St = 0.005 with and without the taper,
+and at St = 0.01 with it (a Verlet period costs ~21 s at N = 500 and ~4 s at N = 100, single
+core, idle machine). Per case the reference
 (verlet, dt = 1e-6) and the implicit_inertial scheme at a ladder of steps per period (the
 work-precision curve; the compared setting is ``--compare`` steps per period). Quantities
 (all after the first ``--skip`` periods, the start-up transient from affine velocities):
@@ -11,7 +15,7 @@ active fraction f_a (particles with a contact in the period) and the contacts pe
 the worst per-period energy imbalance; the CPU seconds per period of both, measured in the same
 run (reused runs keep the CPU seconds they were measured with, see _common.run_or_reuse).
 
-Usage: NUMBA_NUM_THREADS=1 python benchmarks/inertia.py [--cases 0.4:0.005:inf,0.4:0.005:10]
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/inertia.py [--cases 0.4:0.005:inf,0.5:0.01:10:100:0.02]
 Writes results/benchmarks/inertia.json and inertia.pdf/png (error against CPU per period).
 """
 
@@ -36,7 +40,7 @@ from _common import (
 RUNS = RESULTS / "inertia"
 GAMMA0 = 0.05
 SAMPLES = 50
-DEFAULT_CASES = "0.4:0.005:inf,0.4:0.005:10"
+DEFAULT_CASES = "0.4:0.005:inf,0.4:0.005:inf:100,0.4:0.005:inf:100:0.02,0.4:0.01:inf:100:0.02"
 #: the issue's agreement targets (relative errors)
 TARGETS = {
     "eta_prime": 0.002,
@@ -60,6 +64,19 @@ def implicit_inertial(steps_per_period: int, stepper: str) -> dict:
         "dt_max": 1.0001 * 2 * math.pi * GAMMA0 / steps_per_period,
         "cg_tolerance": 1e-8,
     }
+
+
+def case_run_config(sr, phi: float, n: int, taper: float, periods: int, integrator: dict) -> dict:
+    """N = 500: the authors' seed at ``phi``; otherwise a seeded random packing of N spheres
+    (smallest gap 0.01, packing seed 2). ``taper``: lubrication_taper (0 = the authors' jump
+    of the lubrication cutoff)."""
+    config = seed_run_config(sr, GAMMA0, periods, integrator, SAMPLES, phi)
+    if n != 500:
+        config["N"] = n
+        config["initial"] = {"packing": "random", "min_gap": 0.01}
+        config["seed"] = 2
+    config["lubrication_taper"] = taper
+    return config
 
 
 def measure(ds, skip: int) -> dict:
@@ -99,7 +116,11 @@ def relative_error(value: float, reference: float) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cases", default=DEFAULT_CASES, help="phi:St:Sr,... (Sr may be inf)")
+    parser.add_argument(
+        "--cases",
+        default=DEFAULT_CASES,
+        help="phi:St:Sr[:N[:taper]],... (Sr may be inf; N = 500 the authors' seed)",
+    )
     parser.add_argument("--periods", type=int, default=20)
     parser.add_argument("--skip", type=int, default=2)
     parser.add_argument(
@@ -112,11 +133,19 @@ def main() -> None:
     ladder = [int(v) for v in args.ladder.split(",")]
     results = []
     for spec in args.cases.split(","):
-        phi_s, st_s, sr_s = spec.split(":")
-        phi, st = float(phi_s), float(st_s)
+        phi_s, st_s, sr_s, n_s, taper_s = [*spec.split(":"), "500", "0"][:5]
+        phi, st, n, taper = float(phi_s), float(st_s), int(n_s), float(taper_s)
         sr = "inf" if sr_s == "inf" else float(sr_s)
-        tag = f"phi{phi}_St{st}_Sr{sr_s}_P{args.periods}"
-        config = seed_run_config(sr, GAMMA0, args.periods, {**verlet(), "St": st}, SAMPLES, phi)
+        tag = (
+            f"phi{phi}_St{st}_Sr{sr_s}_P{args.periods}"
+            + (f"_N{n}" if n != 500 else "")
+            + (f"_taper{taper:g}" if taper else "")
+        )
+
+        def case_config(integrator, sr=sr, phi=phi, n=n, taper=taper):
+            return case_run_config(sr, phi, n, taper, args.periods, integrator)
+
+        config = case_config({**verlet(), "St": st})
         ds, cpu = run_or_reuse(RUNS, f"verlet_{tag}", config)
         reference = measure(ds, args.skip)
         reference["cpu_s_per_period"] = cpu / args.periods
@@ -124,7 +153,7 @@ def main() -> None:
         rows = []
         for steps in ladder:
             integrator = {**implicit_inertial(steps, args.stepper), "St": st}
-            config = seed_run_config(sr, GAMMA0, args.periods, integrator, SAMPLES, phi)
+            config = case_config(integrator)
             ds, cpu = run_or_reuse(RUNS, f"implicit_{args.stepper}{steps}_{tag}", config)
             row = measure(ds, args.skip)
             row["steps_per_period"] = steps
@@ -152,6 +181,9 @@ def main() -> None:
                 "phi": phi,
                 "St": st,
                 "Sr": sr_s,
+                "N": n,
+                "packing": "authors' seed" if n == 500 else "random, seed 2, min gap 0.01",
+                "lubrication_taper": taper,
                 "periods": args.periods,
                 "skip": args.skip,
                 "reference": reference,
@@ -192,7 +224,10 @@ def plot(results: list[dict]) -> None:
         for case in results:
             cost = [r["cpu_s_per_period"] for r in case["ladder"]]
             err = [max(r["relative_error"][key], 1e-4) for r in case["ladder"]]
-            label = f"phi {case['phi']}, St {case['St']}, Sr {case['Sr']}"
+            label = (
+                f"phi {case['phi']}, St {case['St']}, Sr {case['Sr']}, N {case['N']}, "
+                f"taper {case['lubrication_taper']:g}"
+            )
             ax.loglog(cost, err, "o-", label=label)
             ax.axvline(case["reference"]["cpu_s_per_period"], ls=":", color="grey")
         ax.axhline(TARGETS[key], ls="--", color="k", lw=0.8)
