@@ -133,7 +133,8 @@ def main() -> None:
     ladder = [int(v) for v in args.ladder.split(",")]
     results = []
     for spec in args.cases.split(","):
-        phi_s, st_s, sr_s, n_s, taper_s = [*spec.split(":"), "500", "0"][:5]
+        parts = spec.split(":")
+        phi_s, st_s, sr_s, n_s, taper_s = parts + ["500", "0"][len(parts) - 3 :]
         phi, st, n, taper = float(phi_s), float(st_s), int(n_s), float(taper_s)
         sr = "inf" if sr_s == "inf" else float(sr_s)
         tag = (
