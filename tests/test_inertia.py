@@ -12,7 +12,7 @@ import xarray as xr
 from test_integrators import n100_config, observed_order
 from test_simulation import base_config, initialised_stepper, lattice_seed, two_sphere_seed
 
-from sheared.config import ConfigError
+from sheared.config import ConfigError, ConfigWarning
 from sheared.kernels import forces as kf
 from sheared.simulation import simulate
 
@@ -192,7 +192,9 @@ def test_stokes_number_beyond_the_range_is_refused(tmp_path):
     seed, packing = two_sphere_seed(tmp_path, 0.15)
     base = base_config(seed, packing, length={"strain": 0.01}, stiffness=1.06e7)
     base["integrator"] = {"scheme": "implicit_inertial", "St": 0.005}
-    simulate(base, tmp_path / "accepted.nc")
+    # the authors' jump at the lubrication cutoff is accepted, with a warning
+    with pytest.warns(ConfigWarning, match="lubrication_taper = 0"):
+        simulate(base, tmp_path / "accepted.nc")
     config = {**base, "integrator": {"scheme": "implicit_inertial", "St": 0.5}}
     with pytest.raises(ConfigError, match=r"integrator.St = 0.5 .*bounce"):
         simulate(config, tmp_path / "refused.nc")

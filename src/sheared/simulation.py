@@ -12,6 +12,7 @@ import math
 import os
 import sys
 import time
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from sheared.checkpoint import checkpoint_path, load_checkpoint, save_checkpoint
-from sheared.config import ConfigError, load_yaml, package_schema, validate
+from sheared.config import ConfigError, ConfigWarning, load_yaml, package_schema, validate
 from sheared.dimensionless import (
     OSCILLATORY,
     SR_DEFINITIONS,
@@ -219,6 +220,16 @@ class Setup:
         self.params = vector
         if config["integrator"]["scheme"] == IMPLICIT_INERTIAL:
             _check_implicit_stokes(float(self.radius.max()), params)
+            if taper == 0.0:
+                warnings.warn(
+                    "run config: integrator.scheme = implicit_inertial with "
+                    "lubrication_taper = 0: every crossing of the lubrication cutoff kicks the "
+                    "inertial velocities by a step-size-dependent amount, which raises the "
+                    "stroboscopic MSD 1.7-3 fold at 50-100 steps per period against Verlet; "
+                    "set lubrication_taper: 0.02 (docs/integrators.md)",
+                    ConfigWarning,
+                    stacklevel=2,
+                )
         flags = 0
         if config["interactions"]["lubrication"]:
             flags |= kf.USE_LUBRICATION
