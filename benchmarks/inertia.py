@@ -127,10 +127,20 @@ def main() -> None:
         "--ladder", default="50,100,200", help="steps per period (at least the samples, 50)"
     )
     parser.add_argument("--compare", type=int, default=100)
+    parser.add_argument(
+        "--timing-periods",
+        type=int,
+        default=1,
+        help="periods of the back-to-back cost measurement on the authors' phi = 0.40 seed",
+    )
     parser.add_argument("--stepper", default="heun")
     args = parser.parse_args()
     warm_up()
     ladder = [int(v) for v in args.ladder.split(",")]
+    # the cases' own CPU seconds were measured whenever their runs were made, on a machine
+    # that may have been loaded differently: the cost comparison is this one, back to back
+    timing = back_to_back_cost(args.timing_periods, ladder, args.stepper)
+    print(f"back-to-back cost: {timing}", flush=True)
     results = []
     for spec in args.cases.split(","):
         parts = spec.split(":")
@@ -193,6 +203,7 @@ def main() -> None:
                 "table": table,
                 "cpu_s_per_period_verlet": reference["cpu_s_per_period"],
                 "cpu_s_per_period_implicit": compared["cpu_s_per_period"],
+                # from the runs' own CPU seconds (see cost_back_to_back for the fair one)
                 "speedup": compared["speedup"],
             }
         )
@@ -207,10 +218,44 @@ def main() -> None:
                 "targets": TARGETS,
                 "cases": results,
                 "cases_requested": args.cases,
+                "cost_back_to_back": timing,
                 "machine": machine(),
             },
         )
         plot(results)
+
+
+def back_to_back_cost(periods: int, ladder: list[int], stepper: str) -> dict:
+    """CPU seconds per period of Verlet (dt = 1e-6) and of implicit_inertial at each ladder
+    setting, run one after the other from the authors' phi = 0.40 seed (St = 0.005, Sr = inf),
+    with the load average before and after."""
+    import os
+    import time
+
+    from sheared.simulation import simulate
+
+    out = {"periods": periods, "load_before": os.getloadavg()}
+    scratch = RUNS / "timing"
+    scratch.mkdir(parents=True, exist_ok=True)
+    settings = {"verlet": {**verlet(), "St": 0.005}}
+    for steps in ladder:
+        settings[f"implicit_{stepper}{steps}"] = {
+            **implicit_inertial(steps, stepper),
+            "St": 0.005,
+        }
+    for name, integrator in settings.items():
+        config = case_run_config("inf", 0.4, 500, 0.0, periods, integrator)
+        path = scratch / f"{name}.nc"
+        path.unlink(missing_ok=True)
+        start = time.process_time()
+        simulate(config, path)
+        out[f"cpu_s_per_period_{name}"] = (time.process_time() - start) / periods
+    out["load_after"] = os.getloadavg()
+    reference = out["cpu_s_per_period_verlet"]
+    for steps in ladder:
+        key = f"implicit_{stepper}{steps}"
+        out[f"speedup_{key}"] = reference / out[f"cpu_s_per_period_{key}"]
+    return out
 
 
 def plot(results: list[dict]) -> None:
