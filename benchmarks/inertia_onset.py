@@ -106,9 +106,14 @@ def main() -> None:
         "times Verlet's, against 1.0 with the taper; the overdamped runs always use 0.02)",
     )
     parser.add_argument("--name", default="inertia_onset", help="result file name")
+    parser.add_argument(
+        "--no-control",
+        action="store_true",
+        help="skip the Sr = inf runs (another process makes them; ratios are then not given)",
+    )
     args = parser.parse_args()
     warm_up()
-    srs = ["inf", *[f"{v:g}" for v in args.sr]]
+    srs = ([] if args.no_control else ["inf"]) + [f"{v:g}" for v in args.sr]
     runs = []
     for scheme in args.schemes.split(","):
         integrator = inertial(args.st, args.steps) if scheme == "inertial" else overdamped()
@@ -132,7 +137,10 @@ def main() -> None:
             )
             runs.append(row)
     for row in runs:
-        control = next(r for r in runs if r["name"] == row["name"] and r["Sr"] == "inf")
+        control = next((r for r in runs if r["name"] == row["name"] and r["Sr"] == "inf"), None)
+        if control is None:
+            row["diffusivity_ratio"] = row["active_fraction_ratio"] = None
+            continue
         d_inf = control["diffusivity_late"]
         row["diffusivity_ratio"] = row["diffusivity_late"] / d_inf if d_inf > 0 else None
         f_inf = control["active_fraction_late"]
