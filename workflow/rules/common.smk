@@ -113,6 +113,8 @@ BENCHMARKS = {
     "inertia": Benchmark(("json", "pdf", "png"), 180, 4000, ()),
     # issue #13 experiment 3: 200-period runs, overdamped and inertial, Sr = inf, 100, 10
     "inertia_onset": Benchmark(("json", "pdf", "png"), 240, 4000, ()),
+    # issue #13 experiment 4: pre-sheared against fresh starts, 100 periods each
+    "pre_shear": Benchmark(("json",), 120, 4000, ()),
 }
 
 
