@@ -9,6 +9,7 @@ hold those arrays, stay valid. ``state`` and ``rec`` are the driver's ``State`` 
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -24,9 +25,21 @@ def checkpoint_path(out_path: str | os.PathLike[str]) -> Path:
     return out.with_name(out.name + ".checkpoint.npz")
 
 
-def save_checkpoint(path: Path, sha: str, k: int, state: Any, rec: Any, wall: float) -> None:
-    """Write the whole state and the recorded series after sample ``k`` (atomically)."""
+def save_checkpoint(
+    path: Path,
+    sha: str,
+    k: int,
+    state: Any,
+    rec: Any,
+    wall: float,
+    extra: Mapping[str, np.ndarray] | None = None,
+) -> None:
+    """Write the whole state and the recorded series after sample ``k`` (atomically).
+
+    ``extra``: further named arrays (the period-skipping controller's state, envelope.py),
+    stored with the prefix ``extra_`` and given back by :func:`load_checkpoint`."""
     arrays: dict[str, Any] = {f"state_{name}": getattr(state, name) for name in state.ARRAYS}
+    arrays |= {f"extra_{name}": value for name, value in (extra or {}).items()}
     arrays |= {f"rec_{name}": getattr(rec, name) for name in rec.SERIES}
     if rec.stroboscopic:
         arrays["rec_positions"] = rec.positions
@@ -43,8 +56,12 @@ def save_checkpoint(path: Path, sha: str, k: int, state: Any, rec: Any, wall: fl
         np.savez(handle, **arrays)
 
 
-def load_checkpoint(path: Path, sha: str, state: Any, rec: Any) -> tuple[int, float]:
-    """Restore ``state`` and ``rec`` in place; returns (last sample, wall time so far)."""
+def load_checkpoint(
+    path: Path, sha: str, state: Any, rec: Any, extra: dict[str, np.ndarray] | None = None
+) -> tuple[int, float]:
+    """Restore ``state`` and ``rec`` in place; returns (last sample, wall time so far).
+
+    ``extra``, when given, is filled with the arrays saved as ``extra`` (prefix removed)."""
     with np.load(path) as data:
         if str(data["meta_sha"]) != sha:
             raise ConfigError(
@@ -70,4 +87,12 @@ def load_checkpoint(path: Path, sha: str, state: Any, rec: Any) -> tuple[int, fl
             rec.active[...] = data["rec_active"]
             rec.contact_frame = [data["rec_contact_frame"]]
             rec.contact_pairs = [data["rec_contact_pairs"]]
+        if extra is not None:
+            extra.update(
+                {
+                    key[len("extra_") :]: np.array(data[key])
+                    for key in data.files
+                    if key.startswith("extra_")
+                }
+            )
         return int(data["meta_sample"]), float(data["meta_wall"])

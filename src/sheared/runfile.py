@@ -68,8 +68,12 @@ def build_run_dataset(
     recorder,
     wall_time: float,
     sr_definition: str,
+    skipping: dict[str, int] | None = None,
 ) -> xr.Dataset:
-    """Assemble the run file of a finished simulation."""
+    """Assemble the run file of a finished simulation.
+
+    ``skipping``: the period-skipping counts (envelope.EnvelopeController.summary) of a run
+    that skipped periods, None otherwise."""
     velocity, spin = state.velocities(config["integrator"]["scheme"])
     n_samples = schedule.n_samples
     times = schedule.interval * np.arange(1, n_samples + 1)
@@ -204,7 +208,17 @@ def build_run_dataset(
         "relative energy imbalance per period (or frame interval)",
         comment="(W_in - D - Delta E - W_inertial) / max(W_in, D); positive = energy lost",
     )
-    worst = float(np.max(np.abs(imbalance))) if imbalance.size else abs(whole_run)
+    # extrapolated periods have no energy samples (NaN): the worst simulated window counts
+    finite = imbalance[np.isfinite(imbalance)]
+    worst = float(np.max(np.abs(finite))) if finite.size else abs(whole_run)
+    data["period_extrapolated"] = _var(
+        "period",
+        recorder.extrapolated,
+        "1",
+        "1 if the period was extrapolated by period skipping, not simulated",
+        comment="its stress, diagnostics, energies and stroboscopic frame are NaN "
+        "(counts 0); see docs/integrators.md, period skipping",
+    )
     coords: dict[str, Any] = {
         "time": _var("sample", times, "1/gdot_ref", "sampling instant"),
         "strain": _var("sample", strain, "1", "box strain gamma(t)"),
@@ -291,6 +305,8 @@ def build_run_dataset(
             "tolerance": float(config["integrator"]["tolerance"]),
             "energy_imbalance": worst,
             "energy_imbalance_run": abs(whole_run),
+            "period_skipping": int(skipping is not None),
+            **{f"skip_{name}": int(v) for name, v in (skipping or {}).items()},
             "completed": True,
             "units_note": "code units: a_1 = mu = gdot_ref = 1",
         },

@@ -4,7 +4,9 @@ All instants are exact multiples of one sampling interval. The steps inside an i
 cut by :func:`sheared.steps.equal_steps`, the one step-schedule rule of the package
 (the Verlet scheme's fixed step here, the implicit scheme's adaptive steps in its kernel).
 The run file records the schedule (``samples_per_period``, ``sampling_interval``,
-``steps_per_sample``), so that the analysis reads it rather than re-inferring it.
+``steps_per_sample``), so that the analysis reads it rather than re-inferring it; periods that
+period skipping (:mod:`sheared.envelope`) extrapolates instead of simulating are recorded per
+period (``period_extrapolated``).
 """
 
 from __future__ import annotations
@@ -25,12 +27,14 @@ class Schedule:
             self.samples_per_period = self.per_frame
             self.interval = params.period / self.per_frame
             self.n_samples = config["length"]["periods"] * self.per_frame
+            self.n_periods = config["length"]["periods"]
         else:
             per_strain = config["sampling"]["per_strain"]
             self.samples_per_period = 0  # no period
             self.interval = 1.0 / per_strain
             self.n_samples = max(1, round(config["length"]["strain"] * per_strain))
             self.per_frame = max(1, round(config["record"]["frame_strain"] * per_strain))
+            self.n_periods = 0  # no period
         self.scheme = config["integrator"]["scheme"]
         if self.scheme == "verlet":
             self.steps_per_sample = equal_steps(self.interval, params.dt_max)

@@ -21,6 +21,7 @@ import numpy as np
 from sheared.checkpoint import checkpoint_path, load_checkpoint, save_checkpoint
 from sheared.config import ConfigError, load_yaml, package_schema, validate
 from sheared.dimensionless import OSCILLATORY, SR_DEFINITIONS, CodeParameters, code_parameters
+from sheared.envelope import EXTRAPOLATE, REJECT, EnvelopeController, SkipSettings
 from sheared.errors import SimulationError
 from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
@@ -30,7 +31,7 @@ from sheared.kernels import protocol as kp
 from sheared.kernels import resistance as kr
 from sheared.kernels import stage as ks
 from sheared.kernels import verlet as kv
-from sheared.kernels.neighbours import build_pair_list
+from sheared.kernels.neighbours import build_pair_list, rebuild_pairs
 from sheared.kernels.sampling import sample_state
 from sheared.packing import Packing, random_packing, read_seed_file
 from sheared.provenance import config_sha256
@@ -47,6 +48,15 @@ def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[
     if config["initial"]["packing"] == "file" and not config["initial"]["file"]:
         raise ConfigError(
             "run config: key 'initial.file' must name a seed file when packing = file"
+        )
+    skipping = config["integrator"]["period_skipping"]
+    if skipping["enabled"] and (
+        config["protocol"] != OSCILLATORY or config["integrator"]["scheme"] != "implicit"
+    ):
+        raise ConfigError(
+            "run config: key 'integrator.period_skipping.enabled' needs protocol = oscillatory "
+            f"and integrator.scheme = implicit (got {config['protocol']}, "
+            f"{config['integrator']['scheme']})"
         )
     return config
 
@@ -145,6 +155,7 @@ class Recorder:
         "energy_work",
         "energy_stored",
         "energy_initial",  # not a series: the stored energies at t = 0
+        "extrapolated",  # per period: 1 if extrapolated by period skipping (envelope.py)
     )
 
     def __init__(self, n_samples: int, n_frames: int, n_particles: int, stroboscopic: bool):
@@ -163,6 +174,7 @@ class Recorder:
         self.energy_work = np.zeros((n_samples, kf.N_WORK))
         self.energy_stored = np.zeros((n_samples, kf.N_STORES))
         self.energy_initial = np.zeros(kf.N_STORES)
+        self.extrapolated = np.zeros(max(n_frames - 1, 0), dtype=np.int8)
         self.stroboscopic = stroboscopic
         if stroboscopic:
             self.positions = np.zeros((n_frames, n_particles, 3))
@@ -489,11 +501,15 @@ def simulate(
     rec = Recorder(schedule.n_samples, schedule.n_frames, packing.n_particles, stroboscopic)
     stepper = Stepper(setup, state, schedule)
 
+    skipper = _envelope_controller(config, params, setup)
     ckpt = checkpoint_path(out_path)
     start_sample = 0
     wall_before = 0.0
     if ckpt.exists():
-        start_sample, wall_before = load_checkpoint(ckpt, sha, state, rec)
+        extra: dict[str, np.ndarray] = {}
+        start_sample, wall_before = load_checkpoint(ckpt, sha, state, rec, extra)
+        if skipper is not None:
+            skipper.restore(extra)
     else:
         stepper.initialise()
         rec.energy_initial[:] = stepper.stored_energy(0.0)
@@ -509,26 +525,46 @@ def simulate(
     stop_at = schedule.n_samples
     if stop_after_samples is not None:
         stop_at = min(stop_at, start_sample + stop_after_samples)
+    per_period = schedule.samples_per_period
+    k = start_sample
     try:
-        for k in range(start_sample + 1, stop_at + 1):
+        while k < stop_at:
+            k_before = k
+            if skipper is not None and k % per_period == 0:
+                # idempotent: a run resumed at a period boundary repeats it identically
+                skipper.start_period(state.pos, state.energy)
+            k += 1
             diag = kf.new_diagnostics()
             steps, cg_iterations, dt_min = stepper.advance(k, diag)
             _record_sample(rec, k - 1, stepper, setup, schedule, diag, steps, cg_iterations, dt_min)
+            if skipper is not None:
+                shift, _ = kp.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
+                contact = diag[kf.D_N_CONTACTS] > 0 or diag[kf.D_MAX_OVERLAP] > 0.0
+                skipper.track_sample(state.pos, shift, int(contact), float(diag[kf.D_MIN_GAP]))
             if stroboscopic and k % schedule.per_frame == 0:
                 _record_frame(rec, k, state, setup, schedule)
-            progress.update(1)
+            if skipper is not None and k % per_period == 0:
+                period = k // per_period
+                action = skipper.end_of_period(period, state.pos, schedule.n_periods - period)
+                if action == EXTRAPOLATE:
+                    k = _extrapolate(k, skipper, stepper, setup, schedule, rec)
+                elif action == REJECT:
+                    k = _reject(skipper, state, schedule, rec)
+            progress.update(k - k_before)
             now = time.perf_counter()
-            due = (every_samples and k % every_samples == 0) or (
+            due = (every_samples and k // every_samples > k_before // every_samples) or (
                 every_seconds and now - last_checkpoint >= every_seconds
             )
             if due and k < schedule.n_samples:
-                save_checkpoint(ckpt, sha, k, state, rec, wall_before + now - wall_start)
+                save_checkpoint(
+                    ckpt, sha, k, state, rec, wall_before + now - wall_start, _extra(skipper)
+                )
                 last_checkpoint = now
     finally:
         progress.close()
     wall = wall_before + time.perf_counter() - wall_start
-    if stop_at < schedule.n_samples:
-        save_checkpoint(ckpt, sha, stop_at, state, rec, wall)
+    if k < schedule.n_samples:
+        save_checkpoint(ckpt, sha, k, state, rec, wall, _extra(skipper))
         return ckpt
 
     ds = build_run_dataset(
@@ -540,10 +576,78 @@ def simulate(
         recorder=rec,
         wall_time=wall,
         sr_definition=SR_DEFINITIONS[params.protocol],
+        skipping=None if skipper is None else skipper.summary(),
     )
     write_dataset(ds, out_path)
     ckpt.unlink(missing_ok=True)
     return Path(out_path)
+
+
+def _envelope_controller(config, params, setup) -> EnvelopeController | None:
+    settings = SkipSettings.from_config(config)
+    if not settings.enabled:
+        return None
+    return EnvelopeController(settings, setup.radius, setup.box, params.h_inner)
+
+
+def _extra(skipper):
+    return None if skipper is None else skipper.arrays()
+
+
+def _extrapolate(k, skipper, stepper, setup, schedule, rec) -> int:
+    """Jump the pending number of periods from sample k (a period end); returns the new k.
+
+    Positions x + K Delta; the work integrals advanced by K times the last period's (so the
+    cumulative series stay continuous); the pair list rebuilt from the new positions at the
+    same Lees-Edwards phase (whole periods); no contact history to carry (the period was
+    contact-free). The extrapolated periods are recorded as NaN stresses and frames and flagged
+    in ``rec.extrapolated``: the analysis never sees them as simulated ones."""
+    state = stepper.state
+    jump = skipper.pending
+    skipper.take_snapshot({name: getattr(state, name) for name in State.ARRAYS})
+    per = schedule.samples_per_period
+    k_new = k + jump * per
+    work_period = state.energy[: kf.N_WORK] - skipper.energy_start[: kf.N_WORK]
+    state.pos[...] = skipper.extrapolated_positions(state.pos)
+    state.energy[: kf.N_WORK] += jump * work_period
+    shift, _ = kp.lees_edwards_shift(schedule.time(k_new), setup.box, setup.shear)
+    m = rebuild_pairs(state.pos, setup.box, shift, setup.shear[kp.S_R_LIST], stepper.plist)
+    if m < 0:
+        raise SimulationError(_failure_message(kf.STATUS_NEIGHBOUR_OVERFLOW, 0, 0.0, None))
+    state.n_pairs[0] = m
+    state.list_state[kl.L_STRAIN_SINCE_BUILD] = 0.0
+    state.list_state[kl.L_N_BUILDS] += 1
+    state.disp[...] = 0.0
+    rows = slice(k, k_new)
+    for name in ("stress", "dt", "fp_unconverged", "max_overlap", "max_tangential_stretch"):
+        getattr(rec, name)[rows] = np.nan
+    for name in ("min_gap", "energy_work", "energy_stored"):
+        getattr(rec, name)[rows] = np.nan
+    for name in ("steps", "cg_iterations", "fp_iterations", "n_contacts", "n_large_overlaps"):
+        getattr(rec, name)[rows] = 0
+    rec.n_list_builds[rows] = int(state.list_state[kl.L_N_BUILDS])
+    first, last = k // per, k_new // per  # periods first+1 .. last are extrapolated
+    rec.extrapolated[first:last] = 1
+    if rec.stroboscopic:
+        rec.positions[first + 1 : last + 1] = np.nan
+        rec.frame_shift[first + 1 : last + 1] = shift
+        rec.active[first:last] = 0
+    return k_new
+
+
+def _reject(skipper, state, schedule, rec) -> int:
+    """Undo the last jump: restore the state at its base period; returns the base sample."""
+    for name, value in skipper.snapshot.items():
+        getattr(state, name)[...] = value
+    base = skipper.base
+    rec.extrapolated[base:] = 0
+    if rec.stroboscopic and rec.contact_frame:
+        frames = np.concatenate(rec.contact_frame)
+        pairs = np.concatenate(rec.contact_pairs)
+        keep = frames <= base
+        rec.contact_frame = [frames[keep]]
+        rec.contact_pairs = [pairs[keep]]
+    return base * schedule.samples_per_period
 
 
 def _record_sample(rec, i, stepper, setup, schedule, diag, steps, cg_iterations, dt_min):

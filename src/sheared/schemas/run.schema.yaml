@@ -212,6 +212,80 @@ properties:
         maximum: 5.0
         description: Neighbour-list skin (a_1) beyond the largest interaction range.
         default: 0.3
+      period_skipping:
+        type: object
+        additionalProperties: false
+        description: >
+          Envelope following of the stroboscopic map (sheared.envelope, docs/integrators.md):
+          in contact-free stretches of an oscillatory implicit run, one simulated period gives
+          the increment Delta of the stroboscopic positions and K periods are extrapolated,
+          x += K Delta, with K from an error control; a jump whose check fails is undone.
+          Extrapolated periods are flagged in the run file (period_extrapolated) and carry no
+          stress or stroboscopic frame. Off by default.
+        default: {}
+        properties:
+          enabled:
+            type: boolean
+            description: Skip periods (oscillatory protocol, implicit scheme only).
+            default: false
+          tolerance:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 0.01
+            description: >
+              Largest estimated position error (a_1) of one jump, K (K + 1) / 2 max|x''|,
+              x'' the change of the per-period increment per period; a jump whose check
+              exceeds it is rejected.
+            default: 1.0e-6
+          max_skip:
+            type: integer
+            minimum: 1
+            maximum: 100000
+            description: Most periods extrapolated in one jump.
+            default: 64
+          min_skip:
+            type: integer
+            minimum: 1
+            maximum: 100000
+            description: Fewest periods worth a jump (shorter allowed jumps are simulated).
+            default: 2
+          gap_fraction:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 1.0
+            description: >
+              A jump closes no tracked pair by more than this fraction of max(h_min, h_inner),
+              h_min its smallest gap over the simulated period; untracked pairs by no more than
+              this fraction of track_range.
+            default: 0.1
+          contact_guard:
+            type: number
+            minimum: 0.0
+            maximum: 0.5
+            description: >
+              No jump after a period in which any gap came below this (a_1) or any contact
+              existed.
+            default: 0.002
+          track_range:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 5.0
+            description: Pairs with a stroboscopic gap below this (a_1) are tracked every sample.
+            default: 0.5
+          settle_periods:
+            type: integer
+            minimum: 2
+            maximum: 100000
+            description: >
+              Consecutive contact-free simulated periods before a jump (also after a contact
+              or a rejected jump); at least two, for the first curvature estimate.
+            default: 3
+          growth:
+            type: number
+            minimum: 1.0
+            maximum: 10.0
+            description: A jump is at most this many times the last accepted one.
+            default: 2.0
   length:
     type: object
     additionalProperties: false

@@ -1,0 +1,310 @@
+"""Period skipping: envelope following of the stroboscopic map in contact-free states.
+
+In the overdamped model a contact-free oscillatory state without attraction is reversible: the
+stroboscopic map (positions at t = kT to positions at t = (k+1)T) is the identity. Attraction
+adds a slow drift of order 1/Sr per period, so the stroboscopic positions x_k follow a smooth
+envelope x(s) of the period count s. Envelope following (Petzold, SIAM J. Numer. Anal. 18, 455,
+1981) and projective integration (Gear & Kevrekidis, SIAM J. Sci. Comput. 24, 1091, 2003)
+integrate that envelope with steps of many periods, each step fed by one simulated period:
+
+    Delta_p = x_p - x_{p-1}          (one simulated period, periodic minimum image)
+    x_{p+K} = x_p + K Delta_p        (K periods extrapolated: forward Euler on the envelope)
+
+after which period p+K+1 is simulated in full from the extrapolated state.
+
+Error control (all lengths in a_1, counts in periods):
+
+* **Curvature.** Forward Euler on the envelope errs by K (K + 1) / 2 |x''| (Delta_p is the
+  slope at p - 1/2). |x''| per sphere is the change of Delta between two simulated periods
+  divided by the periods between them. K is the largest with K (K + 1) / 2 max|x''| <=
+  ``tolerance`` (:func:`curvature_skip`).
+* **A posteriori check.** The simulated period after a jump gives Delta_{p+K+1}; the error
+  estimate K (K + 1) / 2 max|Delta_{p+K+1} - Delta_p| / (K + 1) must stay within
+  ``tolerance``, and the period must be contact-free, else the jump is *rejected*: the state is
+  restored to the end of period p and the periods are simulated in full (so a contact that the
+  jump would have skipped is found by brute force, at the period brute force finds it).
+* **Gaps.** Every pair whose stroboscopic gap is below ``track_range`` is tracked at every
+  sample of the simulated period; its smallest gap over the period, h_min, and its predicted
+  closing per period c (from Delta, along the pair's stroboscopic line of centres) cap K so that
+  K c <= ``gap_fraction`` max(h_min, h_inner) (:func:`gap_skip`). Pairs beyond the tracked
+  range: 2 K max|Delta| <= ``gap_fraction`` ``track_range`` (:func:`far_skip`).
+* **Fallback.** No jump from a period with a contact (a tracked gap below ``contact_guard``,
+  or any contact the kernels counted), and none before ``settle_periods`` consecutive quiet
+  simulated periods.
+
+The Lees-Edwards phase is unchanged by a jump (whole periods); the driver rebuilds the pair
+list from the extrapolated positions (simulation.py). The run file marks extrapolated periods
+(``period_extrapolated``) and records no stroboscopic frame or stress for them
+(docs/run_file.md, docs/integrators.md).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sheared.kernels.neighbours import build_pair_list
+
+#: What :meth:`EnvelopeController.end_of_period` asks the driver to do next.
+SIMULATE, EXTRAPOLATE, REJECT = "simulate", "extrapolate", "reject"
+
+
+@dataclass(frozen=True)
+class SkipSettings:
+    """The ``integrator.period_skipping`` block of a run config (lengths in a_1)."""
+
+    enabled: bool = False
+    tolerance: float = 1.0e-6
+    max_skip: int = 64
+    min_skip: int = 2
+    gap_fraction: float = 0.1
+    contact_guard: float = 0.005
+    track_range: float = 0.5
+    settle_periods: int = 3
+    growth: float = 2.0
+
+    @classmethod
+    def from_config(cls, config: Mapping[str, Any]) -> SkipSettings:
+        """Settings of a validated run config (defaults filled in by the run schema)."""
+        block = dict(config["integrator"].get("period_skipping", {}))
+        return cls(**{k: block[k] for k in cls.__dataclass_fields__ if k in block})
+
+
+def periodic_increment(new: np.ndarray, old: np.ndarray, box: float) -> np.ndarray:
+    """new - old to the nearest periodic image (a_1). At whole periods the Lees-Edwards offset
+    is zero, so the plain minimum image in x, y and z is the displacement over the period."""
+    d = np.asarray(new, dtype=float) - np.asarray(old, dtype=float)
+    return d - box * np.round(d / box)
+
+
+def curvature_skip(curvature: float, tolerance: float, max_skip: int) -> int:
+    """Largest K <= max_skip with K (K + 1) / 2 * curvature <= tolerance (curvature in a_1 per
+    period squared); max_skip when the curvature is zero."""
+    if curvature <= 0.0:
+        return int(max_skip)
+    k = math.floor((-1.0 + math.sqrt(1.0 + 8.0 * tolerance / curvature)) / 2.0)
+    return int(max(0, min(k, max_skip)))
+
+
+def gap_skip(
+    closing: np.ndarray, h_min: np.ndarray, fraction: float, h_floor: float, max_skip: int
+) -> int:
+    """Largest K <= max_skip with K c <= fraction max(h_min, h_floor) for every closing pair.
+
+    ``closing``: predicted gap closing per period (a_1, > 0 when closing); ``h_min``: each
+    pair's smallest gap over the simulated period (a_1)."""
+    closing = np.asarray(closing, dtype=float)
+    sel = closing > 0.0
+    if not np.any(sel):
+        return int(max_skip)
+    room = fraction * np.maximum(np.asarray(h_min, dtype=float)[sel], h_floor)
+    return int(max(0, min(max_skip, math.floor(float(np.min(room / closing[sel]))))))
+
+
+def far_skip(delta: np.ndarray, margin: float, max_skip: int) -> int:
+    """Largest K <= max_skip with 2 K max|Delta_i| <= margin: no untracked pair can close by
+    more than ``margin`` (a_1) over the jump."""
+    dmax = float(np.max(np.linalg.norm(delta, axis=-1))) if np.size(delta) else 0.0
+    if dmax <= 0.0:
+        return int(max_skip)
+    return int(max(0, min(max_skip, math.floor(margin / (2.0 * dmax)))))
+
+
+def pair_gaps(
+    pos: np.ndarray, radius: np.ndarray, i: np.ndarray, j: np.ndarray, box: float, shift: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(surface gaps h_ij, unit vectors n_ij from i to j) of pairs (i, j) under Lees-Edwards
+    offset ``shift`` (the kernels' nearest-image convention, lees_edwards.pair_vector)."""
+    r = pos[j] - pos[i]
+    up = r[:, 1] > 0.5 * box
+    down = r[:, 1] < -0.5 * box
+    r[up, 1] -= box
+    r[up, 0] -= shift
+    r[down, 1] += box
+    r[down, 0] += shift
+    r[:, 0] -= box * np.round(r[:, 0] / box)
+    r[:, 2] -= box * np.round(r[:, 2] / box)
+    dist = np.sqrt(np.sum(r * r, axis=1))
+    return dist - radius[i] - radius[j], r / np.maximum(dist, 1e-300)[:, None]
+
+
+class EnvelopeController:
+    """The period-skipping decisions of one run; its whole state checkpoints (:meth:`arrays`).
+
+    The driver calls :meth:`start_period` at the start of every simulated period,
+    :meth:`track_sample` after every sample of it and :meth:`end_of_period` at its end, which
+    answers SIMULATE (go on), EXTRAPOLATE (jump ``self.pending`` periods with
+    :meth:`extrapolated_positions`, after :meth:`take_snapshot`) or REJECT (restore the
+    snapshot, period ``self.base``, and simulate from there).
+    """
+
+    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen")
+    COUNTERS = ("n_jumps", "n_extrapolated", "n_rejected")
+
+    def __init__(self, settings: SkipSettings, radius: np.ndarray, box: float, h_inner: float):
+        self.settings = settings
+        self.radius = np.asarray(radius, dtype=float)
+        self.box = float(box)
+        self.h_inner = float(h_inner)
+        n = self.radius.shape[0]
+        self.x_start = np.zeros((n, 3))  # positions at the start of the current period
+        self.delta_prev = np.zeros((n, 3))  # increment of the previous simulated period
+        self.delta_pred = np.zeros((n, 3))  # increment used by the pending jump
+        self.track_i = np.zeros(0, dtype=np.int64)
+        self.track_j = np.zeros(0, dtype=np.int64)
+        self.track_n = np.zeros((0, 3))  # stroboscopic line of centres of each tracked pair
+        self.h_min = np.zeros(0)
+        self.energy_start = np.zeros(0)  # the driver's energy integrals at the period start
+        self.pending = 0  # periods of the jump awaiting its check (0: none)
+        self.base = 0  # the period the pending jump started from
+        self.quiet_run = 0  # consecutive contact-free simulated periods
+        self.k_cap = settings.max_skip  # growth limit of the next jump
+        self.has_prev = 0  # delta_prev holds the previous period's increment
+        self.contact_seen = 0  # a contact was counted in the current period
+        self.n_jumps = 0
+        self.n_extrapolated = 0
+        self.n_rejected = 0
+        self.snapshot: dict[str, np.ndarray] = {}
+        #: the last decision's numbers, for tests and logs
+        self.last: dict[str, float] = {}
+
+    # -- per period ------------------------------------------------------------------------
+    def start_period(self, pos: np.ndarray, energy: np.ndarray | None = None) -> None:
+        """Record the stroboscopic positions (and the driver's energy integrals, carried for
+        the jump) and choose the pairs to track over the period."""
+        self.x_start[...] = pos
+        self.energy_start = np.zeros(0) if energy is None else np.array(energy, copy=True)
+        self.contact_seen = 0
+        r_track = 2.0 * float(self.radius.max()) + self.settings.track_range
+        cap = max(64, 60 * pos.shape[0])
+        pi = np.zeros(cap, dtype=np.int64)
+        pj = np.zeros(cap, dtype=np.int64)
+        m = build_pair_list(pos, self.box, 0.0, r_track, pi, pj)
+        if m < 0:  # more close pairs than 60 N: a dense cluster; do not skip
+            self.contact_seen = 1
+            m = 0
+        gaps, normal = pair_gaps(pos, self.radius, pi[:m], pj[:m], self.box, 0.0)
+        keep = gaps < self.settings.track_range
+        self.track_i = pi[:m][keep].copy()
+        self.track_j = pj[:m][keep].copy()
+        self.track_n = normal[keep].copy()
+        self.h_min = gaps[keep].copy()
+
+    def track_sample(
+        self, pos: np.ndarray, shift: float, contact: int = 0, min_gap: float = math.inf
+    ) -> None:
+        """Update each tracked pair's smallest gap with the sample at Lees-Edwards ``shift``.
+
+        ``contact``: the kernels counted a contact since the last sample; ``min_gap``: their
+        smallest gap over the steps since the last sample (a_1), checked against the guard."""
+        if contact or min_gap < self.settings.contact_guard:
+            self.contact_seen = 1
+        if self.track_i.size:
+            gaps, _ = pair_gaps(pos, self.radius, self.track_i, self.track_j, self.box, shift)
+            np.minimum(self.h_min, gaps, out=self.h_min)
+
+    def end_of_period(self, period: int, pos: np.ndarray, periods_left: int) -> str:
+        """Decide after simulated period ``period`` (positions ``pos`` at its end), with
+        ``periods_left`` periods of the run after it."""
+        s = self.settings
+        delta = periodic_increment(pos, self.x_start, self.box)
+        h_low = float(self.h_min.min()) if self.h_min.size else math.inf
+        quiet = not self.contact_seen and h_low >= s.contact_guard
+        self.last = {"period": period, "h_min": h_low, "quiet": float(quiet)}
+        curvature = math.inf
+        if self.pending:
+            k = self.pending
+            curvature = float(np.max(np.linalg.norm(delta - self.delta_pred, axis=1))) / (k + 1)
+            error = 0.5 * k * (k + 1) * curvature
+            self.last |= {"checked_k": k, "error": error}
+            if not quiet or error > s.tolerance:
+                self.n_rejected += 1
+                self.pending = 0
+                self.quiet_run = 0
+                self.has_prev = 0
+                # the next jump no longer than what the observed curvature allows
+                self.k_cap = max(s.min_skip, min(k // 2, curvature_skip(curvature, s.tolerance, k)))
+                return REJECT
+            self.n_extrapolated += k
+            self.pending = 0
+            self.k_cap = max(s.min_skip, int(s.growth * k))
+        elif self.has_prev:
+            curvature = float(np.max(np.linalg.norm(delta - self.delta_prev, axis=1)))
+        if not quiet:
+            self.quiet_run = 0
+            self.has_prev = 0
+            return SIMULATE
+        self.quiet_run += 1
+        self.delta_prev[...] = delta
+        self.has_prev = 1
+        if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
+            return SIMULATE
+        closing = -np.einsum("pc,pc->p", delta[self.track_j] - delta[self.track_i], self.track_n)
+        limits = {
+            "curvature": curvature_skip(curvature, s.tolerance, s.max_skip),
+            "gap": gap_skip(closing, self.h_min, s.gap_fraction, self.h_inner, s.max_skip),
+            "far": far_skip(delta, s.gap_fraction * s.track_range, s.max_skip),
+            "growth": self.k_cap,
+            # the run's last period is always simulated (it checks the last jump)
+            "end": periods_left - 1,
+        }
+        k = min(limits.values())
+        self.last |= {f"limit_{name}": float(v) for name, v in limits.items()}
+        self.last["curvature"] = curvature
+        if k < s.min_skip:
+            return SIMULATE
+        self.pending = int(k)
+        self.base = int(period)
+        self.delta_pred[...] = delta
+        self.n_jumps += 1
+        return EXTRAPOLATE
+
+    def extrapolated_positions(self, pos: np.ndarray) -> np.ndarray:
+        """x + K Delta wrapped into [0, L) (K = the pending jump)."""
+        new = pos + self.pending * self.delta_pred
+        return new - self.box * np.floor(new / self.box)
+
+    def summary(self) -> dict[str, int]:
+        """Counts for the run file: jumps, extrapolated periods, rejected jumps."""
+        return {
+            "n_jumps": self.n_jumps,
+            "n_extrapolated": self.n_extrapolated,
+            "n_rejected": self.n_rejected,
+        }
+
+    # -- snapshots and checkpoints ---------------------------------------------------------
+    def take_snapshot(self, arrays: Mapping[str, np.ndarray]) -> None:
+        """Copy the driver's state arrays at the start of a jump (restored on rejection)."""
+        self.snapshot = {name: np.array(value, copy=True) for name, value in arrays.items()}
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The whole controller state as arrays (for a checkpoint)."""
+        out = {
+            name: getattr(self, name)
+            for name in ("x_start", "delta_prev", "delta_pred", "track_i", "track_j")
+        }
+        out |= {"track_n": self.track_n, "h_min": self.h_min, "energy_start": self.energy_start}
+        out |= {name: np.array(getattr(self, name)) for name in self.SCALARS + self.COUNTERS}
+        out |= {f"snap_{name}": value for name, value in self.snapshot.items()}
+        return out
+
+    def restore(self, arrays: Mapping[str, np.ndarray]) -> None:
+        """Inverse of :meth:`arrays`."""
+        for name in ("x_start", "delta_prev", "delta_pred"):
+            getattr(self, name)[...] = arrays[name]
+        self.track_i = np.array(arrays["track_i"], dtype=np.int64)
+        self.track_j = np.array(arrays["track_j"], dtype=np.int64)
+        self.track_n = np.array(arrays["track_n"], dtype=float).reshape(-1, 3)
+        self.h_min = np.array(arrays["h_min"], dtype=float)
+        self.energy_start = np.array(arrays["energy_start"], dtype=float)
+        for name in self.SCALARS + self.COUNTERS:
+            setattr(self, name, int(arrays[name]))
+        self.snapshot = {
+            key[len("snap_") :]: np.array(value)
+            for key, value in arrays.items()
+            if key.startswith("snap_")
+        }
