@@ -216,8 +216,10 @@ def build_run_dataset(
         recorder.extrapolated,
         "1",
         "1 if the period was extrapolated by period skipping, not simulated",
-        comment="its stress, diagnostics, energies and stroboscopic frame are NaN "
-        "(counts 0); see docs/integrators.md, period skipping",
+        comment="its stress, diagnostics and energies are NaN (counts 0) and so is its "
+        "stroboscopic frame, except the last frame of a jump, which holds the extrapolated "
+        "state x_p + K Delta_p that the next simulated period starts from; active is 0. "
+        "See docs/integrators.md, period skipping",
     )
     coords: dict[str, Any] = {
         "time": _var("sample", times, "1/gdot_ref", "sampling instant"),

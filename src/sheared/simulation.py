@@ -600,8 +600,9 @@ def _extrapolate(k, skipper, stepper, setup, schedule, rec) -> int:
     Positions x + K Delta; the work integrals advanced by K times the last period's (so the
     cumulative series stay continuous); the pair list rebuilt from the new positions at the
     same Lees-Edwards phase (whole periods); no contact history to carry (the period was
-    contact-free). The extrapolated periods are recorded as NaN stresses and frames and flagged
-    in ``rec.extrapolated``: the analysis never sees them as simulated ones."""
+    contact-free). The extrapolated periods are recorded as NaN stresses and frames (but the
+    last frame, the jump's result) and flagged in ``rec.extrapolated``: the analysis never sees
+    them as simulated ones."""
     state = stepper.state
     jump = skipper.pending
     skipper.take_snapshot({name: getattr(state, name) for name in State.ARRAYS})
@@ -629,7 +630,10 @@ def _extrapolate(k, skipper, stepper, setup, schedule, rec) -> int:
     first, last = k // per, k_new // per  # periods first+1 .. last are extrapolated
     rec.extrapolated[first:last] = 1
     if rec.stroboscopic:
-        rec.positions[first + 1 : last + 1] = np.nan
+        # frames inside the jump do not exist; its last one holds the jump's result, the state
+        # the next simulated period starts from (flagged through period_extrapolated)
+        rec.positions[first + 1 : last] = np.nan
+        rec.positions[last] = state.pos
         rec.frame_shift[first + 1 : last + 1] = shift
         rec.active[first:last] = 0
     return k_new

@@ -100,6 +100,22 @@ def require(ds: xr.Dataset, names: Iterable[str], what: str) -> None:
         )
 
 
+def extrapolated_periods(ds: xr.Dataset, n_periods: int) -> np.ndarray:
+    """Boolean (n_periods,): True for periods that period skipping extrapolated instead of
+    simulating (run-file variable ``period_extrapolated``; all False in files without it).
+
+    Such periods have NaN stresses and frames; every estimator uses only the others."""
+    if "period_extrapolated" not in ds.variables:
+        return np.zeros(n_periods, dtype=bool)
+    flags = np.asarray(ds["period_extrapolated"].values).astype(bool)
+    if flags.size < n_periods:
+        raise AnalysisError(
+            f"{run_source(ds)}: period_extrapolated has {flags.size} periods, "
+            f"the stress series {n_periods}"
+        )
+    return flags[:n_periods]
+
+
 def run_attr(ds: xr.Dataset, name: str, what: str) -> Any:
     """A global attribute of the run, or :class:`AnalysisError` naming it."""
     if name not in ds.attrs:

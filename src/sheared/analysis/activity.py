@@ -24,6 +24,7 @@ from sheared.analysis._common import (
     AnalysisError,
     RunLike,
     coordinate,
+    extrapolated_periods,
     finish,
     open_run,
     require,
@@ -88,6 +89,9 @@ def active_fraction(
 ) -> xr.Dataset:
     """Period series ``f_a`` and long-time mean ``f_a_inf`` with batch-means error bar.
 
+    ``f_a`` is NaN in periods that period skipping extrapolated (``period_extrapolated``);
+    the transient cut and the mean count only the simulated periods.
+
     Returns
     -------
     xarray.Dataset
@@ -99,8 +103,15 @@ def active_fraction(
     require_protocol(ds, "oscillatory", "the active fraction")
     flags = active_flags(ds, definition=definition, threshold=threshold, length=length)
     fa = flags.values.mean(axis=1)
+    # Periods that period skipping extrapolated are unknown (NaN), as are, by displacement,
+    # the periods without a stroboscopic step; the long-time mean uses the others, in order.
+    unknown = extrapolated_periods(ds, fa.size)
+    if definition == "displacement":
+        steps = stroboscopic_displacements(ds)["steps"].values
+        unknown = unknown | np.isnan(steps).any(axis=(1, 2))
+    fa = np.where(unknown, np.nan, fa)
     src = run_source(ds)
-    cut = steady_state_mean(fa, discard=discard_periods, what=f"{src}: f_a period series")
+    cut = steady_state_mean(fa[~unknown], discard=discard_periods, what=f"{src}: f_a period series")
     est = cut.estimate
     label = "contact" if definition == "contact" else f"displacement > {threshold} a"
     out = xr.Dataset(
@@ -147,7 +158,8 @@ def contact_onset(f_a: np.ndarray) -> tuple[float, float, int]:
 
     A run can start with contacts that its first strain closes and reopens (the packing's
     closest pairs); the onset is the first contact once the run has been free of contacts,
-    which is what attraction, or integration error, makes later.
+    which is what attraction, or integration error, makes later. NaN entries (periods that
+    period skipping extrapolated) are neither contact-free nor in contact.
     """
     f_a = np.asarray(f_a, dtype=float)
     free = np.flatnonzero(f_a == 0)

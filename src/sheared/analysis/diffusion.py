@@ -36,6 +36,7 @@ from sheared.analysis._common import (
     AnalysisError,
     RunLike,
     coordinate,
+    extrapolated_periods,
     finish,
     open_run,
     require,
@@ -91,6 +92,11 @@ def fit_range(n_periods: int) -> tuple[int, int]:
 def stroboscopic_displacements(run: RunLike) -> xr.Dataset:
     """Unwrapped positions and per-period steps of an oscillatory run.
 
+    In a run that skipped periods (``period_extrapolated``) the frames inside a jump are NaN,
+    and so are their positions here and the steps into and out of them; the step of every
+    simulated period is its simulated displacement (from the previous frame, which is the
+    jump's result after a jump).
+
     Returns
     -------
     xarray.Dataset
@@ -110,7 +116,9 @@ def stroboscopic_displacements(run: RunLike) -> xr.Dataset:
             "two frames of (particle, xyz)"
         )
     path, steps = unwrap(pos, box)
-    biggest = float(np.max(np.abs(steps))) if steps.size else 0.0
+    # an extrapolated period's step is the jump's prediction, never a simulated displacement
+    steps[extrapolated_periods(ds, steps.shape[0])] = np.nan
+    biggest = float(np.nanmax(np.abs(steps))) if np.isfinite(steps).any() else 0.0
     if biggest > MAX_STEP_FRACTION * box:
         raise AnalysisError(
             f"{src}: a stroboscopic step of {biggest:.3g} a_1 exceeds {MAX_STEP_FRACTION} L; the "
@@ -186,6 +194,12 @@ def diffusivity(
     src = run_source(ds)
     disp = stroboscopic_displacements(ds)
     path = disp["unwrapped_positions"].values
+    if np.isnan(path).any():
+        raise AnalysisError(
+            f"{src}: cannot compute a diffusivity: the run skipped periods "
+            "(integrator.period_skipping; see period_extrapolated), and the MSD over all time "
+            "origins needs every frame simulated; use a run without period skipping"
+        )
     steps = disp["steps"].values
     if length == "a_i":
         require(ds, ["radius"], "a diffusivity scaled by each radius")

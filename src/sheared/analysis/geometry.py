@@ -92,6 +92,22 @@ def unwrap(positions: np.ndarray, box_length: float) -> tuple[np.ndarray, np.nda
     positions) and the steps ``(frame - 1, particle, xyz)``.
     """
     pos = np.asarray(positions, dtype=float)
+    missing = np.isnan(pos).any(axis=(1, 2))
+    if missing.any():
+        return _unwrap_known(pos, missing, box_length)
     steps = minimum_image(np.diff(pos, axis=0), box_length)
     path = np.concatenate([pos[:1], pos[:1] + np.cumsum(steps, axis=0)])
     return path, steps
+
+
+def _unwrap_known(pos: np.ndarray, missing: np.ndarray, box_length: float):
+    """:func:`unwrap` of a trajectory with missing (NaN) frames, those of periods that period
+    skipping extrapolated: each known frame is joined to the previous known one by the minimum
+    image; missing frames, and the steps into or out of them, are NaN."""
+    if missing[0]:
+        raise ValueError("the first stroboscopic frame is missing")
+    known = np.flatnonzero(~missing)
+    joins = minimum_image(np.diff(pos[known], axis=0), box_length)
+    path = np.full_like(pos, np.nan)
+    path[known] = pos[known[0]] + np.concatenate([np.zeros_like(pos[:1]), np.cumsum(joins, 0)])
+    return path, np.diff(path, axis=0)

@@ -42,6 +42,7 @@ from sheared.analysis._common import (
     AnalysisError,
     RunLike,
     coordinate,
+    extrapolated_periods,
     finish,
     open_run,
     require,
@@ -178,8 +179,9 @@ def oscillatory_periods(run: RunLike) -> xr.Dataset:
     -------
     xarray.Dataset
         Dims ``(period, contribution)``; ``contribution`` holds ``stk, lub, ctt, vdw, total``;
-        coordinates ``period`` (1, 2, ...), ``period_end_time`` and ``gamma_tot``
-        (``4 gamma0 k`` at the end of period ``k``). Values in units of mu.
+        coordinates ``period`` (1, 2, ...), ``period_end_time``, ``gamma_tot``
+        (``4 gamma0 k`` at the end of period ``k``) and ``extrapolated`` (True for a period
+        that period skipping extrapolated: its values are NaN). Values in units of mu.
     """
     ds = open_run(run)
     require_protocol(ds, "oscillatory", "the oscillatory rheology")
@@ -205,8 +207,15 @@ def oscillatory_periods(run: RunLike) -> xr.Dataset:
         proj[name] = _with_total(2.0 * sums / n_per[:, None] / (gamma0 * omega))
     eta_p, eta_pp = proj["cos"], proj["sin"]
     eta_abs = np.hypot(eta_p, eta_pp)
+    skipped = extrapolated_periods(ds, int(numbers.max()))[numbers - 1]
     coords = {
         "period": coordinate(numbers, "period", units="1", long_name="oscillation period number"),
+        "extrapolated": coordinate(
+            skipped,
+            "period",
+            units="1",
+            long_name="period extrapolated by period skipping, not simulated (values NaN)",
+        ),
         "contribution": ("contribution", list(CONTRIBUTIONS_WITH_TOTAL)),
         "period_end_time": coordinate(
             numbers * period, "period", units="1/gdot_ref", long_name="time at the period's end"
@@ -296,7 +305,10 @@ def oscillatory_rheology(run: RunLike, *, discard_periods: int | None = None) ->
         covariance included).
     """
     ds = open_run(run)
-    series = oscillatory_periods(ds)
+    every = oscillatory_periods(ds)
+    # Only simulated periods enter the estimates: a run that skipped periods contributes the
+    # periods it simulated, in order (the transient cut and the blocks count those).
+    series = every.isel(period=~every["extrapolated"].values)
     src = run_source(ds)
     total_abs = series["eta_abs"].sel(contribution="total").values
     cut = steady_state_mean(total_abs, discard=discard_periods, what=f"{src}: |eta*| period series")
@@ -316,7 +328,7 @@ def oscillatory_rheology(run: RunLike, *, discard_periods: int | None = None) ->
         else:
             se, ci = float(np.hypot(e1.se, e2.se)), float(np.hypot(e1.ci95, e2.ci95))
         abs_est[c] = BlockEstimate(modulus, se, ci, e1.n_values, e1.n_blocks, e1.block_size)
-    out = series.copy()
+    out = every.copy()
     out.update(_estimate_vars("eta_prime_mean", est["eta_prime"], "mu", "mean eta'"))
     out.update(_estimate_vars("eta_double_prime_mean", est["eta_double_prime"], "mu", "mean eta''"))
     out.update(_estimate_vars("eta_abs_mean", abs_est, "mu", "|eta*| of the mean eta', eta''"))
