@@ -1,0 +1,242 @@
+"""Long runs: period skipping (envelope following, sheared.envelope) against brute force.
+
+Each case runs the authors' phi = 0.40, N = 500 seed at gamma0 = 0.05 with the creep-free
+trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubrication_taper
+0.02), in the same process and on the same machine:
+
+* brute force over a common span of ``--span`` periods (``--span-active`` for the active case,
+  long enough for its onset), and the fast method (integrator.period_skipping) over the same
+  span: eta' per period compared at every period the fast run simulated, the contact onset of
+  both (the first period with a contact after a contact-free one, as the analysis defines it);
+* the fast method alone over ``--long`` periods (Sr = inf and 100): its CPU per period, and at
+  Sr = inf the spurious-contact horizon (the first contact, or none within the run);
+* brute-force cost over ``--long`` periods is extrapolated linearly from its measured CPU per
+  period over the span (stated in the result as ``cpu_s_brute_basis``);
+* at Sr = 100, the fast method over the span at several tolerances: cost against error (figure).
+
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/long_runs.py [--quick]
+Writes results/benchmarks/long_runs.{json,pdf,png}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import time
+
+import numpy as np
+from _common import package_defaults, save_plot, seed_run_config, timed_run, warm_up, write_result
+
+from sheared.analysis.activity import contact_onset
+
+GAMMA0 = 0.05
+PER_PERIOD = 50
+
+
+def trapezoidal_integrator(skipping: dict | None) -> dict:
+    """The creep-free settings (README), with the period_skipping block ``skipping``."""
+    integrator, _ = package_defaults("implicit")
+    integrator.update(
+        stepper="trapezoidal",
+        tolerance=1.0,
+        dt_max=1.0001 * 2 * math.pi * GAMMA0 / PER_PERIOD,
+        cg_tolerance=1e-9,
+    )
+    integrator["period_skipping"] = {"enabled": False} if skipping is None else skipping
+    return integrator
+
+
+def run_case(sr, periods: int, skipping: dict | None) -> dict:
+    """One run; its CPU time and per-period series."""
+    config = seed_run_config(sr, GAMMA0, periods, trapezoidal_integrator(skipping), PER_PERIOD)
+    config["lubrication_taper"] = 0.02
+    cpu, ds = timed_run(config)
+    sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods
+    phase = ds.attrs["omega"] * ds.time.values
+    # eta' = 2 <Sigma_xy cos(omega t)> / (gamma0 omega) per period; gamma0 omega = 1 (code units)
+    eta = 2.0 * np.mean((sxy * np.cos(phase)).reshape(periods, PER_PERIOD), axis=1)
+    skipped = ds.period_extrapolated.values.astype(bool)
+    f_a = ds.active.values.astype(bool).mean(axis=1)
+    f_a[skipped] = np.nan
+    _, onset, _ = contact_onset(f_a)
+    first_contact = np.flatnonzero(np.nan_to_num(f_a) > 0)
+    cg = ds.cg_iterations.values.reshape(periods, PER_PERIOD).sum(axis=1)
+    return {
+        "cpu_s": cpu,
+        "eta_prime": eta,
+        "skipped": skipped,
+        "f_a": f_a,
+        "onset": onset,
+        "first_contact": float(first_contact[0] + 1) if first_contact.size else math.nan,
+        "final_positions": ds.positions.values[-1],
+        "box": float(ds.attrs["box_length"]),
+        "cg_per_simulated_period": float(np.mean(cg[~skipped])),
+        "simulated_periods": int((~skipped).sum()),
+        "rejected": int(ds.attrs.get("skip_n_rejected", 0)),
+        "min_gap": float(np.nanmin(ds.min_gap.values)),
+    }
+
+
+def compare(brute: dict, fast: dict) -> dict:
+    """Accuracy of the fast run against brute force over the same span."""
+    sim = ~fast["skipped"]
+    rel = (fast["eta_prime"][sim] - brute["eta_prime"][sim]) / brute["eta_prime"][sim]
+    mean_fast = float(np.mean(fast["eta_prime"][sim]))
+    mean_brute_same = float(np.mean(brute["eta_prime"][sim]))
+    mean_brute_all = float(np.mean(brute["eta_prime"]))
+    d = fast["final_positions"] - brute["final_positions"]
+    d -= brute["box"] * np.round(d / brute["box"])
+    return {
+        "eta_prime_rel_err": float(np.max(np.abs(rel))),
+        "eta_prime_rel_err_mean_same_periods": (mean_fast - mean_brute_same) / mean_brute_same,
+        "eta_prime_rel_err_mean_all_periods": (mean_fast - mean_brute_all) / mean_brute_all,
+        "final_position_err_a1": float(np.max(np.linalg.norm(d, axis=1))),
+    }
+
+
+def onset_ok(brute: float, fast: float) -> bool | None:
+    if math.isnan(brute) and math.isnan(fast):
+        return True
+    if math.isnan(brute) or math.isnan(fast):
+        return False
+    return abs(fast - brute) <= 0.1 * brute
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--span", type=int, default=200, help="brute-force span (periods)")
+    parser.add_argument("--span-active", type=int, default=300, help="span of the Sr = 1 case")
+    parser.add_argument("--long", type=int, default=5000, help="fast-only run length (periods)")
+    parser.add_argument("--horizon", type=int, default=10000, help="Sr = inf fast run length")
+    parser.add_argument("--tolerances", type=float, nargs="+", default=[1e-7, 1e-5, 1e-4])
+    parser.add_argument("--quick", action="store_true", help="short spans (a smoke test)")
+    args = parser.parse_args()
+    if args.quick:
+        args.span, args.span_active, args.long, args.horizon = 20, 20, 100, 200
+        args.tolerances = [1e-5]
+    warm_up()
+    skipping = {"enabled": True}
+    wall0 = time.time()
+    cases = []
+    for sr, span, long in (
+        ("inf", args.span, args.horizon),
+        (100.0, args.span, args.long),
+        (1.0, args.span_active, 0),
+    ):
+        brute = run_case(sr, span, None)
+        fast = run_case(sr, span, skipping)
+        case = {
+            "Sr": sr,
+            "phi": 0.4,
+            "N": 500,
+            "periods": span,
+            "cpu_s_brute": brute["cpu_s"],
+            "cpu_s_fast": fast["cpu_s"],
+            "speedup": brute["cpu_s"] / fast["cpu_s"],
+            "cpu_s_per_period_brute": brute["cpu_s"] / span,
+            "cpu_s_per_period_fast": fast["cpu_s"] / span,
+            "simulated_periods_fast": fast["simulated_periods"],
+            "rejected_jumps_fast": fast["rejected"],
+            "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
+            "cg_iterations_per_simulated_period_fast": fast["cg_per_simulated_period"],
+            **compare(brute, fast),
+            "onset_brute": brute["onset"],
+            "onset_fast": fast["onset"],
+            "first_contact_brute": brute["first_contact"],
+            "first_contact_fast": fast["first_contact"],
+            "onset_within_10_percent": onset_ok(brute["onset"], fast["onset"]),
+            "min_gap_brute": brute["min_gap"],
+        }
+        if long:
+            run = run_case(sr, long, skipping)
+            case["long"] = {
+                "periods": long,
+                "cpu_s_fast": run["cpu_s"],
+                "cpu_s_per_period_fast": run["cpu_s"] / long,
+                "cpu_s_brute_extrapolated": brute["cpu_s"] / span * long,
+                "cpu_s_brute_basis": f"linear in periods from the {span}-period brute-force run",
+                "speedup_vs_extrapolated_brute": brute["cpu_s"] / span * long / run["cpu_s"],
+                "simulated_periods": run["simulated_periods"],
+                "rejected_jumps": run["rejected"],
+                "first_contact": run["first_contact"],
+                "onset": run["onset"],
+            }
+            if sr == "inf":
+                case["horizon"] = {
+                    "periods_run": long,
+                    "first_spurious_contact": run["first_contact"],
+                    "result": (
+                        f"no contact in {long} periods"
+                        if math.isnan(run["first_contact"])
+                        else f"first spurious contact at period {run['first_contact']:.0f}"
+                    ),
+                    "method": "fast run (period skipping); brute force only over the span",
+                }
+        if sr == 100.0:
+            sweep = []
+            for tol in args.tolerances:
+                s = {"enabled": True, "tolerance": tol}
+                r = run_case(sr, span, s)
+                sweep.append({"tolerance": tol, "cpu_s": r["cpu_s"], **compare(brute, r)})
+            sweep.append(
+                {"tolerance": 1e-6, "cpu_s": fast["cpu_s"], **compare(brute, fast), "default": 1}
+            )
+            case["tolerance_sweep"] = sorted(sweep, key=lambda x: x["tolerance"])
+        cases.append(case)
+        print({k: v for k, v in case.items() if not isinstance(v, (dict, list))}, flush=True)
+    payload = {
+        "description": __doc__.splitlines()[0],
+        "settings": {
+            "seed": "authors' phi = 0.40, N = 500",
+            "gamma0": GAMMA0,
+            "samples_per_period": PER_PERIOD,
+            "integrator": trapezoidal_integrator(skipping),
+            "lubrication_taper": 0.02,
+            "goal_cpu_s_per_period": 0.06,
+        },
+        "cases": cases,
+        "wall_s": time.time() - wall0,
+        "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
+    }
+    write_result("long_runs", payload)
+    figure(cases)
+
+
+def figure(cases: list[dict]) -> None:
+    import matplotlib.pyplot as plt
+
+    from sheared.figures.style import use_style
+
+    with use_style():
+        _draw(plt, cases)
+
+
+def _draw(plt, cases: list[dict]) -> None:
+    fig, ax = plt.subplots(1, 2, figsize=(7.0, 3.0))
+    sweep = next((c["tolerance_sweep"] for c in cases if "tolerance_sweep" in c), [])
+    case = next(c for c in cases if "tolerance_sweep" in c) if sweep else None
+    if sweep:
+        per = case["periods"]
+        cost = [s["cpu_s"] / per for s in sweep]
+        err = [max(s["eta_prime_rel_err"], 1e-12) for s in sweep]
+        pos = [max(s["final_position_err_a1"], 1e-14) for s in sweep]
+        ax[0].loglog(err, cost, "o-", label="period skipping")
+        ax[0].axhline(case["cpu_s_per_period_brute"], color="k", ls="--", label="brute force")
+        ax[0].axhline(0.06, color="C3", ls=":", label="goal")
+        for s, x, y in zip(sweep, err, cost, strict=True):
+            ax[0].annotate(f"{s['tolerance']:g}", (x, y), fontsize=6)
+        ax[0].set_xlabel("max relative error of eta' per simulated period")
+        ax[0].set_ylabel("CPU per period (s)")
+        ax[0].set_title(f"Sr = {case['Sr']:g}, {per} periods", fontsize=8)
+        ax[0].legend(fontsize=6)
+        ax[1].loglog(pos, cost, "s-")
+        ax[1].axhline(case["cpu_s_per_period_brute"], color="k", ls="--")
+        ax[1].set_xlabel("final position error vs brute force (a_1)")
+        ax[1].set_ylabel("CPU per period (s)")
+    fig.tight_layout()
+    save_plot(fig, "long_runs")
+
+
+if __name__ == "__main__":
+    main()
