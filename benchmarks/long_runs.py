@@ -29,6 +29,7 @@ import numpy as np
 from _common import package_defaults, save_plot, seed_run_config, timed_run, warm_up, write_result
 
 from sheared.analysis.activity import contact_onset
+from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
 PER_PERIOD = 50
@@ -109,7 +110,7 @@ def main() -> None:
     parser.add_argument("--span-active", type=int, default=300, help="span of the Sr = 1 case")
     parser.add_argument("--long", type=int, default=5000, help="fast-only run length (periods)")
     parser.add_argument("--horizon", type=int, default=10000, help="Sr = inf fast run length")
-    parser.add_argument("--tolerances", type=float, nargs="+", default=[1e-7, 1e-5, 1e-4])
+    parser.add_argument("--tolerances", type=float, nargs="+", default=[1e-6, 1e-4, 1e-3])
     parser.add_argument("--quick", action="store_true", help="short spans (a smoke test)")
     args = parser.parse_args()
     if args.quick:
@@ -179,8 +180,16 @@ def main() -> None:
                 s = {"enabled": True, "tolerance": tol}
                 r = run_case(sr, span, s)
                 sweep.append({"tolerance": tol, "cpu_s": r["cpu_s"], **compare(brute, r)})
+            default = trapezoidal_integrator(skipping)["period_skipping"]
             sweep.append(
-                {"tolerance": 1e-6, "cpu_s": fast["cpu_s"], **compare(brute, fast), "default": 1}
+                {
+                    "tolerance": load_run_config(
+                        {"phi": 0.4, "N": 500, "integrator": {"period_skipping": default}}
+                    )["integrator"]["period_skipping"]["tolerance"],
+                    "cpu_s": fast["cpu_s"],
+                    **compare(brute, fast),
+                    "default": 1,
+                }
             )
             case["tolerance_sweep"] = sorted(sweep, key=lambda x: x["tolerance"])
         cases.append(case)

@@ -22,7 +22,9 @@ Error control (all lengths in a_1, counts in periods):
   estimate K (K + 1) / 2 max|Delta_{p+K+1} - Delta_p| / (K + 1) must stay within
   ``tolerance``, and the period must be contact-free, else the jump is *rejected*: the state is
   restored to the end of period p and the periods are simulated in full (so a contact that the
-  jump would have skipped is found by brute force, at the period brute force finds it).
+  jump would have skipped is found by brute force, at the period brute force finds it). A check
+  period that is contact-free but comes closer than ``contact_guard`` keeps the jump and
+  stops further ones.
 * **Gaps.** Every pair whose stroboscopic gap is below ``track_range`` is tracked at every
   sample of the simulated period; its smallest gap over the period, h_min, and its predicted
   closing per period c (from Delta, along the pair's stroboscopic line of centres) cap K so that
@@ -58,7 +60,7 @@ class SkipSettings:
     """The ``integrator.period_skipping`` block of a run config (lengths in a_1)."""
 
     enabled: bool = False
-    tolerance: float = 1.0e-6
+    tolerance: float = 1.0e-5
     max_skip: int = 64
     min_skip: int = 2
     gap_fraction: float = 0.1
@@ -142,7 +144,7 @@ class EnvelopeController:
     snapshot, period ``self.base``, and simulate from there).
     """
 
-    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen")
+    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "near_seen")
     COUNTERS = ("n_jumps", "n_extrapolated", "n_rejected")
 
     def __init__(self, settings: SkipSettings, radius: np.ndarray, box: float, h_inner: float):
@@ -165,6 +167,7 @@ class EnvelopeController:
         self.k_cap = settings.max_skip  # growth limit of the next jump
         self.has_prev = 0  # delta_prev holds the previous period's increment
         self.contact_seen = 0  # a contact was counted in the current period
+        self.near_seen = 0  # a gap came below contact_guard in the current period
         self.n_jumps = 0
         self.n_extrapolated = 0
         self.n_rejected = 0
@@ -179,6 +182,7 @@ class EnvelopeController:
         self.x_start[...] = pos
         self.energy_start = np.zeros(0) if energy is None else np.array(energy, copy=True)
         self.contact_seen = 0
+        self.near_seen = 0
         r_track = 2.0 * float(self.radius.max()) + self.settings.track_range
         cap = max(64, 60 * pos.shape[0])
         pi = np.zeros(cap, dtype=np.int64)
@@ -201,8 +205,10 @@ class EnvelopeController:
 
         ``contact``: the kernels counted a contact since the last sample; ``min_gap``: their
         smallest gap over the steps since the last sample (a_1), checked against the guard."""
-        if contact or min_gap < self.settings.contact_guard:
+        if contact:
             self.contact_seen = 1
+        if min_gap < self.settings.contact_guard:
+            self.near_seen = 1
         if self.track_i.size:
             gaps, _ = pair_gaps(pos, self.radius, self.track_i, self.track_j, self.box, shift)
             np.minimum(self.h_min, gaps, out=self.h_min)
@@ -213,7 +219,8 @@ class EnvelopeController:
         s = self.settings
         delta = periodic_increment(pos, self.x_start, self.box)
         h_low = float(self.h_min.min()) if self.h_min.size else math.inf
-        quiet = not self.contact_seen and h_low >= s.contact_guard
+        contact = bool(self.contact_seen) or h_low < 0.0
+        quiet = not contact and not self.near_seen and h_low >= s.contact_guard
         self.last = {"period": period, "h_min": h_low, "quiet": float(quiet)}
         curvature = math.inf
         if self.pending:
@@ -221,7 +228,10 @@ class EnvelopeController:
             curvature = float(np.max(np.linalg.norm(delta - self.delta_pred, axis=1))) / (k + 1)
             error = 0.5 * k * (k + 1) * curvature
             self.last |= {"checked_k": k, "error": error}
-            if not quiet or error > s.tolerance:
+            # A contact in the check period may have begun inside the jump: simulate the jumped
+            # periods instead, so that brute force finds the contact. A gap merely below the
+            # guard keeps the jump but stops further ones (below).
+            if contact or error > s.tolerance:
                 self.n_rejected += 1
                 self.pending = 0
                 self.quiet_run = 0

@@ -235,8 +235,10 @@ properties:
             description: >
               Largest estimated position error (a_1) of one jump, K (K + 1) / 2 max|x''|,
               x'' the change of the per-period increment per period; a jump whose check
-              exceeds it is rejected.
-            default: 1.0e-6
+              exceeds it is rejected. The default, 1% of the authors' h_inner, reproduced
+              brute force's eta' per period to 1e-4 and its contact onset
+              (tests/test_envelope.py, benchmarks/long_runs.py).
+            default: 1.0e-5
           max_skip:
             type: integer
             minimum: 1

@@ -1,0 +1,327 @@
+"""Period skipping (sheared.envelope): the error-control pieces against known answers, the
+controller on synthetic stroboscopic maps, and whole runs against brute force."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sheared.config import ConfigError
+from sheared.envelope import (
+    EXTRAPOLATE,
+    REJECT,
+    EnvelopeController,
+    SkipSettings,
+    curvature_skip,
+    far_skip,
+    gap_skip,
+    pair_gaps,
+    periodic_increment,
+)
+from sheared.simulation import checkpoint_path, load_run_config, simulate
+
+# -- the pieces --------------------------------------------------------------------------------
+
+
+def test_curvature_skip_known_answers():
+    # K (K + 1) / 2 * c <= tol: c = 1e-6, tol = 1e-6 -> K = 1; tol = 3e-6 -> K = 2 (3 <= 3);
+    # tol = 5.9e-6 -> K = 2 (K = 3 needs 6e-6)
+    assert curvature_skip(1e-6, 1e-6, 100) == 1
+    assert curvature_skip(1e-6, 3e-6, 100) == 2
+    assert curvature_skip(1e-6, 5.9e-6, 100) == 2
+    assert curvature_skip(1e-6, 6e-6, 100) == 3
+    assert curvature_skip(1e-6, 0.5e-6, 100) == 0
+    assert curvature_skip(0.0, 1e-6, 17) == 17
+    assert curvature_skip(1e-30, 1e-6, 17) == 17
+
+
+def test_gap_skip_known_answers():
+    closing = np.array([0.01, -0.5, 1e-4])
+    h_min = np.array([0.1, 0.001, 0.0005])
+    # pair 0: 0.1 * 0.1 / 0.01 = 1; pair 2: 0.1 * max(0.0005, 0.001) / 1e-4 = 1 -> K = 1
+    assert gap_skip(closing, h_min, 0.1, 0.001, 50) == 1
+    # without pair 0: pair 2 alone allows 1; opening pairs never limit
+    assert gap_skip(closing[1:], h_min[1:], 0.1, 0.001, 50) == 1
+    assert gap_skip(np.array([-1.0, 0.0]), np.array([0.1, 0.1]), 0.1, 0.001, 50) == 50
+    assert gap_skip(np.array([2e-4]), np.array([0.1]), 0.1, 0.001, 500) == 50
+
+
+def test_far_skip_and_periodic_increment():
+    delta = np.array([[3e-4, 0.0, 4e-4], [0.0, 1e-4, 0.0]])  # largest |Delta| = 5e-4
+    assert far_skip(delta, 0.05, 1000) == 50
+    assert far_skip(np.zeros((3, 3)), 0.05, 7) == 7
+    box = 10.0
+    new = np.array([[0.01, 5.0, 9.99]])
+    old = np.array([[9.99, 5.0, 0.02]])
+    np.testing.assert_allclose(periodic_increment(new, old, box), [[0.02, 0.0, -0.03]], atol=1e-12)
+
+
+def test_pair_gaps_across_the_sheared_face():
+    box, shift = 10.0, 2.5
+    pos = np.array([[5.0, 9.5, 5.0], [2.5 + 0.1, 0.3, 5.0]])
+    radius = np.ones(2)
+    # j's image below the box: (x - shift, y - L) = (0.1, -9.7) -> r_ij = (-4.9, ...)?
+    # its nearest image in y is y_j + L = 10.3, at x_j + shift = 5.1: r = (0.1, 0.8, 0)
+    gaps, normal = pair_gaps(pos, radius, np.array([0]), np.array([1]), box, shift)
+    np.testing.assert_allclose(gaps, [math.hypot(0.1, 0.8) - 2.0])
+    np.testing.assert_allclose(normal[0], np.array([0.1, 0.8, 0.0]) / math.hypot(0.1, 0.8))
+
+
+# -- the controller on synthetic maps ------------------------------------------------------
+
+
+def far_apart(n=8, box=40.0, seed=3):
+    """Spheres on a lattice with gaps > track_range: no pair is tracked."""
+    side = 2
+    grid = (np.arange(side) + 0.5) * box / side
+    pos = np.array([[x, y, z] for x in grid for y in grid for z in grid])[:n]
+    rng = np.random.default_rng(seed)
+    return pos + rng.uniform(-0.1, 0.1, pos.shape), np.ones(len(pos)), box
+
+
+def drive(controller, x0, period_map, n_periods, box):
+    """A driver with the simulation's protocol: returns final positions and the actions."""
+    x, n = x0.copy(), 0
+    actions = []
+    while n < n_periods:
+        controller.start_period(x)
+        x = period_map(x, n)
+        n += 1
+        controller.track_sample(x, 0.0)
+        action = controller.end_of_period(n, x, n_periods - n)
+        actions.append((n, action, dict(controller.last)))
+        if action == EXTRAPOLATE:
+            controller.take_snapshot({"x": x})
+            x = controller.extrapolated_positions(x)
+            n += controller.pending
+        elif action == REJECT:
+            x = controller.snapshot["x"].copy()
+            n = controller.base
+    return x, actions
+
+
+def test_linear_drift_is_extrapolated_exactly():
+    pos, radius, box = far_apart()
+    velocity = np.random.default_rng(0).normal(0.0, 1e-5, pos.shape)  # a_1 per period
+
+    def period_map(x, n):
+        return (x + velocity) % box
+
+    settings = SkipSettings(enabled=True, tolerance=1e-8, max_skip=32, settle_periods=2)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    x, actions = drive(ctl, pos, period_map, 300, box)
+    exact = (pos + 300 * velocity) % box
+    np.testing.assert_allclose(periodic_increment(x, exact, box), 0.0, atol=1e-12)
+    checked = [d["checked_k"] for _, _, d in actions if "checked_k" in d]
+    assert ctl.n_rejected == 0
+    # zero curvature: every jump is as long as max_skip (or the run's end) allows
+    assert max(checked) == 32 and all(k == 32 for k in checked[:-1])
+    assert ctl.n_extrapolated > 250
+
+
+def test_jump_error_equals_its_estimate_for_a_quadratic_envelope():
+    # x_{n+1} = x_n + eps (a + b n): a jump of K from x_p with Delta_p = eps (a + b (p - 1))
+    # errs by eps b K (K + 1) / 2 exactly, which is the controller's estimate.
+    pos, radius, box = far_apart()
+    rng = np.random.default_rng(1)
+    a = rng.normal(0.0, 1e-5, pos.shape)
+    b = rng.normal(0.0, 1e-8, pos.shape)
+
+    def period_map(x, n):
+        return (x + a + b * n) % box
+
+    tol = 1e-6
+    settings = SkipSettings(enabled=True, tolerance=tol, max_skip=1000, settle_periods=2)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    n_periods = 400
+    x, actions = drive(ctl, pos, period_map, n_periods, box)
+    exact = (pos + a * n_periods + b * n_periods * (n_periods - 1) / 2) % box
+    err = float(np.max(np.linalg.norm(periodic_increment(x, exact, box), axis=1)))
+    checked = [d for _, _, d in actions if "checked_k" in d]
+    assert checked, "no jump was made"
+    for d in checked:
+        k = d["checked_k"]
+        np.testing.assert_allclose(
+            d["error"], np.max(np.linalg.norm(b, axis=1)) * k * (k + 1) / 2, rtol=1e-6
+        )
+        assert d["error"] <= tol
+    assert ctl.n_rejected == 0
+    # errors of successive jumps add up; each is within the tolerance
+    assert err <= tol * len(checked)
+    assert ctl.n_extrapolated > 0.8 * n_periods
+
+
+def test_a_sudden_change_is_rejected_and_simulated():
+    pos, radius, box = far_apart()
+    a = np.full(pos.shape, 1e-6)
+
+    def period_map(x, n):
+        # the drift jumps 100-fold at period 40
+        return (x + (a if n < 40 else 100 * a)) % box
+
+    settings = SkipSettings(enabled=True, tolerance=1e-7, max_skip=64, settle_periods=2)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    x, actions = drive(ctl, pos, period_map, 120, box)
+    assert ctl.n_rejected >= 1
+    rejected = [d for _, act, d in actions if act == REJECT]
+    assert all(d["error"] > 1e-7 for d in rejected)
+    exact = (pos + 40 * a + 80 * 100 * a) % box
+    err = np.max(np.abs(periodic_increment(x, exact, box)))
+    assert err < 1e-7 * (ctl.n_jumps + 1)
+
+
+def test_closing_pair_limits_the_jumps_and_stops_them_near_contact():
+    box = 20.0
+    pos = np.array([[5.0, 5.0, 5.0], [7.3, 5.0, 5.0], [15.0, 15.0, 15.0]])  # gap 0.3
+    radius = np.ones(3)
+    closing = 1e-4  # a_1 per period
+
+    def period_map(x, n):
+        y = x.copy()
+        y[1, 0] -= closing
+        return y
+
+    settings = SkipSettings(
+        enabled=True, tolerance=1.0, max_skip=10_000, settle_periods=2, contact_guard=0.002
+    )
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    x, n, gaps = pos.copy(), 0, []
+    while n < 4000:
+        ctl.start_period(x)
+        before = pair_gaps(x, radius, np.array([0]), np.array([1]), box, 0.0)[0][0]
+        x = period_map(x, n)
+        n += 1
+        ctl.track_sample(x, 0.0)
+        action = ctl.end_of_period(n, x, 4000 - n)
+        if action == EXTRAPOLATE:
+            after = pair_gaps(ctl.extrapolated_positions(x), radius, [0], [1], box, 0.0)[0][0]
+            h_min = min(before, pair_gaps(x, radius, [0], [1], box, 0.0)[0][0])
+            # a jump closes the gap by at most gap_fraction max(h_min, h_inner)
+            assert before - after <= 0.1 * max(h_min, 0.001) + closing + 1e-12
+            gaps.append(after)
+            ctl.take_snapshot({"x": x})
+            x = ctl.extrapolated_positions(x)
+            n += ctl.pending
+        assert action != REJECT
+        gap = pair_gaps(x, radius, [0], [1], box, 0.0)[0][0]
+        if gap < 0.0:
+            break
+    assert gaps and min(gaps) >= 0.002 * 0.9  # no jump lands below the guard
+    assert gap < 0.0, "the pair should have been brought to contact by simulated periods"
+
+
+def test_controller_state_round_trips():
+    pos, radius, box = far_apart()
+    settings = SkipSettings(enabled=True, settle_periods=2)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    ctl.start_period(pos, np.arange(5.0))
+    ctl.track_sample(pos + 1e-6, 0.0)
+    ctl.take_snapshot({"pos": pos})
+    ctl.pending, ctl.base, ctl.n_jumps = 7, 12, 3
+    other = EnvelopeController(settings, radius, box, 0.001)
+    other.restore({k: np.array(v) for k, v in ctl.arrays().items()})
+    for name, value in ctl.arrays().items():
+        np.testing.assert_array_equal(value, other.arrays()[name], err_msg=name)
+
+
+# -- the run config ------------------------------------------------------------------------
+
+
+def test_period_skipping_is_off_by_default_and_validated():
+    config = load_run_config({"phi": 0.3, "N": 20})
+    assert config["integrator"]["period_skipping"]["enabled"] is False
+    with pytest.raises(ConfigError, match="period_skipping"):
+        load_run_config({"phi": 0.3, "N": 20, "integrator": {"period_skipping": {"max_skip": 0}}})
+    with pytest.raises(ConfigError, match=r"period_skipping\.enabled"):
+        load_run_config(
+            {
+                "phi": 0.3,
+                "N": 20,
+                "protocol": "steady",
+                "integrator": {"period_skipping": {"enabled": True}},
+            }
+        )
+
+
+# -- whole runs ----------------------------------------------------------------------------
+
+
+def skipping_run(periods, sr, enabled, **skip):
+    return {
+        "phi": 0.3,
+        "N": 40,
+        "seed": 5,
+        "gamma0": 0.05,
+        "Sr": sr,
+        "progress": False,
+        "lubrication_taper": 0.02,
+        "length": {"periods": periods},
+        "sampling": {"per_period": 16},
+        "integrator": {
+            "stepper": "trapezoidal",
+            "tolerance": 1.0,
+            "dt_max": 1.0001 * 2 * math.pi * 0.05 / 16,
+            "cg_tolerance": 1e-9,
+            "period_skipping": {"enabled": enabled, "settle_periods": 2, **skip},
+        },
+    }
+
+
+def eta_prime_per_period(ds, per_period=16):
+    sxy = ds.stress.sel(component="xy").values.sum(axis=1)
+    phase = ds.attrs["omega"] * ds.time.values
+    return 2.0 * np.mean((sxy * np.cos(phase)).reshape(-1, per_period), axis=1)
+
+
+def test_skipping_run_marks_extrapolated_periods_and_resumes_identically(tmp_path):
+    config = skipping_run(24, 10.0, True)
+    whole = tmp_path / "whole.nc"
+    simulate(config, whole)
+    split = tmp_path / "split.nc"
+    # stop inside the first jump's check period, with a snapshot pending
+    ckpt = simulate(config, split, stop_after_samples=3 * 16 + 5)
+    assert ckpt == checkpoint_path(split)
+    while ckpt.suffix == ".npz":
+        ckpt = simulate(config, split, stop_after_samples=37)
+    with xr.open_dataset(whole) as a, xr.open_dataset(split) as b:
+        flags = a.period_extrapolated.values
+        assert flags.sum() > 0 and flags[-1] == 0 and flags[:2].sum() == 0
+        assert a.period_extrapolated.attrs["units"] == "1"
+        assert "extrapolated" in a.period_extrapolated.attrs["long_name"]
+        assert a.attrs["skip_n_extrapolated"] == flags.sum()
+        assert np.isnan(a.stress.values[np.repeat(flags, 16).astype(bool)]).all()
+        for name in a.data_vars:
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
+def test_skipping_reproduces_brute_force_eta_prime_and_onset(tmp_path):
+    """N = 40, Sr = 0.3: strong attraction, a first contact after some tens of periods."""
+    periods = 90
+    out = {}
+    for enabled in (False, True):
+        path = tmp_path / f"run_{enabled}.nc"
+        simulate(skipping_run(periods, 0.3, enabled), path)
+        out[enabled] = xr.load_dataset(path)
+    brute, fast = out[False], out[True]
+    from sheared.analysis.activity import active_fraction
+    from sheared.analysis.rheology import oscillatory_periods
+
+    skipped = fast.period_extrapolated.values.astype(bool)
+    assert skipped.sum() >= 10, "the test needs a run that skips periods"
+    e_b, e_f = eta_prime_per_period(brute), eta_prime_per_period(fast)
+    assert np.all(np.isnan(e_f[skipped]))
+    rel = np.abs(e_f[~skipped] - e_b[~skipped]) / np.abs(e_b[~skipped])
+    assert rel.max() <= 1e-3
+    # the analysis sees the extrapolated periods as such
+    series = oscillatory_periods(fast)
+    np.testing.assert_array_equal(series["extrapolated"].values, skipped)
+    onset = {}
+    for name, ds in (("brute", brute), ("fast", fast)):
+        from sheared.analysis.activity import contact_onset
+
+        onset[name] = contact_onset(active_fraction(ds)["f_a"].values)[1]
+    assert not math.isnan(onset["brute"]), "brute force should make a contact in this run"
+    assert abs(onset["fast"] - onset["brute"]) <= 0.1 * onset["brute"]
