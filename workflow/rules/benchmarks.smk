@@ -4,7 +4,7 @@ import os
 # Each runs on one thread: timings compare integrators measured in the same job. The benchmarks
 # are listed once, in BENCHMARKS (common.smk).
 
-# Shared by the three rules below, which differ only in the files their scripts write.
+# Shared by the four rules below, which differ only in the files their scripts write.
 BENCHMARK_RULE = dict(
     log=f"{RESULTS}/logs/benchmarks/{{name}}.log",
     benchmark=f"{RESULTS}/benchmarks/rules/benchmark_{{name}}.tsv",
@@ -47,6 +47,31 @@ rule benchmark_integrator:
         f"{BENCHMARKS_DIR}/{{name}}.png",
     wildcard_constraints:
         name=benchmarks_writing("nc", "pdf", "png"),
+    log:
+        BENCHMARK_RULE["log"],
+    benchmark:
+        BENCHMARK_RULE["benchmark"]
+    params:
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
+    threads: 1
+    resources:
+        mem_mb=BENCHMARK_RULE["mem_mb"],
+        runtime=BENCHMARK_RULE["runtime"],
+    conda:
+        SHEARED_ENV
+    shell:
+        BENCHMARK_RULE["shell"]
+
+
+rule benchmark_figure:
+    input:
+        unpack(benchmark_inputs),
+    output:
+        f"{BENCHMARKS_DIR}/{{name}}.json",
+        f"{BENCHMARKS_DIR}/{{name}}.pdf",
+        f"{BENCHMARKS_DIR}/{{name}}.png",
+    wildcard_constraints:
+        name=benchmarks_writing("json", "pdf", "png"),
     log:
         BENCHMARK_RULE["log"],
     benchmark:

@@ -109,6 +109,8 @@ BENCHMARKS = {
     "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
     # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
     "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
+    # ~25 CPU minutes: brute force over 200-300 periods beside period skipping
+    "long_runs": Benchmark(("json", "pdf", "png"), 120, 4000, ()),
 }
 
 
