@@ -64,7 +64,7 @@ class SkipSettings:
     max_skip: int = 64
     min_skip: int = 2
     gap_fraction: float = 0.1
-    contact_guard: float = 0.005
+    contact_guard: float = 0.0005
     track_range: float = 0.5
     settle_periods: int = 3
     growth: float = 2.0

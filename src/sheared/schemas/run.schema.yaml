@@ -266,8 +266,11 @@ properties:
             maximum: 0.5
             description: >
               No jump after a period in which any gap came below this (a_1) or any contact
-              existed.
-            default: 0.002
+              existed. Half the authors' h_inner: the closest pair of the phi = 0.40 seed sits
+              at 0.0022 a_1 and at Sr = 100 closes below 0.002 after about 2000 periods, so a
+              guard of 0.002 stopped every jump from there (benchmarks/long_runs.py); the
+              gap_fraction limit is what slows the jumps of an approaching pair.
+            default: 0.0005
           track_range:
             type: number
             exclusiveMinimum: 0.0
