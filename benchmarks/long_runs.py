@@ -21,12 +21,21 @@ Writes results/benchmarks/long_runs.{json,pdf,png}.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import time
 
 import numpy as np
-from _common import package_defaults, save_plot, seed_run_config, timed_run, warm_up, write_result
+from _common import (
+    RESULTS,
+    package_defaults,
+    save_plot,
+    seed_run_config,
+    timed_run,
+    warm_up,
+    write_result,
+)
 
 from sheared.analysis.activity import contact_onset
 from sheared.simulation import load_run_config
@@ -112,7 +121,13 @@ def main() -> None:
     parser.add_argument("--horizon", type=int, default=10000, help="Sr = inf fast run length")
     parser.add_argument("--tolerances", type=float, nargs="+", default=[1e-6, 1e-4, 1e-3])
     parser.add_argument("--quick", action="store_true", help="short spans (a smoke test)")
+    parser.add_argument(
+        "--figure-only", action="store_true", help="redraw the figure from long_runs.json"
+    )
     args = parser.parse_args()
+    if args.figure_only:
+        figure(json.loads((RESULTS / "long_runs.json").read_text())["cases"])
+        return
     if args.quick:
         args.span, args.span_active, args.long, args.horizon = 20, 20, 100, 200
         args.tolerances = [1e-5]
@@ -213,6 +228,8 @@ def main() -> None:
 
 
 def figure(cases: list[dict]) -> None:
+    """Cost per period against the error of eta' per simulated period, one point per case (and
+    per tolerance of the sweep), brute force's cost beside each."""
     import matplotlib.pyplot as plt
 
     from sheared.figures.style import use_style
@@ -223,26 +240,32 @@ def figure(cases: list[dict]) -> None:
 
 def _draw(plt, cases: list[dict]) -> None:
     fig, ax = plt.subplots(1, 2, figsize=(7.0, 3.0))
-    sweep = next((c["tolerance_sweep"] for c in cases if "tolerance_sweep" in c), [])
-    case = next(c for c in cases if "tolerance_sweep" in c) if sweep else None
-    if sweep:
-        per = case["periods"]
-        cost = [s["cpu_s"] / per for s in sweep]
-        err = [max(s["eta_prime_rel_err"], 1e-12) for s in sweep]
-        pos = [max(s["final_position_err_a1"], 1e-14) for s in sweep]
-        ax[0].loglog(err, cost, "o-", label="period skipping")
-        ax[0].axhline(case["cpu_s_per_period_brute"], color="k", ls="--", label="brute force")
-        ax[0].axhline(0.06, color="C3", ls=":", label="goal")
-        for s, x, y in zip(sweep, err, cost, strict=True):
-            ax[0].annotate(f"{s['tolerance']:g}", (x, y), fontsize=6)
-        ax[0].set_xlabel("max relative error of eta' per simulated period")
-        ax[0].set_ylabel("CPU per period (s)")
-        ax[0].set_title(f"Sr = {case['Sr']:g}, {per} periods", fontsize=8)
-        ax[0].legend(fontsize=6)
-        ax[1].loglog(pos, cost, "s-")
-        ax[1].axhline(case["cpu_s_per_period_brute"], color="k", ls="--")
-        ax[1].set_xlabel("final position error vs brute force (a_1)")
-        ax[1].set_ylabel("CPU per period (s)")
+    for i, case in enumerate(cases):
+        colour = f"C{i}"
+        label = f"Sr = {case['Sr']}"
+        err = max(case["eta_prime_rel_err"], 1e-12)
+        ax[0].loglog([err], [case["cpu_s_per_period_fast"]], "o", color=colour, label=label)
+        ax[0].axhline(case["cpu_s_per_period_brute"], color=colour, ls="--", lw=0.8)
+        for s in case.get("tolerance_sweep", []):
+            ax[0].loglog(
+                [max(s["eta_prime_rel_err"], 1e-12)], [s["cpu_s"] / case["periods"]], "x",
+                color=colour,
+            )  # fmt: skip
+        pos = max(case["final_position_err_a1"], 1e-14)
+        ax[1].loglog([pos], [case["cpu_s_per_period_fast"]], "o", color=colour, label=label)
+        ax[1].axhline(case["cpu_s_per_period_brute"], color=colour, ls="--", lw=0.8)
+        if "long" in case:
+            ax[1].loglog(
+                [pos], [case["long"]["cpu_s_per_period_fast"]], "s", color=colour, mfc="none"
+            )
+    for a in ax:
+        a.axhline(0.06, color="k", ls=":", lw=0.8)
+        a.set_ylabel("CPU per period (s)")
+    ax[0].set_xlabel("max relative error of eta' per simulated period")
+    ax[1].set_xlabel("final position error against brute force (a_1)")
+    ax[0].set_title("o: span, x: tolerance sweep; dashed: brute force", fontsize=7)
+    ax[1].set_title("o: span; square: long run's cost at the span's error", fontsize=7)
+    ax[0].legend(fontsize=6)
     fig.tight_layout()
     save_plot(fig, "long_runs")
 
