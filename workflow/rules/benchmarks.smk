@@ -63,15 +63,13 @@ rule benchmark_integrator:
         BENCHMARK_RULE["shell"]
 
 
-rule benchmark_figure:
+rule benchmark_dataset:
     input:
         unpack(benchmark_inputs),
     output:
-        f"{BENCHMARKS_DIR}/{{name}}.json",
-        f"{BENCHMARKS_DIR}/{{name}}.pdf",
-        f"{BENCHMARKS_DIR}/{{name}}.png",
+        f"{BENCHMARKS_DIR}/{{name}}.nc",
     wildcard_constraints:
-        name=benchmarks_writing("json", "pdf", "png"),
+        name=benchmarks_writing("nc"),
     log:
         BENCHMARK_RULE["log"],
     benchmark:
@@ -88,13 +86,15 @@ rule benchmark_figure:
         BENCHMARK_RULE["shell"]
 
 
-rule benchmark_dataset:
+rule benchmark_summary_figure:
     input:
         unpack(benchmark_inputs),
     output:
-        f"{BENCHMARKS_DIR}/{{name}}.nc",
+        f"{BENCHMARKS_DIR}/{{name}}.json",
+        f"{BENCHMARKS_DIR}/{{name}}.pdf",
+        f"{BENCHMARKS_DIR}/{{name}}.png",
     wildcard_constraints:
-        name=benchmarks_writing("nc"),
+        name=benchmarks_writing("json", "pdf", "png"),
     log:
         BENCHMARK_RULE["log"],
     benchmark:

@@ -109,6 +109,10 @@ BENCHMARKS = {
     "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
     # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
     "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
+    # Verlet references of 20 periods (~7 CPU minutes each) and the implicit_inertial ladder
+    "inertia": Benchmark(("json", "pdf", "png"), 180, 4000, ()),
+    # issue #13 experiment 3: 200-period runs, overdamped and inertial, Sr = inf, 100, 10
+    "inertia_onset": Benchmark(("json", "pdf", "png"), 240, 4000, ()),
     # ~25 CPU minutes: brute force over 200-300 periods beside period skipping
     "long_runs": Benchmark(("json", "pdf", "png"), 120, 4000, ()),
 }

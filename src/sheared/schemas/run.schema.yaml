@@ -120,11 +120,13 @@ properties:
     properties:
       scheme:
         type: string
-        enum: [implicit, verlet]
+        enum: [implicit, implicit_inertial, verlet]
         description: >
           implicit (the default, and the workflow's) = the overdamped (St -> 0) scheme with
           implicit contact springs and equal steps of at most dt_max per sampling interval
-          (dt_max, dt_min, tolerance, cg_tolerance); verlet = the small-inertia explicit
+          (dt_max, dt_min, tolerance, cg_tolerance); implicit_inertial = the same scheme with
+          particle inertia at Stokes number St (backward-Euler velocities, trapezoidal
+          positions; docs/integrators.md gives its St range and accuracy); verlet = the small-inertia explicit
           reference scheme of docs/model.md (fixed dt, Stokes number St), at the same error
           about 90 times slower in oscillation and 25 times in steady shear (README,
           "Measured speed and accuracy").
@@ -133,7 +135,9 @@ properties:
         type: number
         exclusiveMinimum: 0.0
         maximum: 1.0
-        description: Stokes number rho gdot_ref a_1^2 / mu of the inertial scheme (authors 0.005).
+        description: >
+          Stokes number rho gdot_ref a_1^2 / mu of the inertial schemes, verlet and
+          implicit_inertial (authors 0.005).
         default: 0.005
       dt:
         type: number
@@ -370,6 +374,15 @@ properties:
           authors' seeds have none below 0.012). With packing = file it records the gap the
           file was made with, for the run's provenance, and is not used.
         default: 0.01
+      pre_shear_strain:
+        type: integer
+        minimum: 0
+        maximum: 1000
+        description: >
+          Oscillatory runs: whole strain units of steady shear at the peak rate gamma0 omega and
+          the same Hamaker constant applied to the initial packing before the oscillation
+          (0 = none; sheared.preshear). Whole units keep the Lees-Edwards images in register.
+        default: 0
   seed:
     type: integer
     minimum: 0
