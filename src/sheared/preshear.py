@@ -43,6 +43,10 @@ def pre_shear_config(config: Mapping[str, Any]) -> dict[str, Any]:
     steady["initial"] = {**steady["initial"], "pre_shear_strain": 0}
     steady["record"] = {**steady["record"], "stroboscopic": False}
     steady["progress"] = False
+    # period skipping is for the oscillation only (the steady pre-shear has no period)
+    integrator = dict(steady.get("integrator", {}))
+    integrator["period_skipping"] = {**integrator.get("period_skipping", {}), "enabled": False}
+    steady["integrator"] = integrator
     return steady
 
 

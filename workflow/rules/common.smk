@@ -115,6 +115,8 @@ BENCHMARKS = {
     "inertia_onset": Benchmark(("json", "pdf", "png"), 240, 4000, ()),
     # issue #13 experiment 4: pre-sheared against fresh starts, 100 periods each
     "pre_shear": Benchmark(("json",), 120, 4000, ()),
+    # ~25 CPU minutes: brute force over 200-300 periods beside period skipping
+    "long_runs": Benchmark(("json", "pdf", "png"), 120, 4000, ()),
 }
 
 
