@@ -111,7 +111,10 @@ def measure(ds, skip: int) -> dict:
 
 
 def relative_error(value: float, reference: float) -> float:
-    return abs(value - reference) / abs(reference) if reference != 0 else math.inf
+    """|value - reference| / |reference|; 0 when both are zero (e.g. no contacts in either)."""
+    if reference == 0:
+        return 0.0 if value == 0 else math.inf
+    return abs(value - reference) / abs(reference)
 
 
 def main() -> None:
