@@ -109,6 +109,8 @@ BENCHMARKS = {
     "spurious_contacts": Benchmark(("nc", "pdf", "png"), 120, 4000, ()),
     # ~45 CPU minutes (Verlet runs); its runs are kept and reused by the script
     "inertial_contacts": Benchmark(("nc",), 120, 2000, ()),
+    # ~35 CPU minutes: onset runs that stop at their first contact (issue 13, experiments 1-2)
+    "run_length": Benchmark(("json",), 120, 2000, ()),
 }
 
 

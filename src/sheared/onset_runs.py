@@ -1,0 +1,251 @@
+"""Attraction-onset runs: simulate an oscillatory run until its first contact, and no longer.
+
+The run-length question (issue 13) needs the period of the first attraction-driven contact at
+several Sr, gamma0 and packings. A run that has made its contact has answered; running it on to
+a fixed length costs CPU and adds nothing. :func:`run_until_contact` therefore drives
+:func:`sheared.simulation.simulate` in chunks of whole periods through its checkpoint (the
+``stop_after_samples`` hook), reads the per-period active flags of the checkpoint after each
+chunk and stops ``extra_periods`` after the onset (:func:`sheared.analysis.activity.contact_onset`:
+the first contact after a contact-free period). A run with no onset by ``max_periods`` is
+*censored*: all it says is onset > max_periods.
+
+Chunking does not change the trajectory: the checkpoint holds the whole mutable state, and a
+resumed run is the run (tests/test_checkpoint.py). The run config, including its length
+``max_periods``, is the one a plain run of that length would have.
+
+Units: periods are counted from 1; MSDs are in a_1^2; CPU seconds are process time.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sheared.config import ConfigError
+
+#: the creep-free ("trapezoidal") numerics of the brief: one symmetric step per sample
+CREEP_FREE_SAMPLES = 50
+CREEP_FREE_TAPER = 0.02
+CREEP_FREE_CG = 1e-9
+
+
+def creep_free_integrator(gamma0: float, samples_per_period: int = CREEP_FREE_SAMPLES) -> dict:
+    """The integrator block of the creep-free settings at amplitude ``gamma0``: the
+    trapezoidal stepper with one step per sample (dt_max just above a sample spacing, 2 pi
+    gamma0 / samples in code time), CG residual 1e-9."""
+    if not gamma0 > 0 or samples_per_period < 1:
+        raise ConfigError(
+            f"creep_free_integrator: need gamma0 > 0 and samples_per_period >= 1, got "
+            f"gamma0 = {gamma0!r}, samples_per_period = {samples_per_period!r}"
+        )
+    return {
+        "scheme": "implicit",
+        "stepper": "trapezoidal",
+        "tolerance": 1.0,
+        "dt_max": 1.0001 * 2 * math.pi * gamma0 / samples_per_period,
+        "cg_tolerance": CREEP_FREE_CG,
+    }
+
+
+def onset_config(
+    *,
+    phi: float,
+    n_particles: int,
+    gamma0: float,
+    sr: float,
+    max_periods: int,
+    seed_file: str | None = None,
+    seed: int = 1,
+    samples_per_period: int = CREEP_FREE_SAMPLES,
+    taper: float = CREEP_FREE_TAPER,
+    mu_c: float = 0.5,
+) -> dict[str, Any]:
+    """Run config of one onset run (oscillatory, creep-free numerics).
+
+    ``seed_file`` (the authors' format) sets the initial state; without it a seeded random
+    packing of ``n_particles`` at ``phi`` is used. ``sr`` may be ``math.inf`` (no attraction).
+    """
+    if max_periods < 1:
+        raise ConfigError(f"onset_config: max_periods must be >= 1, got {max_periods!r}")
+    config: dict[str, Any] = {
+        "protocol": "oscillatory",
+        "phi": phi,
+        "N": n_particles,
+        "gamma0": gamma0,
+        "Sr": "inf" if math.isinf(sr) else sr,
+        "mu_c": mu_c,
+        "progress": False,
+        "lubrication_taper": taper,
+        "length": {"periods": int(max_periods)},
+        "integrator": creep_free_integrator(gamma0, samples_per_period),
+        "sampling": {"per_period": samples_per_period},
+        # the driver checkpoints at chunk ends itself
+        "checkpoint": {"every_seconds": 0, "every_samples": 0},
+    }
+    if seed_file:
+        config["initial"] = {"packing": "file", "file": str(seed_file)}
+    else:
+        config["initial"] = {"packing": "random"}
+        config["seed"] = int(seed)
+    return config
+
+
+@dataclass
+class OnsetRun:
+    """The outcome of one onset run (see module docstring for conventions)."""
+
+    phi: float
+    N: int
+    gamma0: float
+    Sr: float
+    seed_file: str
+    seed: int
+    max_periods: int
+    periods_simulated: int
+    #: first period with an attraction-era contact (after a contact-free one); None: censored
+    onset_period: int | None
+    censored: bool
+    #: first contact-free period (None: the run never was free of contacts)
+    first_free_period: int | None
+    #: active fraction of the last simulated period
+    f_a_last: float
+    #: mean over particles of |r(last frame) - r(0)|^2, a_1^2 (the creep over the run)
+    msd_total: float
+    #: median over periods of the per-period stroboscopic MSD, a_1^2
+    msd_per_period_median: float
+    #: per-period stroboscopic MSD up to the onset (or the whole run), mean, a_1^2
+    msd_per_period_mean_before_onset: float
+    cpu_s: float
+    wall_s: float
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def gamma_tot_onset(self) -> float | None:
+        """Accumulated strain at the onset: 4 gamma0 per period."""
+        return None if self.onset_period is None else 4.0 * self.gamma0 * self.onset_period
+
+    def as_dict(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["Sr"] = "inf" if math.isinf(self.Sr) else self.Sr
+        out["gamma_tot_onset"] = self.gamma_tot_onset
+        out["gamma_tot_simulated"] = 4.0 * self.gamma0 * self.periods_simulated
+        return out
+
+
+def _summarise(active: np.ndarray, positions: np.ndarray, box: float) -> dict[str, Any]:
+    """Onset, f_a and MSDs from per-period active flags (period, particle) and stroboscopic
+    positions (frame, particle, xyz) of the periods done."""
+    from sheared.analysis.activity import contact_onset
+    from sheared.analysis.geometry import unwrap
+
+    fraction = active.astype(bool).mean(axis=1)
+    free, onset, _ = contact_onset(fraction)
+    path, steps = unwrap(positions, box)
+    per_period = np.mean(np.sum(steps**2, axis=2), axis=1)
+    total = float(np.mean(np.sum((path[-1] - path[0]) ** 2, axis=1)))
+    upto = int(onset) if math.isfinite(onset) else per_period.size
+    return {
+        "onset": None if math.isnan(onset) else int(onset),
+        "free": None if math.isnan(free) else int(free),
+        "f_a_last": float(fraction[-1]) if fraction.size else math.nan,
+        "msd_total": total,
+        "msd_median": float(np.median(per_period)) if per_period.size else math.nan,
+        "msd_before": float(np.mean(per_period[:upto])) if upto else math.nan,
+    }
+
+
+def run_until_contact(
+    config: Mapping[str, Any],
+    *,
+    extra_periods: int = 3,
+    chunk_periods: int = 5,
+    workdir: str | os.PathLike[str] | None = None,
+) -> OnsetRun:
+    """Run ``config`` (an oscillatory run config, e.g. from :func:`onset_config`) in chunks of
+    ``chunk_periods`` periods until ``extra_periods`` after the first contact, or to its
+    length (censored). Works in a scratch folder (or ``workdir``), removed afterwards."""
+    from sheared.simulation import initial_packing, load_run_config, simulate
+
+    if extra_periods < 0 or chunk_periods < 1:
+        raise ConfigError(
+            f"run_until_contact: need extra_periods >= 0 and chunk_periods >= 1, got "
+            f"{extra_periods!r}, {chunk_periods!r}"
+        )
+    full = load_run_config(dict(config))
+    if full["protocol"] != "oscillatory" or not full["record"]["stroboscopic"]:
+        raise ConfigError(
+            "run_until_contact: needs an oscillatory run with record.stroboscopic = true"
+        )
+    per_period = int(full["sampling"]["per_period"])
+    max_periods = int(full["length"]["periods"])
+    # the box is not in the checkpoint; it is the initial packing's (fixed volume)
+    box = float(initial_packing(full).box_length)
+    cpu0, wall0 = time.process_time(), time.perf_counter()
+    with tempfile.TemporaryDirectory(dir=workdir) as tmp:
+        out = Path(tmp) / "run.nc"
+        done = 0
+        summary: dict[str, Any] = {}
+        while done < max_periods:
+            chunk = min(chunk_periods, max_periods - done)
+            written = simulate(full, out, stop_after_samples=chunk * per_period)
+            done += chunk
+            active, positions = _read_progress(written, done)
+            summary = _summarise(active, positions, box)
+            if summary["onset"] is not None and done >= summary["onset"] + extra_periods:
+                break
+    onset = summary["onset"]
+    initial = full["initial"]
+    return OnsetRun(
+        phi=float(full["phi"]),
+        N=int(full["N"]),
+        gamma0=float(full["gamma0"]),
+        Sr=float(full["Sr"]),
+        seed_file=Path(initial["file"]).name if initial["packing"] == "file" else "",
+        seed=int(full["seed"]),
+        max_periods=max_periods,
+        periods_simulated=done,
+        onset_period=onset,
+        censored=onset is None,
+        first_free_period=summary["free"],
+        f_a_last=summary["f_a_last"],
+        msd_total=summary["msd_total"],
+        msd_per_period_median=summary["msd_median"],
+        msd_per_period_mean_before_onset=summary["msd_before"],
+        cpu_s=time.process_time() - cpu0,
+        wall_s=time.perf_counter() - wall0,
+        settings={
+            "integrator": full["integrator"],
+            "sampling_per_period": per_period,
+            "lubrication_taper": full["lubrication_taper"],
+            "mu_c": full["mu_c"],
+            "initial": initial["packing"],
+            "extra_periods": extra_periods,
+            "chunk_periods": chunk_periods,
+        },
+    )
+
+
+def _read_progress(path: Path, periods: int) -> tuple[np.ndarray, np.ndarray]:
+    """(active flags of the ``periods`` done, their stroboscopic frames 0..periods) from a
+    checkpoint (.npz) or, after the last chunk, the finished run file."""
+    if path.suffix == ".npz":
+        with np.load(path) as data:
+            return (
+                np.array(data["rec_active"][:periods]),
+                np.array(data["rec_positions"][: periods + 1]),
+            )
+    import xarray as xr
+
+    with xr.open_dataset(path) as ds:
+        return (
+            np.asarray(ds["active"].values)[:periods],
+            np.asarray(ds["positions"].values)[: periods + 1],
+        )
