@@ -18,6 +18,7 @@ from sheared.config import ConfigError, unflatten_settings
 from sheared.errors import PackingError, SimulationError
 from sheared.experiments import cli as experiments_cli
 from sheared.figures import cli as figures_cli
+from sheared.onset_runs import register as register_onset_run
 from sheared.report import cli as report_cli
 
 
@@ -174,6 +175,7 @@ def build_parser() -> argparse.ArgumentParser:
     analysis_workflow_cli.register(sub)
     figures_cli.register(sub)
     report_cli.register(sub)
+    register_onset_run(sub)
     return parser
 
 

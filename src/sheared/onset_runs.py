@@ -249,3 +249,78 @@ def _read_progress(path: Path, periods: int) -> tuple[np.ndarray, np.ndarray]:
             np.asarray(ds["active"].values)[:periods],
             np.asarray(ds["positions"].values)[: periods + 1],
         )
+
+
+def write_onset_record(run: OnsetRun, config: Mapping[str, Any], path: Path) -> Path:
+    """Write one run's record as a run_length JSON (``{"runs": [record], "machine": ...}``),
+    the form :func:`sheared.analysis.run_length.load_onset_records` reads (atomically)."""
+    import json
+    import os
+    import platform
+
+    from sheared._version import full_version
+    from sheared.netcdf import atomic_path
+    from sheared.provenance import canonical_json, config_sha256, utc_timestamp
+
+    record = {
+        **run.as_dict(),
+        "config_sha256": config_sha256(config),
+        "config_json": canonical_json(config),
+    }
+    payload = {
+        "machine": {
+            "cores": os.cpu_count(),
+            "platform": platform.platform(),
+            "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
+            "load_average": os.getloadavg(),
+            "sheared": full_version(),
+            "measured": utc_timestamp(),
+        },
+        "runs": [record],
+    }
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(payload, indent=2) + "\n")
+    return path
+
+
+def register(sub: Any) -> None:
+    """Add ``sheared onset-run``: one attraction-onset run to its first contact (or cap)."""
+    p = sub.add_parser(
+        "onset-run",
+        help="one oscillatory run until its first attraction-driven contact (JSON record)",
+        description="Run an oscillatory run with the creep-free trapezoidal numerics until "
+        "EXTRA periods after its first contact, or to MAX_PERIODS (censored), and write its "
+        "record (onset period, f_a, MSDs, CPU s) as JSON (sheared.onset_runs).",
+    )
+    p.add_argument("--phi", type=float, required=True, help="volume fraction")
+    p.add_argument("-N", type=int, required=True, help="spheres (random packing)")
+    p.add_argument("--seed", type=int, default=1, help="packing seed")
+    p.add_argument("--seed-file", default="", help="authors' seed file instead of a packing")
+    p.add_argument("--gamma0", type=float, required=True, help="strain amplitude")
+    p.add_argument("--Sr", required=True, help="Sr (oscillatory convention) or inf")
+    p.add_argument("--max-periods", type=int, required=True, help="cap (periods)")
+    p.add_argument("--extra", type=int, default=3, help="periods run after the onset")
+    p.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
+    p.add_argument("-o", "--output", type=Path, required=True, help="JSON record to write")
+    p.set_defaults(func=_cmd_onset_run)
+
+
+def _cmd_onset_run(args: Any) -> int:
+    sr = math.inf if str(args.Sr).lower() == "inf" else float(args.Sr)
+    config = onset_config(
+        phi=args.phi,
+        n_particles=args.N,
+        gamma0=args.gamma0,
+        sr=sr,
+        max_periods=args.max_periods,
+        seed_file=args.seed_file or None,
+        seed=args.seed,
+    )
+    run = run_until_contact(config, extra_periods=args.extra, chunk_periods=args.chunk)
+    write_onset_record(run, config, args.output)
+    shown = run.onset_period if run.onset_period is not None else f"> {run.max_periods}"
+    print(
+        f"Sr = {args.Sr}, gamma0 = {args.gamma0}: onset {shown} "
+        f"({run.periods_simulated} periods, {run.cpu_s:.0f} CPU s); wrote {args.output}"
+    )
+    return 0

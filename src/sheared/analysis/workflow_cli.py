@@ -126,6 +126,34 @@ def _cmd_hamaker(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_run_length(args: argparse.Namespace) -> int:
+    from sheared.analysis.run_length import load_onset_records, run_length_product
+
+    records = [r for path in args.onsets for r in load_onset_records(path)]
+    compare = [r for path in args.compare for r in load_onset_records(path)]
+    product = run_length_product(
+        records,
+        compare=compare,
+        gamma0_ref=args.gamma0_ref,
+        default_periods=args.default_periods,
+        authors_periods=args.authors_periods,
+    )
+    settings = {
+        "gamma0_ref": args.gamma0_ref,
+        "default_periods": args.default_periods,
+        "authors_periods": args.authors_periods,
+        "compare": [str(p) for p in args.compare],
+    }
+    _write(product, args.output, settings, [*args.onsets, *args.compare])
+    print(
+        f"onset ~ Sr^{float(product['exponent_sr']):.2f} +- "
+        f"{float(product['exponent_sr_se']):.2f}; Sr_c at M = "
+        f"{int(product['periods_authors'])}: {float(product['Sr_c_authors']):.3g} "
+        f"[{float(product['Sr_c_authors_low']):.3g}, {float(product['Sr_c_authors_high']):.3g}]"
+    )
+    return 0
+
+
 def _cmd_phase_diagram(args: argparse.Namespace) -> int:
     from sheared.analysis.phase_diagram_product import phase_diagram_product
 
@@ -214,6 +242,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     p.add_argument("-o", "--output", type=Path, required=True)
     p.set_defaults(func=_guard(_cmd_hamaker))
+
+    p = sub.add_parser("run-length", help="onset-period law and Sr_c against run length (Fig. 6)")
+    p.add_argument("onsets", type=Path, nargs="+", help="onset-run JSON records to fit")
+    p.add_argument(
+        "--compare", type=Path, nargs="*", default=[], help="onset records shown, fitted apart"
+    )
+    p.add_argument("--default-periods", type=int, default=80, help="the default run length")
+    p.add_argument("--authors-periods", type=int, default=5000, help="the authors' run length")
+    p.add_argument("--gamma0-ref", type=float, default=0.05, help="gamma0 the law is quoted at")
+    p.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_run_length))
 
     p = sub.add_parser("phase-diagram", help="critical amplitudes, regimes, reversible window")
     p.add_argument("--hamaker", type=Path, required=True, help="product of 'sheared hamaker'")
