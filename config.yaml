@@ -54,6 +54,23 @@ analysis:                       # aggregation over runs and the fits of Figs. 2-
   n_boot: 1000                  # bootstrap resamples of the two-regime fits (Sr_c, experimental onset)
   seed: 0                       # seed of that bootstrap
 
+run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop at their first
+                                #   attraction-driven contact (creep-free trapezoidal numerics,
+                                #   sheared.onset_runs; ~5 CPU minutes at N = 100)
+  phi: 0.4                      # volume fraction
+  N: 100                        # spheres of a fresh random packing (the authors' seed: N = 500,
+                                #   benchmarks/run_length.py, compared below)
+  seed: 1                       # packing seed
+  gamma0: [0.05, 0.2]           # amplitudes: the reference first, then the amplitude test
+  Sr: [0.3, 0.5, 1.0, 2.0]      # Sr at the reference amplitude
+  amplitude_Sr: [0.5, 1.0]      # Sr at the other amplitudes
+  cap_periods_per_Sr: 600       # cap of a run: max(min_periods, 600 Sr) periods (censored beyond)
+  min_periods: 40
+  control_periods: 100          # Sr = inf control per amplitude
+  extra_periods: 3              # periods run after the first contact
+  compare: data/simulations/run_length_N500.json  # committed N = 500 benchmark copy ("" for none)
+  authors_periods: 5000         # the authors' run length (~4,800-5,700 periods, issue 13)
+
 figures:
   formats: [pdf, png]           # written for every figure
   dpi: 200                      # PNG resolution

@@ -9,6 +9,7 @@ it everything is flat. The products are made with the package's own commands, in
 from __future__ import annotations
 
 import itertools
+import json
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +52,50 @@ def _contacts(rng: np.random.Generator, n: int, n_frames: int, fraction: float) 
             triples += [(frame, int(a), int(b)) for a, b in itertools.pairwise(members)]
             used += size
     return triples
+
+
+def synthetic_onset_records(seed: int = 7) -> list[dict]:
+    """Onset records (the form of ``sheared onset-run``) of the law M = 240 Sr / (gamma0/0.05)
+    with 5% log-normal scatter, one censored run and an Sr = inf control."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for g0, srs in ((0.05, (0.3, 0.5, 1.0, 2.0)), (0.2, (0.5, 1.0))):
+        for sr in srs:
+            m = round(240 * sr * 0.05 / g0 * 10 ** (0.02 * rng.standard_normal()))
+            out.append(
+                {
+                    "Sr": sr,
+                    "gamma0": g0,
+                    "onset_period": m,
+                    "max_periods": 1200,
+                    "censored": False,
+                    "N": 100,
+                    "phi": 0.4,
+                }
+            )
+    out.append(
+        {
+            "Sr": 6.0,
+            "gamma0": 0.05,
+            "onset_period": None,
+            "max_periods": 1000,
+            "censored": True,
+            "N": 100,
+            "phi": 0.4,
+        }
+    )
+    out.append(
+        {
+            "Sr": "inf",
+            "gamma0": 0.05,
+            "onset_period": None,
+            "max_periods": 100,
+            "censored": True,
+            "N": 100,
+            "phi": 0.4,
+        }
+    )
+    return out
 
 
 def oscillatory_case(phi: float, sr: float, seed: int):
@@ -115,8 +160,11 @@ def build_products(root: Path) -> dict[str, Path]:
             "micro_fits",
             "hamaker",
             "phase_diagram",
+            "run_length",
         )
     }
+    onsets = root / "onsets.json"
+    onsets.write_text(json.dumps({"runs": synthetic_onset_records()}))
     ingest = root / "experiments"
     steps = [
         ["ingest", "--manifest", str(REPO / "data/experiments/manifest.yaml"), "-o", str(ingest)],
@@ -165,6 +213,7 @@ def build_products(root: Path) -> dict[str, Path]:
             str(p["hamaker"]),
         ],
         ["phase-diagram", "--hamaker", str(p["hamaker"]), "-o", str(p["phase_diagram"])],
+        ["run-length", str(onsets), "-o", str(p["run_length"])],
         ["cluster-snapshot", str(runs / "osc_0.4_0.1.nc"), "-o", str(root / "cluster_snapshot.nc")],
     ]
     for argv in steps:

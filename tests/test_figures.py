@@ -34,6 +34,7 @@ def _inputs(products, name):
             "snapshot": products["cluster_snapshot"],
         },
         "fig5": {"phase_diagram": products["phase_diagram"], "hamaker": products["hamaker"]},
+        "fig6": {"run_length": products["run_length"]},
     }[name]
 
 

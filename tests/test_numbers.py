@@ -16,6 +16,7 @@ from sheared.report.claims import (
     Claim,
     compare,
     evaluate_claims,
+    format_two,
     format_uncertainty,
     format_value,
     threshold,
@@ -28,7 +29,38 @@ from sheared.report.numbers import (
     tex_number,
     tex_text,
 )
-from sheared.report.results import Results
+from sheared.report.results import Results, RunLengthResults
+
+
+def run_length_like(**changes) -> RunLengthResults:
+    """A run-length law whose Sr_c at the authors' 5000 periods is the paper's 100."""
+    base = RunLengthResults(
+        fitted=True,
+        exponent_sr=1.0,
+        exponent_sr_se=0.05,
+        exponent_gamma0=1.0,
+        exponent_gamma0_se=0.1,
+        log10_prefactor=math.log10(50.0),
+        log10_prefactor_se=0.05,
+        t_factor=2.5,
+        confidence=0.95,
+        gamma0_ref=0.05,
+        n_used=6,
+        n_censored=1,
+        periods_default=80,
+        periods_authors=5000,
+        sr_c_default=1.6,
+        sr_c_default_log10_se=0.05,
+        sr_c_default_low=1.2,
+        sr_c_default_high=2.1,
+        sr_c_authors=100.0,
+        sr_c_authors_log10_se=0.1,
+        sr_c_authors_low=56.0,
+        sr_c_authors_high=178.0,
+        n_fitted=(100,),
+        n_compare=(500,),
+    )
+    return replace(base, **changes)
 
 
 def paper_like(**changes) -> Results:
@@ -62,6 +94,7 @@ def paper_like(**changes) -> Results:
         gamma0_omega_c_se=1.0,
         gamma0_phi_c=0.82,
         window_volume=7.8,
+        run_length=run_length_like(),
     )
     return replace(base, **changes)
 
@@ -74,7 +107,7 @@ def test_the_paper_itself_reproduces_except_the_calibration_input():
     got = statuses(paper_like())
     assert got.pop("GammaPhiC") == NOT_TESTABLE
     assert set(got.values()) == {REPRODUCED}, got
-    assert len(evaluate_claims(paper_like())) == 11
+    assert len(evaluate_claims(paper_like())) == 12
 
 
 def test_synthetic_experiments_make_a_and_gamma0_omega_not_testable():
@@ -112,6 +145,67 @@ def test_a_changed_result_changes_its_status(changes, key, expected):
     claim = next(c for c in evaluate_claims(paper_like(**changes)) if c.key == key)
     assert claim.status == expected, claim.reason
     assert claim.reason
+
+
+@pytest.mark.parametrize(
+    ("changes", "expected", "why"),
+    [
+        ({}, REPRODUCED, "<= tol + t se"),
+        # 10^(2 - 0.5 - 2.5 x 0.1) = 17.8 is the edge of tol + t se
+        ({"sr_c_authors": 18.5}, REPRODUCED, "<= tol + t se"),
+        ({"sr_c_authors": 17.0}, NOT_REPRODUCED, "> tol + t se"),
+        ({"sr_c_authors": 17.0, "t_factor": 3.0}, REPRODUCED, "<= tol + t se"),
+        ({"sr_c_authors_log10_se": 0.6}, NOT_TESTABLE, "too imprecise"),
+        ({"fitted": False, "note": "needs at least 3"}, NOT_TESTABLE, "not fitted"),
+        ({"n_censored_inconsistent": 1}, NOT_TESTABLE, "contradicted"),
+    ],
+)
+def test_sr_c_at_the_authors_run_length(changes, expected, why):
+    r = paper_like(run_length=run_length_like(**changes))
+    claim = next(c for c in evaluate_claims(r) if c.key == "SrCAuthors")
+    assert claim.status == expected, claim.reason
+    assert why in claim.reason
+    if r.run_length.fitted:
+        x, se, t = (
+            r.run_length.sr_c_authors,
+            r.run_length.sr_c_authors_log10_se,
+            r.run_length.t_factor,
+        )
+        # the printed interval is the one the rule used
+        lo, hi = 10 ** (math.log10(x) - t * se), 10 ** (math.log10(x) + t * se)
+        assert f"[{format_two(lo)}, {format_two(hi)}]" in claim.reproduced
+
+
+def test_sr_c_authors_without_a_product_is_not_testable():
+    claim = next(c for c in evaluate_claims(paper_like(run_length=None)) if c.key == "SrCAuthors")
+    assert claim.status == NOT_TESTABLE and "no run-length product" in claim.reason
+
+
+def test_sr_c_row_prints_its_log10_interval_and_grid_point():
+    claim = next(
+        c for c in evaluate_claims(paper_like(sr_c=1.0, sr_grid=(0.3, 1.0, 3.0))) if c.key == "SrC"
+    )
+    # 2 se in log10: a factor 10^0.2 = 1.6 either way
+    assert claim.reproduced.startswith("1.0 [0.63, 1.6] (factor 1.6 either way")
+    assert "on the grid point Sr = 1" in claim.reproduced
+    assert "sits exactly on the sampled Sr = 1" in claim.reason
+    assert claim.uncertainty == 0.1  # the se of log10 Sr_c
+    off = next(
+        c for c in evaluate_claims(paper_like(sr_c=1.3, sr_grid=(0.3, 1.0, 3.0))) if c.key == "SrC"
+    )
+    assert "grid point" not in off.reproduced
+
+
+def test_format_two():
+    assert [format_two(x) for x in (100.0, 158.5, 99.6, 0.631, 1.0, 2.5e-5, math.nan)] == [
+        "100",
+        "160",
+        "100",
+        "0.63",
+        "1.0",
+        "2.5e-5",
+        "n/a",
+    ]
 
 
 def test_compare_rule():
@@ -199,10 +293,15 @@ def test_numbers_tex_format():
         for suffix in ("Text", "Published", "Value", "Uncertainty", "Status", "Rule", "Reason"):
             assert f"Claim{c.key}{suffix}" in macros
         assert macros[f"Claim{c.key}Status"] == c.status
-    assert macros["NumSrC"] == "100" and macros["NumSrCErr"] == "23"  # 100 ln10 0.1
+    # log10 se 0.1: the 2-se interval is a factor 10^0.2 = 1.6 either way
+    assert macros["NumSrC"] == "100"
+    assert macros["NumSrCLow"] == "63" and macros["NumSrCHigh"] == "160"
+    assert macros["NumSrCFactor"] == "1.6" and macros["NumSrCLogSe"] == "0.10"
+    assert macros["NumSrCAuthors"] == "100" and macros["NumSrCAuthorsHigh"] == "180"
+    assert macros["NumPeriodsAuthors"] == "5000" and macros["NumOnsetN"] == "100"
     assert macros["NumAlphaPhiForty"] == "0.300" and macros["NumAlphaPhiFiftyErr"] == "0.020"
     assert macros["RunN"] == "500" and macros["ConfigSha"] == "0" * 64
-    assert macros["NumClaims"] == "11" and macros["NumClaimsNotTestable"] == "1"
+    assert macros["NumClaims"] == "12" and macros["NumClaimsNotTestable"] == "1"
     assert macros["ClaimsTable"].startswith(r"\begin{tabular}")
     assert "nan" not in text.lower().replace("n/a", "")
 

@@ -147,3 +147,13 @@ def test_product_metadata_and_values():
     # Sr_c grows with the run length, and the compare fit sees its own prefactor
     assert np.all(np.diff(ds["Sr_c"].values) > 0)
     assert float(ds["compare_log10_prefactor"]) == pytest.approx(math.log10(300), abs=0.05)
+
+
+def test_product_without_a_law_says_why():
+    records = _records(synthetic(gammas=(0.05,))[:2])
+    ds = run_length_product(records)
+    assert int(ds["law_fitted"]) == 0
+    assert "at least 3 uncensored" in ds.attrs["law_note"]
+    assert np.isnan(float(ds["Sr_c_authors"]))
+    with pytest.raises(AnalysisError, match="no onset run"):
+        run_length_product([])

@@ -324,3 +324,26 @@ def _cmd_onset_run(args: Any) -> int:
         f"({run.periods_simulated} periods, {run.cpu_s:.0f} CPU s); wrote {args.output}"
     )
     return 0
+
+
+def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    """The onset runs of the workflow config's ``run_length`` section: run id -> the options of
+    ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods). The ladder is ``Sr`` at
+    every amplitude of ``gamma0`` (the first, the reference, gets all of ``Sr``; the others
+    ``amplitude_Sr``), plus one Sr = inf control per amplitude of ``control_periods``. Every
+    amplitude has the same cap in periods, max(min_periods, cap_periods_per_Sr x Sr), so that
+    onsets at equal periods and at equal accumulated strain are both inside it."""
+    runs: dict[str, dict[str, Any]] = {}
+    gammas = list(section["gamma0"])
+    for i, g in enumerate(gammas):
+        srs = section["Sr"] if i == 0 else section["amplitude_Sr"]
+        for sr in sorted(srs):
+            cap = max(int(section["min_periods"]), math.ceil(section["cap_periods_per_Sr"] * sr))
+            runs[f"g{g:g}_Sr{sr:g}"] = {"gamma0": g, "Sr": sr, "max_periods": cap}
+        runs[f"g{g:g}_Srinf"] = {
+            "gamma0": g,
+            "Sr": "inf",
+            "max_periods": int(section["control_periods"]),
+        }
+    common = {"phi": section["phi"], "N": section["N"], "seed": section["seed"]}
+    return {k: {**common, **v} for k, v in runs.items()}

@@ -20,6 +20,7 @@ FIGURE_PRODUCTS = {
     "cluster_snapshot": rules.cluster_snapshot.output[0],
     "hamaker": rules.hamaker.output[0],
     "phase_diagram": rules.phase_diagram.output[0],
+    "run_length": rules.run_length.output[0],
 }
 if unmapped := sorted(set(PRODUCTS) - set(FIGURE_PRODUCTS)):
     raise ValueError(f"figures.smk: no file for the figure products {unmapped}")

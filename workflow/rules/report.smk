@@ -12,6 +12,7 @@ rule numbers:
         hamaker=rules.hamaker.output[0],
         phase_diagram=rules.phase_diagram.output[0],
         budget=rules.stress_budget.output[0],
+        run_length=rules.run_length.output[0],
         figures=rules.figures.input,
         # the claims' rules and tolerances: editing them re-decides the statuses
         code=REPORT_CODE,
@@ -34,7 +35,8 @@ rule numbers:
     shell:
         "sheared numbers --rheology {input.rheology:q} --microstructure {input.microstructure:q}"
         " --hamaker {input.hamaker:q} --phase-diagram {input.phase_diagram:q}"
-        " --budget {input.budget:q} --figures {input.figures:q}"
+        " --budget {input.budget:q} --run-length {input.run_length:q}"
+        " --figures {input.figures:q}"
         " --config-json {params.config:q} --reference-config-json {params.reference:q}"
         " -o {output.tex:q} --claims-csv {output.claims:q}"
         " > {log:q} 2>&1"

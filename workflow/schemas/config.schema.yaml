@@ -212,6 +212,89 @@ properties:
         description: Seed of the bootstrap resampling of the fits.
         default: 0
 
+  run_length:
+    type: object
+    additionalProperties: false
+    description: >
+      Fig. 6 and the run-length claim (issue 13): overdamped onset runs on a fresh random
+      packing that stop a few periods after their first attraction-driven contact, with the
+      creep-free trapezoidal numerics (sheared.onset_runs), and the onset-period law fitted
+      to them (sheared.analysis.run_length).
+    default: {}
+    properties:
+      phi:
+        type: number
+        exclusiveMinimum: 0.0
+        maximum: 0.55
+        description: Volume fraction of the onset runs.
+        default: 0.4
+      N:
+        type: integer
+        minimum: 10
+        maximum: 100000
+        description: Spheres of the onset runs' random packing.
+        default: 100
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        description: Seed of that packing.
+        default: 1
+      gamma0:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 10.0}
+        description: >
+          Strain amplitudes; the first is the reference (all of Sr), the others run
+          amplitude_Sr (the amplitude test: equal periods or equal gamma_tot?).
+        default: [0.05, 0.2]
+      Sr:
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0.0}
+        description: Sr of the reference-amplitude onset runs.
+        default: [0.3, 0.5, 1.0, 2.0]
+      amplitude_Sr:
+        type: array
+        items: {type: number, exclusiveMinimum: 0.0}
+        description: Sr of the runs at the other amplitudes.
+        default: [0.5, 1.0]
+      cap_periods_per_Sr:
+        type: number
+        exclusiveMinimum: 0.0
+        description: >
+          Cap of a run, periods per unit Sr (at every amplitude); a run with no contact by its
+          cap is censored.
+        default: 600.0
+      min_periods:
+        type: integer
+        minimum: 1
+        description: Smallest cap (periods).
+        default: 40
+      control_periods:
+        type: integer
+        minimum: 1
+        description: Length of the Sr = inf control at each amplitude (periods).
+        default: 100
+      extra_periods:
+        type: integer
+        minimum: 0
+        description: Periods run after the first contact.
+        default: 3
+      compare:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]*$"
+        description: >
+          Onset records shown in Fig. 6 and fitted apart (relative to the workflow folder; ""
+          for none): by default the committed copy of benchmarks/run_length.py at N = 500 on
+          the authors' seed.
+        default: data/simulations/run_length_N500.json
+      authors_periods:
+        type: integer
+        minimum: 1
+        description: The authors' run length (periods) for the claim "Sr_c at the authors' run length".
+        default: 5000
+
   figures:
     type: object
     additionalProperties: false

@@ -13,8 +13,8 @@ periods. A run of M periods sees attraction-driven contacts for Sr below
     Sr_c(M) = (M gamma0^q / (c gamma0_ref^q))^(1/p),
 
 whose log10 standard error follows from the fit's covariance (delta method). Intervals are in
-log10: ``log10 Sr_c +- t(0.975, dof) se``, printed as ``Sr_c x/÷ 10^(t se)``; the claims table
-uses the same interval.
+log10: ``log10 Sr_c +- t(0.975, dof) se``, printed as ``Sr_c [low, high]`` (a factor
+10^(t se) either way); the claims table uses the same interval.
 
 Censored runs (no contact by their cap) are lower bounds. They are *excluded from the fit* (an
 ordinary least-squares fit cannot take them, and a few bounds do not justify a censored
@@ -98,6 +98,8 @@ class OnsetLaw:
     @property
     def t_factor(self) -> float:
         """Student t quantile of the two-sided interval at the fit's dof."""
+        if self.dof < 1:
+            return math.nan
         return float(stats.t.ppf(0.5 + CONFIDENCE / 2, self.dof))
 
     def _g(self, gamma0: float) -> float:
@@ -270,8 +272,15 @@ def run_length_product(
     fitted = onsets_from_records(records)
     if not fitted:
         raise AnalysisError(f"{source or 'run-length product'}: no onset run with a finite Sr")
-    law = fit_onset_law(fitted, gamma0_ref=gamma0_ref)
-    consistent = censored_consistency(law, fitted)
+    # a law the onsets cannot support does not stop the workflow: NaN with a note
+    # (sheared.analysis._products), and the claims table says it cannot be tested
+    law_note = ""
+    try:
+        law = fit_onset_law(fitted, gamma0_ref=gamma0_ref)
+    except AnalysisError as err:
+        law_note = str(err)
+        law = _nan_law(gamma0_ref)
+    consistent = censored_consistency(law, fitted) if not law_note else []
     others = onsets_from_records(compare)
     onsets = fitted + others
     gamma0_at = gamma0_ref if law.fits_gamma0 else law.gamma0_single
@@ -327,6 +336,9 @@ def run_length_product(
             ),
             "exponent_gamma0_se": scalar(
                 law.se(2) if law.fits_gamma0 else math.nan, "1", "standard error of q"
+            ),
+            "law_fitted": variable(
+                np.int8(not law_note), (), units="1", long_name="1 if the onset law could be fitted"
             ),
             "dof": scalar(law.dof, "1", "residual degrees of freedom of the fit"),
             "rss": scalar(law.rss, "1", "residual sum of squares (log10 units)"),
@@ -419,4 +431,19 @@ def run_length_product(
         law="log10 M_on = log10 c + p log10 Sr - q log10(gamma0/gamma0_ref)",
         source_file=source or None,
         compare_note=compare_note or None,
+        law_note=law_note or None,
+    )
+
+
+def _nan_law(gamma0_ref: float) -> OnsetLaw:
+    """A law of NaNs, for a product whose onsets cannot be fitted."""
+    return OnsetLaw(
+        coef=np.full(3, np.nan),
+        cov=np.full((3, 3), np.nan),
+        dof=0,
+        rss=math.nan,
+        n_used=0,
+        gamma0_ref=gamma0_ref,
+        fits_gamma0=True,
+        gamma0_single=gamma0_ref,
     )

@@ -1,4 +1,5 @@
-"""The paper's figures, one module each (``fig1`` ... ``fig5``), in one style (:mod:`.style`).
+"""The paper's figures, one module each (``fig1`` ... ``fig5``), and ``fig6`` ("what sets
+Sr_c", the run-length analysis of issue 13), in one style (:mod:`.style`).
 
 Figures only plot: every number they show is in a workflow product. Each module defines
 
@@ -25,7 +26,7 @@ from pathlib import Path
 from types import ModuleType
 
 #: Figure names, in the paper's order (the workflow draws every one of them).
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig6")
 
 #: The workflow products a figure may read: key -> what it is (and the command writing it).
 PRODUCTS = {
@@ -41,6 +42,7 @@ PRODUCTS = {
     "cluster_snapshot": "clusters of one run at one frame (sheared cluster-snapshot)",
     "hamaker": "Hamaker product (sheared hamaker)",
     "phase_diagram": "phase-diagram product (sheared phase-diagram)",
+    "run_length": "onset-period law and Sr_c against run length (sheared run-length)",
 }
 
 

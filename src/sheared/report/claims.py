@@ -250,25 +250,154 @@ def claim_alpha_positive_max_forty(r: Results) -> Claim:
     )
 
 
+def format_two(x: float) -> str:
+    """Two significant digits without Python's ``1e+02`` form (``160``, ``0.63``,
+    ``1.2e-5`` outside [1e-3, 1e5)); ``n/a`` when missing."""
+    if _missing(x):
+        return "n/a"
+    if x == 0:
+        return "0"
+    exp = math.floor(math.log10(abs(x)))
+    if exp < -3 or exp >= 5:
+        return f"{x / 10.0**exp:.1f}e{exp}"
+    value = round(x, 1 - exp)
+    # rounding can carry into the next decade (99.6 -> 100): recount the decimals
+    exp = math.floor(math.log10(abs(value)))
+    return f"{value:.{max(0, 1 - exp)}f}"
+
+
+def log10_interval(log_x: float, half: float) -> tuple[float, float]:
+    """(low, high) = 10^(log_x -+ half): the interval a log10 value and its half-width print."""
+    return 10.0 ** (log_x - half), 10.0 ** (log_x + half)
+
+
+def format_log_interval(x: float, log_se: float, half: float) -> str:
+    """``x [lo, hi] (factor f either way; log10 se s)``: the value, the interval the status
+    rule uses and its factor f = 10^half (plain ASCII text)."""
+    if _missing(x, log_se, half):
+        return format_value(x) if not _missing(x) else "n/a"
+    lo, hi = log10_interval(math.log10(x), half)
+    return (
+        f"{format_two(x)} [{format_two(lo)}, {format_two(hi)}] (factor "
+        f"{format_two(10.0**half)} either way; log10 se {log_se:.2f})"
+    )
+
+
+def grid_point(x: float, grid: Sequence[float], rel: float = 1e-3) -> float | None:
+    """The grid value ``x`` sits on (within ``rel`` in log10 terms), else None."""
+    if _missing(x) or x <= 0:
+        return None
+    for g in grid:
+        if g > 0 and abs(math.log10(x / g)) < rel:
+            return float(g)
+    return None
+
+
 def claim_sr_c(r: Results) -> Claim:
-    """3. Sr_c ~ 100."""
+    """3. Sr_c ~ 100. The value rule in log10; the printed interval is the one the rule uses,
+    log10 Sr_c -+ 2 se (the bootstrap se of log10 Sr_c)."""
     t = TOLERANCES
+    half = 2.0 * r.sr_c_log10_se
+    on_grid = grid_point(r.sr_c, r.sr_grid) if r.sr_c_fitted else None
     if r.sr_c_fitted:
         status, reason = compare(
             math.log10(r.sr_c), r.sr_c_log10_se, math.log10(PUBLISHED["Sr_c"]), t["sr_c_log10"]
         )
+        if on_grid is not None:
+            reason += (
+                f"; Sr_c sits exactly on the sampled Sr = {on_grid:g}: the break is placed at a "
+                "grid point, so the data do not locate it more finely than the neighbouring Sr"
+            )
     else:
         status = NOT_TESTABLE
         reason = "Sr_c not fitted: " + r.notes.get("Sr_c_note", "")
+    shown = format_log_interval(r.sr_c, r.sr_c_log10_se, half) if r.sr_c_fitted else "n/a"
+    if on_grid is not None:
+        shown += f", on the grid point Sr = {on_grid:g}"
     return Claim(
         "SrC",
         f"Sr_c ~ {PUBLISHED['Sr_c']:g} (onset of rate dependence)",
         f"~{PUBLISHED['Sr_c']:g}",
         r.sr_c,
-        r.sr_c * math.log(10) * r.sr_c_log10_se if r.sr_c_fitted else math.nan,
-        _pm(r.sr_c, r.sr_c * math.log(10) * r.sr_c_log10_se) if r.sr_c_fitted else "n/a",
+        r.sr_c_log10_se if r.sr_c_fitted else math.nan,
+        shown,
         status,
-        f"value rule in log10: v = {math.log10(PUBLISHED['Sr_c']):g}, tol = {t['sr_c_log10']}",
+        f"value rule in log10: v = {math.log10(PUBLISHED['Sr_c']):g}, tol = {t['sr_c_log10']},"
+        " interval log10 Sr_c -+ 2 se; uncertainty column: se of log10 Sr_c",
+        reason,
+    )
+
+
+def claim_sr_c_authors(r: Results) -> Claim:
+    """3b. Sr_c at the authors' run length: the run-length law's Sr_c(M = ~5000 periods)
+    (sheared.analysis.run_length), against the paper's Sr_c ~ 100, in log10. The interval is
+    the product's (and Fig. 6b's): log10 Sr_c -+ t se, t its Student quantile. Not testable if
+    the law was not fitted, if a censored run contradicts it, or if se > tol; reproduced if
+    |log10 Sr_c - 2| <= tol + t se, else not reproduced."""
+    tol = TOLERANCES["sr_c_log10"]
+    rl = r.run_length
+    v = math.log10(PUBLISHED["Sr_c"])
+    rule = (
+        f"value rule in log10 on the run-length law's Sr_c(M = authors' run): v = {v:g}, "
+        f"tol = {tol}, interval log10 Sr_c -+ t se (as Fig. 6b)"
+    )
+    text = "Sr_c at the authors' run length (~5000 periods; overdamped onset law, Fig. 6)"
+    if rl is None:
+        return Claim(
+            "SrCAuthors",
+            text,
+            f"~{PUBLISHED['Sr_c']:g}",
+            math.nan,
+            math.nan,
+            "n/a",
+            NOT_TESTABLE,
+            rule,
+            "no run-length product given",
+        )
+    text = (
+        f"Sr_c at the authors' run length ({rl.periods_authors:g} periods; overdamped onset "
+        "law, Fig. 6)"
+    )
+    x, se, half = rl.sr_c_authors, rl.sr_c_authors_log10_se, rl.t_factor * rl.sr_c_authors_log10_se
+    if not rl.fitted:
+        status, reason = NOT_TESTABLE, f"onset law not fitted: {rl.note}"
+    elif rl.n_censored_inconsistent:
+        status = NOT_TESTABLE
+        reason = (
+            f"{rl.n_censored_inconsistent} censored run(s) ran past the law's upper onset "
+            "bound without a contact: the law is contradicted"
+        )
+    elif _missing(x, se):
+        status, reason = NOT_TESTABLE, "no value: the law gives no Sr_c at that run length"
+    elif se > tol:
+        status, reason = NOT_TESTABLE, f"too imprecise to decide: se {se:.3g} > tolerance {tol}"
+    else:
+        gap = abs(math.log10(x) - v)
+        if gap <= tol + half:
+            status, reason = REPRODUCED, f"|x - v| = {gap:.3g} <= tol + t se = {tol + half:.3g}"
+        else:
+            status = NOT_REPRODUCED
+            reason = f"|x - v| = {gap:.3g} > tol + t se = {tol + half:.3g}"
+    if rl.fitted:
+        reason += (
+            f"; law M_on ~ Sr^{rl.exponent_sr:.2f} (se {rl.exponent_sr_se:.2f})"
+            + (
+                f" gamma0^-{rl.exponent_gamma0:.2f} (se {rl.exponent_gamma0_se:.2f})"
+                if not _missing(rl.exponent_gamma0)
+                else ""
+            )
+            + f" from {rl.n_used} onsets at N = {', '.join(map(str, rl.n_fitted))},"
+            f" {rl.n_censored} censored excluded; extrapolated from the measured onsets"
+        )
+    return Claim(
+        "SrCAuthors",
+        text,
+        f"~{PUBLISHED['Sr_c']:g}",
+        x,
+        se,
+        format_log_interval(x, se, half) if rl.fitted else "n/a",
+        status,
+        rule,
         reason,
     )
 
@@ -444,6 +573,7 @@ CLAIM_RULES: tuple[Callable[[Results], Claim], ...] = (
     claim_ss_rate_independent,
     claim_alpha_positive_max_forty,
     claim_sr_c,
+    claim_sr_c_authors,
     claim_vdw_invisible,
     claim_os_contact_vanishing,
     claim_diverge_below_sr_c,

@@ -27,6 +27,13 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     ):
         p.add_argument(f"--{name}", type=Path, required=True, metavar="NC", help=text)
     p.add_argument(
+        "--run-length",
+        type=Path,
+        metavar="NC",
+        help="run-length product (sheared run-length): the claim 'Sr_c at the authors' run "
+        "length' (not testable without it)",
+    )
+    p.add_argument(
         "--figures", type=Path, nargs="*", default=[], help="figure files the report shows"
     )
     p.add_argument(
@@ -94,7 +101,8 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
         print(f"sheared numbers: error: --config-json: {exc}", file=sys.stderr)
         return 2
     paths = [args.rheology, args.microstructure, args.hamaker, args.phase_diagram, args.budget]
-    missing = [str(p) for p in paths if not p.is_file()]
+    optional = [args.run_length] if args.run_length else []
+    missing = [str(p) for p in [*paths, *optional] if not p.is_file()]
     if missing:
         print(f"sheared numbers: error: missing input {missing}", file=sys.stderr)
         return 2
@@ -109,14 +117,20 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
             print(f"sheared numbers: error: --reference-config-json: {exc}", file=sys.stderr)
             return 2
     products = [xr.load_dataset(p) for p in paths]
-    results = extract_results(*products)
+    # the oscillatory sweep's Sr, to say when the fitted Sr_c sits on one of them
+    sr_grid = tuple(config.get("sweeps", {}).get("oscillatory", {}).get("Sr", ()))
+    results = extract_results(
+        *products,
+        run_length=xr.load_dataset(args.run_length) if args.run_length else None,
+        sr_grid=sr_grid,
+    )
     claims = evaluate_claims(results)
     text = numbers_tex(
         claims,
         results,
         config_sha256=config_sha256(config),
         run_summary=_summary(config),
-        inputs=[*paths, *args.figures],
+        inputs=[*paths, *optional, *args.figures],
         sampling=sampling,
     )
     with atomic_path(args.output) as tmp:

@@ -164,6 +164,10 @@ CLAIM_TEX: dict[str, tuple[str, str]] = {
         r"$\alpha > 0$, largest at 40\%",
     ),
     "SrC": (r"$\mathrm{Sr}_c \sim <sr_c>$ (onset of rate dependence)", r"$\sim <sr_c>$"),
+    "SrCAuthors": (
+        r"$\mathrm{Sr}_c$ at the authors' run length (overdamped onset law, Fig.~6)",
+        r"$\sim <sr_c>$",
+    ),
     "VdwInvisible": (
         r"van der Waals part invisible in the stress budget (Fig.~3, $\phi = <budget_phi>\%$)",
         r"$\sim 0$",
@@ -339,6 +343,80 @@ def sampling_macros(sampling: tuple[Sampling, Sampling] | None) -> list[str]:
     ]
 
 
+def _interval_macros(name: str, x: float, log_se: float, half: float) -> list[str]:
+    """``Num<name>`` (two significant digits), ``Num<name>LogSe`` (se of log10),
+    ``Num<name>Factor`` (10^half), ``Num<name>Low``/``High`` (10^(log10 x -+ half))."""
+    from sheared.report.claims import format_two
+
+    if _missing(x, log_se, half) or x <= 0:
+        shown = tex_number(format_two(x))
+        return [_macro(f"Num{name}", shown)] + [
+            _macro(f"Num{name}{k}", "n/a") for k in ("LogSe", "Factor", "Low", "High")
+        ]
+    lo, hi = 10 ** (math.log10(x) - half), 10 ** (math.log10(x) + half)
+    return [
+        _macro(f"Num{name}", tex_number(format_two(x))),
+        _macro(f"Num{name}LogSe", f"{log_se:.2f}"),
+        _macro(f"Num{name}Factor", tex_number(format_two(10**half))),
+        _macro(f"Num{name}Low", tex_number(format_two(lo))),
+        _macro(f"Num{name}High", tex_number(format_two(hi))),
+    ]
+
+
+def sr_c_macros(results: Results) -> list[str]:
+    """Sr_c of the rate dependence and of the run-length law, each with the log10 interval
+    its claim's status rule uses (2 se, and t se); the onset law; the grid-point note."""
+    from sheared.report.claims import grid_point
+
+    r = results
+    out = _interval_macros("SrC", r.sr_c, r.sr_c_log10_se, 2 * r.sr_c_log10_se)
+    g = grid_point(r.sr_c, r.sr_grid) if r.sr_c_fitted else None
+    out.append(
+        _macro(
+            "NumSrCGridNote",
+            f"on the sampled grid point $\\mathrm{{Sr}} = {g:g}$" if g is not None else "",
+        )
+    )
+    rl = r.run_length
+    if rl is None:
+        return out
+    t = rl.t_factor
+    for tag in ("Default", "Authors"):
+        x = getattr(rl, f"sr_c_{tag.lower()}")
+        se = getattr(rl, f"sr_c_{tag.lower()}_log10_se")
+        out += _interval_macros(f"SrC{tag}", x, se, t * se)
+        out.append(_macro(f"NumPeriods{tag}", f"{getattr(rl, f'periods_{tag.lower()}'):g}"))
+    for name, x, se in (
+        ("OnsetExponentSr", rl.exponent_sr, rl.exponent_sr_se),
+        ("OnsetExponentGamma", rl.exponent_gamma0, rl.exponent_gamma0_se),
+        ("CompareOnsetExponentSr", rl.compare_exponent_sr, rl.compare_exponent_sr_se),
+    ):
+        out.append(_macro(f"Num{name}", tex_number(format_value(x, se))))
+        out.append(_macro(f"Num{name}Err", tex_number(format_uncertainty(se, x))))
+    out.append(
+        _macro(
+            "NumOnsetPrefactor",
+            tex_number(f"{10**rl.log10_prefactor:.3g}") if rl.fitted else "n/a",
+        )
+    )
+    out += _interval_macros(
+        "CompareSrCAuthors",
+        rl.compare_sr_c_authors,
+        rl.compare_sr_c_authors_log10_se,
+        t * rl.compare_sr_c_authors_log10_se,
+    )
+    out += [
+        _macro("NumOnsetConfidence", f"{100 * rl.confidence:.0f}" if rl.fitted else "n/a"),
+        _macro("NumOnsetUsed", str(rl.n_used)),
+        _macro("NumOnsetCensored", str(rl.n_censored)),
+        _macro("NumOnsetCensoredInconsistent", str(rl.n_censored_inconsistent)),
+        _macro("NumOnsetN", ", ".join(map(str, rl.n_fitted)) or "n/a"),
+        _macro("NumCompareN", ", ".join(map(str, rl.n_compare)) or "n/a"),
+        _macro("NumOnsetGammaRef", f"{rl.gamma0_ref:g}"),
+    ]
+    return out
+
+
 def numbers_tex(
     claims: Sequence[Claim],
     results: Results,
@@ -384,7 +462,6 @@ def numbers_tex(
     ]
     r = results
     scalars = {
-        "SrC": (r.sr_c, r.sr_c * math.log(10) * r.sr_c_log10_se),
         "SrCUsed": (r.sr_c_used, math.nan),
         "VdwShare": (r.vdw_share, r.vdw_share_se),
         "CttShareOs": (r.ctt_share_os, r.ctt_share_os_se),
@@ -405,6 +482,7 @@ def numbers_tex(
     for name, (x, se) in scalars.items():
         out.append(_macro(f"Num{name}", tex_number(format_value(x, se))))
         out.append(_macro(f"Num{name}Err", tex_number(format_uncertainty(se, x))))
+    out += sr_c_macros(results)
     out.append(
         _macro("ExperimentData", "synthetic" if results.experiment_synthetic else "measured")
     )

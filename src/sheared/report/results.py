@@ -53,7 +53,84 @@ class Results:
     #: (phi, Sr) -> (first contact-free period, contact onset after it, periods run), NaN
     #: where none; the microstructure runs (sheared.analysis.tables.contact_onset)
     contact_onset: dict[tuple[float, float], tuple[float, float, int]] = field(default_factory=dict)
+    #: the Sr values of the oscillatory sweep (to say when Sr_c sits on one of them)
+    sr_grid: tuple[float, ...] = ()
+    #: the run-length analysis (sheared run-length; Fig. 6): None when not given
+    run_length: RunLengthResults | None = None
     notes: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass
+class RunLengthResults:
+    """The onset-period law and Sr_c at the default and the authors' run lengths (log10
+    intervals: ``low``/``high`` are 10^(log10 x -+ t se), t the product's Student quantile)."""
+
+    fitted: bool = False
+    note: str = ""
+    exponent_sr: float = math.nan
+    exponent_sr_se: float = math.nan
+    exponent_gamma0: float = math.nan
+    exponent_gamma0_se: float = math.nan
+    log10_prefactor: float = math.nan
+    log10_prefactor_se: float = math.nan
+    t_factor: float = math.nan
+    confidence: float = math.nan
+    gamma0_ref: float = math.nan
+    n_used: int = 0
+    n_censored: int = 0
+    n_censored_inconsistent: int = 0
+    periods_default: float = math.nan
+    periods_authors: float = math.nan
+    sr_c_default: float = math.nan
+    sr_c_default_log10_se: float = math.nan
+    sr_c_default_low: float = math.nan
+    sr_c_default_high: float = math.nan
+    sr_c_authors: float = math.nan
+    sr_c_authors_log10_se: float = math.nan
+    sr_c_authors_low: float = math.nan
+    sr_c_authors_high: float = math.nan
+    compare_exponent_sr: float = math.nan
+    compare_exponent_sr_se: float = math.nan
+    compare_sr_c_authors: float = math.nan
+    compare_sr_c_authors_log10_se: float = math.nan
+    #: N of the fitted and of the comparison runs
+    n_fitted: tuple[int, ...] = ()
+    n_compare: tuple[int, ...] = ()
+
+
+def extract_run_length(ds: xr.Dataset) -> RunLengthResults:
+    """The numbers of the run-length product (``sheared run-length``)."""
+    out = RunLengthResults(
+        fitted=bool(int(ds["law_fitted"])), note=str(ds.attrs.get("law_note", ""))
+    )
+    for name in (
+        "exponent_sr",
+        "exponent_sr_se",
+        "exponent_gamma0",
+        "exponent_gamma0_se",
+        "log10_prefactor",
+        "log10_prefactor_se",
+        "t_factor",
+        "periods_default",
+        "periods_authors",
+        "compare_exponent_sr",
+        "compare_exponent_sr_se",
+    ):
+        setattr(out, name, _f(ds, name))
+    for tag in ("default", "authors"):
+        for suffix in ("", "_log10_se", "_low", "_high"):
+            setattr(out, f"sr_c_{tag}{suffix}", _f(ds, f"Sr_c_{tag}{suffix}"))
+    out.compare_sr_c_authors = _f(ds, "compare_Sr_c_authors")
+    out.compare_sr_c_authors_log10_se = _f(ds, "compare_Sr_c_authors_log10_se")
+    for name in ("n_used", "n_censored", "n_censored_inconsistent"):
+        setattr(out, name, int(ds[name]))
+    out.confidence = float(ds.attrs.get("confidence", math.nan))
+    out.gamma0_ref = float(ds.attrs.get("gamma0_ref", math.nan))
+    in_fit = ds["in_fit"].values.astype(bool)
+    n = ds["N"].values.astype(int)
+    out.n_fitted = tuple(sorted(set(n[in_fit].tolist())))
+    out.n_compare = tuple(sorted(set(n[~in_fit].tolist())))
+    return out
 
 
 def note_text(note: Any) -> str:
@@ -79,10 +156,16 @@ def extract_results(
     hamaker: xr.Dataset,
     phase_diagram: xr.Dataset,
     budget: xr.Dataset,
+    run_length: xr.Dataset | None = None,
+    sr_grid: tuple[float, ...] = (),
 ) -> Results:
     """The numbers of the claims from the workflow's products (``sheared fit``,
-    ``sheared hamaker``, ``sheared phase-diagram``, ``sheared aggregate budget``)."""
+    ``sheared hamaker``, ``sheared phase-diagram``, ``sheared aggregate budget`` and, when
+    given, ``sheared run-length``); ``sr_grid`` is the oscillatory sweep's Sr."""
     r = Results()
+    r.sr_grid = tuple(float(x) for x in sr_grid)
+    if run_length is not None:
+        r.run_length = extract_run_length(run_length)
     r.sr_c = _f(rheology, "Sr_c")
     r.sr_c_log10_se = _f(rheology, "Sr_c_log10_se")
     r.sr_c_used = _f(rheology, "Sr_c_used")

@@ -1,0 +1,73 @@
+# Run length (Fig. 6, "what sets Sr_c"; issue 13): overdamped onset runs that stop a few periods
+# after their first attraction-driven contact (`sheared onset-run`, sheared.onset_runs), one job
+# per (gamma0, Sr) of the config's run_length section, and the onset-period law fitted to them
+# with Sr_c against run length (`sheared run-length`, sheared.analysis.run_length). The N = 500
+# runs on the authors' seed (benchmarks/run_length.py, ~35 CPU minutes) are too slow for the
+# default workflow: Fig. 6 shows the committed copy run_length.compare (data/simulations/,
+# provenance in data/simulations/README.md) beside the workflow's own N = 100 ladder.
+import shlex
+
+from sheared.onset_runs import ladder_runs
+
+RUN_LENGTH_DIR = f"{RESULTS}/run_length"
+RUN_LENGTH_RUNS = ladder_runs(config["run_length"])
+RUN_LENGTH_COMPARE = (
+    [str(Path(workflow.basedir) / config["run_length"]["compare"])]
+    if config["run_length"]["compare"]
+    else []
+)
+
+
+rule onset_run:
+    input:
+        code=code_inputs("sheared.onset_runs"),
+    output:
+        f"{RUN_LENGTH_DIR}/runs/{{onset}}.json",
+    wildcard_constraints:
+        onset="|".join(RUN_LENGTH_RUNS),
+    params:
+        spec=lambda wildcards: RUN_LENGTH_RUNS[wildcards.onset],
+        extra=config["run_length"]["extra_periods"],
+    log:
+        f"{RESULTS}/logs/onset_run/{{onset}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/onset_run/{{onset}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    conda:
+        SHEARED_ENV
+    shell:
+        "NUMBA_NUM_THREADS=1 sheared onset-run --phi {params.spec[phi]} -N {params.spec[N]}"
+        " --seed {params.spec[seed]} --gamma0 {params.spec[gamma0]} --Sr {params.spec[Sr]}"
+        " --max-periods {params.spec[max_periods]} --extra {params.extra} -o {output:q}"
+        " > {log:q} 2>&1"
+
+
+rule run_length:
+    input:
+        onsets=expand(f"{RUN_LENGTH_DIR}/runs/{{onset}}.json", onset=RUN_LENGTH_RUNS),
+        compare=RUN_LENGTH_COMPARE,
+        code=WORKFLOW_ANALYSIS_CODE,
+    output:
+        f"{FITS_DIR}/run_length.nc",
+    params:
+        compare=" ".join(f"--compare {shlex.quote(p)}" for p in RUN_LENGTH_COMPARE),
+        default_periods=config["sweeps"]["oscillatory"]["periods"],
+        authors_periods=config["run_length"]["authors_periods"],
+        gamma0_ref=config["run_length"]["gamma0"][0],
+    log:
+        f"{RESULTS}/logs/run_length.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/run_length.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared run-length {input.onsets:q} {params.compare} --default-periods"
+        " {params.default_periods} --authors-periods {params.authors_periods} --gamma0-ref"
+        " {params.gamma0_ref} -o {output:q} > {log:q} 2>&1"
