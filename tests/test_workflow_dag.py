@@ -106,6 +106,8 @@ ALL_STAGES = {
     "hamaker",
     "phase_diagram",
     "cluster_snapshot",
+    "onset_run",
+    "run_length",
     *(f"figure:{name}" for name in FIGURES),
     "contact_sheet",
     "numbers",

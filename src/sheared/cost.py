@@ -103,10 +103,113 @@ def markdown(table: Sequence[RuleCost]) -> str:
     return "\n".join(lines)
 
 
+#: Measured costs the estimate scales from (one core, NUMBA_NUM_THREADS=1): an oscillatory
+#: period of the implicit scheme at N = 500 and 50 samples per period, 0.54 CPU s with the
+#: creep-free trapezoidal settings (docs/integrators.md; results/benchmarks/run_length.json
+#: measures it again on each run, 1.0-1.2 s on a contended 2-core machine); a unit of steady
+#: strain at N = 500, 2.85 s (work_precision.nc: 0.57 s per 0.2 strain); the cost against N,
+#: exponent 1.12 (scaling.nc, N = 100-4000).
+SECONDS_PER_PERIOD_N500 = 0.54
+#: the same for Heun (the default stepper): 0.23 s per period (work_precision.nc)
+SECONDS_PER_PERIOD_N500_HEUN = 0.23
+SECONDS_PER_STRAIN_N500 = 2.85
+N_EXPONENT = 1.12
+
+
+@dataclass(frozen=True)
+class CostEstimate:
+    """Estimated cost of the jobs of one rule (an upper bound for onset runs, which stop at
+    their first contact but are counted to their cap)."""
+
+    rule: str
+    jobs: int
+    cpu_s: float
+    longest_s: float
+
+    @property
+    def core_hours(self) -> float:
+        return self.cpu_s / 3600.0
+
+
+def estimate_cost(
+    config: dict,
+    *,
+    seconds_per_period: float | None = None,
+    seconds_per_strain: float = SECONDS_PER_STRAIN_N500,
+    exponent: float = N_EXPONENT,
+) -> list[CostEstimate]:
+    """Estimated CPU cost of the simulations of a resolved workflow ``config`` (simulate and
+    onset_run jobs; the analysis rules are minutes and are left out): periods x the cost per
+    period at N = 500 and 50 samples, scaled by (N/500)^exponent and samples/50; steady runs
+    by strain. Onset runs are counted to their cap (an upper bound). ``seconds_per_period``
+    defaults to the measured cost of the sweeps' stepper (trapezoidal 0.54 s, Heun 0.23 s);
+    onset runs always use the trapezoidal settings. Below N ~ 200 a fixed per-step overhead
+    makes the scaling underestimate (N = 100: 0.22-0.29 s measured, 0.09 s estimated)."""
+    from sheared.onset_runs import ladder_runs
+    from sheared.sweeps import parse_run_id, run_ids
+
+    defaults = config["run_defaults"]
+    stepper = defaults["integrator"].get("stepper", "heun")
+    sweep_period = seconds_per_period or (
+        SECONDS_PER_PERIOD_N500 if stepper == "trapezoidal" else SECONDS_PER_PERIOD_N500_HEUN
+    )
+    onset_period = seconds_per_period or SECONDS_PER_PERIOD_N500
+    n_scale = (defaults["N"] / 500.0) ** exponent
+    sims = []
+    for rid in run_ids(config):
+        if parse_run_id(rid)["protocol"] == "oscillatory":
+            periods = config["sweeps"]["oscillatory"]["periods"]
+            steps = defaults["samples_per_period"] / 50.0
+            sims.append(periods * sweep_period * n_scale * steps)
+        else:
+            strain = config["sweeps"]["steady"]["strain"]
+            sims.append(
+                strain * seconds_per_strain * n_scale * defaults["samples_per_strain"] / 125.0
+            )
+    out = [CostEstimate("simulate", len(sims), sum(sims), max(sims, default=0.0))]
+    if "run_length" in config:
+        section = config["run_length"]
+        onset_scale = (section["N"] / 500.0) ** exponent
+        onsets = [
+            spec["max_periods"] * onset_period * onset_scale
+            for spec in ladder_runs(section).values()
+        ]
+        out.append(CostEstimate("onset_run", len(onsets), sum(onsets), max(onsets, default=0.0)))
+    return out
+
+
+def estimate_markdown(table: Sequence[CostEstimate]) -> str:
+    """The estimate as Markdown, with a total row (core-hours = CPU hours, one core a job)."""
+    lines = [
+        "| rule | jobs | estimated core-hours | longest job (h) |",
+        "|---|---:|---:|---:|",
+    ]
+    for c in table:
+        lines.append(f"| {c.rule} | {c.jobs} | {c.core_hours:.1f} | {c.longest_s / 3600:.2f} |")
+    lines.append(
+        f"| **total** | {sum(c.jobs for c in table)} | "
+        f"{sum(c.core_hours for c in table):.1f} | "
+        f"{max(c.longest_s for c in table) / 3600:.2f} |"
+    )
+    return "\n".join(lines)
+
+
+def resolved_config(configfile: str | os.PathLike[str] | None, root: Path) -> dict:
+    """The workflow config Snakemake would use: ``root``/config.yaml overlaid with
+    ``configfile`` (as ``--configfile`` does), validated against the config schema."""
+    from sheared.config import load_schema, load_yaml, merge_configs, validate
+
+    base = load_yaml(root / "config.yaml")
+    merged = merge_configs(base, load_yaml(configfile) if configfile else None)
+    schema = load_schema(root / "workflow" / "schemas" / "config.schema.yaml")
+    return validate(merged, schema, source=str(configfile or root / "config.yaml"))
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m sheared.cost",
-        description="Per-rule cost (core-hours, longest job, memory) of a workflow run.",
+        description="Per-rule cost (core-hours, longest job, memory) of a workflow run; with "
+        "--estimate, the estimated simulation cost of a workflow config before running it.",
     )
     parser.add_argument(
         "benchmark_dir",
@@ -114,8 +217,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         default="results/benchmarks/rules",
         help="the rules' benchmark folder (default: results/benchmarks/rules)",
     )
+    parser.add_argument(
+        "--estimate",
+        metavar="CONFIGFILE",
+        help="estimate instead the cost of config.yaml overlaid with CONFIGFILE",
+    )
+    parser.add_argument("--root", type=Path, default=Path("."), help="workflow folder")
+    parser.add_argument(
+        "--seconds-per-period",
+        type=float,
+        default=None,
+        help="CPU s per oscillation period at N = 500, 50 samples (default: the measured "
+        f"{SECONDS_PER_PERIOD_N500} trapezoidal, {SECONDS_PER_PERIOD_N500_HEUN} Heun)",
+    )
     args = parser.parse_args(argv)
     try:
+        if args.estimate:
+            config = resolved_config(args.estimate, args.root)
+            table = estimate_cost(config, seconds_per_period=args.seconds_per_period)
+            print(estimate_markdown(table))
+            return 0
         print(markdown(cost_table(args.benchmark_dir)))
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -345,5 +345,10 @@ def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
             "Sr": "inf",
             "max_periods": int(section["control_periods"]),
         }
-    common = {"phi": section["phi"], "N": section["N"], "seed": section["seed"]}
+    common = {
+        "phi": section["phi"],
+        "N": section["N"],
+        "seed": section["seed"],
+        "seed_file": section.get("seed_file", ""),
+    }
     return {k: {**common, **v} for k, v in runs.items()}

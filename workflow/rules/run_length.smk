@@ -11,6 +11,12 @@ from sheared.onset_runs import ladder_runs
 
 RUN_LENGTH_DIR = f"{RESULTS}/run_length"
 RUN_LENGTH_RUNS = ladder_runs(config["run_length"])
+# an authors' seed file (run_length.seed_file) is read relative to the workflow folder
+RUN_LENGTH_SEED = (
+    str(Path(workflow.basedir) / config["run_length"]["seed_file"])
+    if config["run_length"]["seed_file"]
+    else ""
+)
 RUN_LENGTH_COMPARE = (
     [str(Path(workflow.basedir) / config["run_length"]["compare"])]
     if config["run_length"]["compare"]
@@ -20,6 +26,7 @@ RUN_LENGTH_COMPARE = (
 
 rule onset_run:
     input:
+        seed=[RUN_LENGTH_SEED] if RUN_LENGTH_SEED else [],
         code=code_inputs("sheared.onset_runs"),
     output:
         f"{RUN_LENGTH_DIR}/runs/{{onset}}.json",
@@ -28,6 +35,7 @@ rule onset_run:
     params:
         spec=lambda wildcards: RUN_LENGTH_RUNS[wildcards.onset],
         extra=config["run_length"]["extra_periods"],
+        seed_file=f"--seed-file {shlex.quote(RUN_LENGTH_SEED)}" if RUN_LENGTH_SEED else "",
     log:
         f"{RESULTS}/logs/onset_run/{{onset}}.log",
     benchmark:
@@ -35,13 +43,15 @@ rule onset_run:
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=60,
+        # minutes; an N = 500 run of the authors' length may take hours (authors.yaml)
+        runtime=lambda wc: max(60, int(RUN_LENGTH_RUNS[wc.onset]["max_periods"] * 0.05)),
     conda:
         SHEARED_ENV
     shell:
         "NUMBA_NUM_THREADS=1 sheared onset-run --phi {params.spec[phi]} -N {params.spec[N]}"
         " --seed {params.spec[seed]} --gamma0 {params.spec[gamma0]} --Sr {params.spec[Sr]}"
-        " --max-periods {params.spec[max_periods]} --extra {params.extra} -o {output:q}"
+        " --max-periods {params.spec[max_periods]} --extra {params.extra} {params.seed_file}"
+        " -o {output:q}"
         " > {log:q} 2>&1"
 
 

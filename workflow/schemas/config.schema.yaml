@@ -38,6 +38,7 @@ properties:
       h_inner: {$ref: "sheared:run.schema.yaml#/properties/h_inner"}
       h_outer: {$ref: "sheared:run.schema.yaml#/properties/h_outer"}
       eps2: {$ref: "sheared:run.schema.yaml#/properties/eps2"}
+      lubrication_taper: {$ref: "sheared:run.schema.yaml#/properties/lubrication_taper"}
       integrator:
         type: object
         additionalProperties: false
@@ -45,6 +46,7 @@ properties:
         default: {}
         properties:
           scheme: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/scheme"}
+          stepper: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/stepper"}
           tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/tolerance"}
           cg_tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/cg_tolerance"}
           dt_max: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt_max"}
@@ -289,6 +291,13 @@ properties:
           for none): by default the committed copy of benchmarks/run_length.py at N = 500 on
           the authors' seed.
         default: data/simulations/run_length_N500.json
+      seed_file:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]*$"
+        description: >
+          An authors' seed file (relative to the workflow folder) to start the onset runs from
+          instead of a random packing ("" = a random packing of N spheres; N must match).
+        default: ""
       authors_periods:
         type: integer
         minimum: 1
