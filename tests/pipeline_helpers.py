@@ -93,6 +93,8 @@ def synthetic_onset_records(seed: int = 7) -> list[dict]:
             "censored": True,
             "N": 100,
             "phi": 0.4,
+            "periods_simulated": 100,
+            "msd_total": 1e-15,
         }
     )
     return out

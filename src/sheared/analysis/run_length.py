@@ -236,6 +236,25 @@ def onsets_from_records(records: Iterable[Mapping[str, Any]]) -> list[Onset]:
     return out
 
 
+def control_summary(records: Iterable[Mapping[str, Any]]) -> dict[str, float]:
+    """The Sr = inf controls of ``records``: how many, how many made a contact (a spurious,
+    numerical one: no attraction), their longest run (periods) and their largest MSD over the
+    whole run (a_1^2; the creep bound). NaN where there is no control."""
+    controls = [r for r in records if math.isinf(float(r.get("Sr", 0.0)))]
+    msd = [float(r["msd_total"]) for r in controls if r.get("msd_total") is not None]
+    return {
+        "n": float(len(controls)),
+        "contacts": float(sum(r.get("onset_period") is not None for r in controls)),
+        # a record without periods_simulated ran to its cap (or is a hand-made one)
+        "periods": float(
+            max(int(r.get("periods_simulated", r.get("max_periods", 0))) for r in controls)
+        )
+        if controls
+        else math.nan,
+        "msd_total": max(msd) if msd else math.nan,
+    }
+
+
 def load_onset_records(path: str | Path) -> list[dict[str, Any]]:
     """The ``runs`` of a run_length JSON (benchmarks/run_length.py, ``sheared onset-ladder``)."""
     try:
@@ -398,6 +417,31 @@ def run_length_product(
             other_law = fit_onset_law(others, gamma0_ref=gamma0_ref)
         except AnalysisError as err:
             compare_note = str(err)
+    for prefix, recs in (("control", records), ("compare_control", compare)):
+        summary = control_summary(recs)
+        ds[f"{prefix}_runs"] = scalar(summary["n"], "1", f"Sr = inf runs ({prefix})")
+        ds[f"{prefix}_contacts"] = scalar(
+            summary["contacts"], "1", f"Sr = inf runs with a (spurious) contact ({prefix})"
+        )
+        ds[f"{prefix}_periods"] = scalar(
+            summary["periods"], "1", f"longest Sr = inf run, periods ({prefix})"
+        )
+        ds[f"{prefix}_msd_total"] = scalar(
+            summary["msd_total"],
+            "a_1^2",
+            f"largest mean-square displacement over a whole Sr = inf run ({prefix}): the creep",
+        )
+    # the onset-period law's prediction at the paper's Sr_c (how long a run must be)
+    if not law_note:
+        m_paper, m_paper_se = law.log10_onset(PAPER_SR_C, gamma0_at)
+    else:
+        m_paper, m_paper_se = math.nan, math.nan
+    ds["periods_for_paper_Sr_c"] = scalar(
+        10**m_paper, "1", "predicted onset period at the paper's Sr_c (run length it needs)"
+    )
+    ds["periods_for_paper_Sr_c_log10_se"] = scalar(
+        m_paper_se, "1", "standard error of log10 periods_for_paper_Sr_c"
+    )
     nan = math.nan
     c_value, c_se = nan, nan
     if other_law is not None:

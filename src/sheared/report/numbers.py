@@ -405,7 +405,18 @@ def sr_c_macros(results: Results) -> list[str]:
         rl.compare_sr_c_authors_log10_se,
         t * rl.compare_sr_c_authors_log10_se,
     )
+    from sheared.report.claims import format_two
+
     out += [
+        _macro("NumPeriodsForPaperSrC", tex_number(format_two(rl.periods_for_paper_sr_c))),
+        _macro("NumControlRuns", str(rl.control_runs)),
+        _macro("NumControlContacts", str(rl.control_contacts)),
+        _macro("NumControlPeriods", tex_number(format_value(rl.control_periods))),
+        _macro("NumControlMsd", tex_number(format_two(rl.control_msd_total))),
+        _macro("NumCompareControlRuns", str(rl.compare_control_runs)),
+        _macro("NumCompareControlContacts", str(rl.compare_control_contacts)),
+        _macro("NumCompareControlPeriods", tex_number(format_value(rl.compare_control_periods))),
+        _macro("NumCompareControlMsd", tex_number(format_two(rl.compare_control_msd_total))),
         _macro("NumOnsetConfidence", f"{100 * rl.confidence:.0f}" if rl.fitted else "n/a"),
         _macro("NumOnsetUsed", str(rl.n_used)),
         _macro("NumOnsetCensored", str(rl.n_censored)),

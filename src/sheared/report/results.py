@@ -93,6 +93,16 @@ class RunLengthResults:
     compare_exponent_sr_se: float = math.nan
     compare_sr_c_authors: float = math.nan
     compare_sr_c_authors_log10_se: float = math.nan
+    periods_for_paper_sr_c: float = math.nan
+    periods_for_paper_sr_c_log10_se: float = math.nan
+    control_runs: int = 0
+    control_contacts: int = 0
+    control_periods: float = math.nan
+    control_msd_total: float = math.nan
+    compare_control_runs: int = 0
+    compare_control_contacts: int = 0
+    compare_control_periods: float = math.nan
+    compare_control_msd_total: float = math.nan
     #: N of the fitted and of the comparison runs
     n_fitted: tuple[int, ...] = ()
     n_compare: tuple[int, ...] = ()
@@ -115,8 +125,22 @@ def extract_run_length(ds: xr.Dataset) -> RunLengthResults:
         "periods_authors",
         "compare_exponent_sr",
         "compare_exponent_sr_se",
+        "periods_for_paper_Sr_c",
+        "periods_for_paper_Sr_c_log10_se",
+        "control_periods",
+        "control_msd_total",
+        "compare_control_periods",
+        "compare_control_msd_total",
     ):
-        setattr(out, name, _f(ds, name))
+        setattr(out, name.replace("Sr_c", "sr_c"), _f(ds, name))
+    for name in (
+        "control_runs",
+        "control_contacts",
+        "compare_control_runs",
+        "compare_control_contacts",
+    ):
+        value = _f(ds, name)
+        setattr(out, name, int(value) if math.isfinite(value) else 0)
     for tag in ("default", "authors"):
         for suffix in ("", "_log10_se", "_low", "_high"):
             setattr(out, f"sr_c_{tag}{suffix}", _f(ds, f"Sr_c_{tag}{suffix}"))
