@@ -377,9 +377,12 @@ def sr_c_macros(results: Results) -> list[str]:
             f"on the sampled grid point $\\mathrm{{Sr}} = {g:g}$" if g is not None else "",
         )
     )
-    rl = r.run_length
-    if rl is None:
-        return out
+    from sheared.analysis.parameters import PAPER_SR_C
+    from sheared.report.results import RunLengthResults
+
+    out.append(_macro("NumPaperSrC", f"{PAPER_SR_C:g}"))
+    # without a run-length product every macro exists, as n/a
+    rl = r.run_length or RunLengthResults()
     t = rl.t_factor
     for tag in ("Default", "Authors"):
         x = getattr(rl, f"sr_c_{tag.lower()}")
