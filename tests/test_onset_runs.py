@@ -1,0 +1,88 @@
+"""Onset runs (sheared.onset_runs): chunked through the checkpoint, stopped after the first
+contact, the same trajectory as one plain run; the config's ladder; bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sheared.analysis.activity import contact_onset
+from sheared.config import ConfigError
+from sheared.onset_runs import (
+    creep_free_integrator,
+    ladder_runs,
+    onset_config,
+    run_until_contact,
+    write_onset_record,
+)
+from sheared.simulation import simulate
+
+
+def small(sr: float, periods: int) -> dict:
+    # strong attraction in a small packing: the first contact after about 8 periods
+    return onset_config(phi=0.4, n_particles=30, gamma0=0.05, sr=sr, max_periods=periods, seed=1)
+
+
+def test_stops_after_the_onset_and_matches_a_plain_run(tmp_path):
+    config = small(0.03, 30)
+    run = run_until_contact(config, extra_periods=1, chunk_periods=2)
+    assert run.onset_period is not None and not run.censored
+    assert run.onset_period + 1 <= run.periods_simulated < run.onset_period + 3
+    assert run.periods_simulated < 30  # it stopped early
+    # the same run in one piece, as long as the chunked one went: the same onset (the run
+    # length changes no step of the trajectory)
+    simulate(small(0.03, run.periods_simulated), tmp_path / "plain.nc")
+    ds = xr.load_dataset(tmp_path / "plain.nc")
+    fraction = ds["active"].values.astype(bool).mean(axis=1)
+    _, onset, _ = contact_onset(fraction)
+    assert onset == run.onset_period
+    assert run.f_a_last == pytest.approx(fraction[run.periods_simulated - 1])
+    record = write_onset_record(run, config, tmp_path / "r.json")
+    data = json.loads(record.read_text())
+    assert data["runs"][0]["onset_period"] == run.onset_period
+    assert data["runs"][0]["gamma_tot_onset"] == pytest.approx(0.2 * run.onset_period)
+
+
+def test_a_run_without_contact_is_censored():
+    run = run_until_contact(small(math.inf, 4), extra_periods=1, chunk_periods=3)
+    assert run.censored and run.onset_period is None
+    assert run.periods_simulated == 4 and run.as_dict()["Sr"] == "inf"
+    assert np.isfinite(run.msd_total)
+
+
+def test_ladder_of_the_config_section():
+    section = {
+        "phi": 0.4,
+        "N": 100,
+        "seed": 1,
+        "gamma0": [0.05, 0.2],
+        "Sr": [1.0, 0.3],
+        "amplitude_Sr": [1.0],
+        "cap_periods_per_Sr": 600,
+        "min_periods": 40,
+        "control_periods": 100,
+        "seed_file": "",
+    }
+    runs = ladder_runs(section)
+    assert sorted(runs) == ["g0.05_Sr0.3", "g0.05_Sr1", "g0.05_Srinf", "g0.2_Sr1", "g0.2_Srinf"]
+    assert runs["g0.05_Sr0.3"]["max_periods"] == 180
+    # equal caps in periods at both amplitudes: equal periods and equal gamma_tot both fit
+    assert runs["g0.2_Sr1"]["max_periods"] == runs["g0.05_Sr1"]["max_periods"] == 600
+    assert runs["g0.2_Srinf"] == {**runs["g0.2_Srinf"], "Sr": "inf", "max_periods": 100}
+
+
+def test_bad_input():
+    with pytest.raises(ConfigError, match="gamma0 > 0"):
+        creep_free_integrator(0.0)
+    with pytest.raises(ConfigError, match="max_periods must be >= 1"):
+        small(1.0, 0)
+    with pytest.raises(ConfigError, match="extra_periods >= 0"):
+        run_until_contact(small(1.0, 2), extra_periods=-1)
+    steady = {**small(1.0, 2), "protocol": "steady", "length": {"strain": 1.0}}
+    steady.pop("gamma0")
+    with pytest.raises(ConfigError, match="oscillatory"):
+        run_until_contact(steady)
