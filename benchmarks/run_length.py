@@ -148,6 +148,29 @@ def save(path, runs: list[dict], settings: dict, started: str) -> None:
         tmp.write_text(json.dumps(payload, indent=2) + "\n")
 
 
+def export(source, target: str, groups: list[str]) -> None:
+    """Copy the runs of ``groups`` (with the machine, settings and the source's name) to
+    ``target``, atomically: the committed copy Fig. 6 reads (data/simulations/README.md)."""
+    from pathlib import Path
+
+    data = json.loads(Path(source).read_text())
+    runs = [r for r in data["runs"] if r["group"] in groups]
+    if not runs:
+        raise SystemExit(f"{source}: no runs of groups {groups}")
+    payload = {
+        "description": data["description"],
+        "copied_from": f"results/benchmarks/{NAME}.json (benchmarks/{NAME}.py), groups {groups}",
+        "machine": data["machine"],
+        "started": data["started"],
+        "settings": data["settings"],
+        "runs": runs,
+        "cpu_s_total": sum(r["cpu_s"] for r in runs),
+    }
+    with atomic_path(Path(target)) as tmp:
+        tmp.write_text(json.dumps(payload, indent=2) + "\n")
+    print(f"wrote {target} ({len(runs)} runs)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -168,7 +191,16 @@ def main() -> None:
     parser.add_argument("--extra", type=int, default=3, help="periods run after the onset")
     parser.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
     parser.add_argument("--quick", action="store_true", help="small group, Sr = 0.3 only")
+    parser.add_argument(
+        "--export",
+        metavar="JSON",
+        help="run nothing: copy the runs of --groups from the result file to JSON (the "
+        "committed copy data/simulations/run_length_N500.json is --groups ladder)",
+    )
     args = parser.parse_args()
+    if args.export:
+        export(RESULTS / f"{NAME}.json", args.export, args.groups)
+        return
     if args.quick:
         args.groups, args.sr, args.control_periods = ["small"], [0.3], 20
     path = RESULTS / f"{NAME}.json"
