@@ -199,13 +199,16 @@ def test_adding_a_sweep_point_reruns_only_the_new_runs_and_downstream(ci_copy):
     rules, runs = planned("--configfile", str(ci_copy), cwd=cwd)
     assert set(runs) == new
     assert rules["simulate"] == rules["analyse_run"] == len(new)
-    # downstream of the new runs; the packings, the experiments, Fig. 1 and the snapshot
-    # (of the smallest Sr) are not
+    # downstream of the new runs; the packings, the experiments, Fig. 1, the snapshot
+    # (of the smallest Sr) and the run-length analysis (its own runs, Fig. 6) are not
     assert set(rules) == ALL_STAGES - {
         "packing",
         "ingest_experiments",
         "figure:fig1",
         "cluster_snapshot",
+        "onset_run",
+        "run_length",
+        "figure:fig6",
     }
 
 

@@ -44,7 +44,12 @@ FIGURES_DIR = f"{RESULTS}/figures"
 FIGURE_FORMATS = config["figures"]["formats"]
 # The config sections a figure depends on, if not the whole config. Fig. 1 shows only the
 # experiments, so editing a sweep must not redraw it (its hash would change otherwise).
-FIGURE_CONFIG_SECTIONS = {"fig1": ("results_dir", "experiments", "figures")}
+FIGURE_CONFIG_SECTIONS = {
+    "fig1": ("results_dir", "experiments", "figures"),
+    # Fig. 6 reads the run-length product alone (the sweeps' run length reaches it through
+    # that product's params)
+    "fig6": ("results_dir", "run_length", "figures"),
+}
 
 
 def figure_config_sha256(name):

@@ -7,6 +7,7 @@
 # provenance in data/simulations/README.md) beside the workflow's own N = 100 ladder.
 import shlex
 
+from sheared.code_dependencies import module_file
 from sheared.onset_runs import ladder_runs
 
 RUN_LENGTH_DIR = f"{RESULTS}/run_length"
@@ -27,7 +28,9 @@ RUN_LENGTH_COMPARE = (
 rule onset_run:
     input:
         seed=[RUN_LENGTH_SEED] if RUN_LENGTH_SEED else [],
-        code=code_inputs("sheared.onset_runs"),
+        # the driver only: like `simulate`, an onset run does not list the engine it imports
+        # (a refactoring of the kernels or of the analysis helpers must not rerun the runs)
+        code=str(module_file("sheared.onset_runs")),
     output:
         f"{RUN_LENGTH_DIR}/runs/{{onset}}.json",
     wildcard_constraints:
