@@ -33,16 +33,18 @@ WORKFLOW_CLI_RULES = (
     "hamaker",
     "phase_diagram",
     "cluster_snapshot",
+    "run_length",
 )
 #: They and everything downstream of them.
 FITS_AND_DOWNSTREAM = {
     *WORKFLOW_CLI_RULES,
-    *(f"figure:fig{k}" for k in range(2, 6)),
+    *(f"figure:fig{k}" for k in range(2, 7)),
     "contact_sheet",
     "numbers",
     "all",
 }
-NEVER = {"packing", "simulate", "record_config"}
+# onset_run lists only its driver, sheared/onset_runs.py (like simulate, not the engine)
+NEVER = {"packing", "simulate", "record_config", "onset_run"}
 
 #: module edited -> rules a dry run of the default target schedules (spec, written by hand;
 #: the slow test below covers every module).
@@ -65,6 +67,9 @@ CASES = {
         "all",
     },
     "figures/fig5.py": {"figure:fig5", "contact_sheet", "numbers", "all"},
+    "figures/fig6.py": {"figure:fig6", "contact_sheet", "numbers", "all"},
+    # the onset runs' driver: its runs and what reads them, nothing else
+    "onset_runs.py": {"onset_run", "run_length", "figure:fig6", "contact_sheet", "numbers", "all"},
     "report/numbers.py": {"numbers", "all"},
     # the engine: a refactoring must not rerun every run
     "kernels/forces.py": set(),
@@ -119,7 +124,7 @@ COMMAND_ROOTS = {
     "analyse_run": ("sheared.analysis.cli",),
     **{rule: ("sheared.analysis.workflow_cli",) for rule in WORKFLOW_CLI_RULES},
     "ingest_experiments": ("sheared.experiments.cli",),
-    **{f"figure:fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 6)},
+    **{f"figure:fig{k}": ("sheared.figures.cli", f"sheared.figures.fig{k}") for k in range(1, 7)},
     "contact_sheet": ("sheared.figures.cli", "sheared.figures.contact_sheet"),
     "numbers": ("sheared.report.cli",),
 }
@@ -166,6 +171,8 @@ def test_every_module_reruns_exactly_the_rules_whose_commands_import_it(scratch)
         }
         for rule, roots in COMMAND_ROOTS.items()
     }
+    # its driver only, not what the driver imports (workflow/rules/run_length.smk)
+    runs_it["onset_run"] = {"onset_runs.py"}
     modules = sorted(p.relative_to(package).as_posix() for p in package.rglob("*.py"))
     wrong = {}
     for module in modules:
