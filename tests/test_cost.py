@@ -48,3 +48,40 @@ def test_cost_table_rejects_other_tsv(tmp_path):
     (tmp_path / "x.tsv").write_text("a\tb\n1\t2\n")
     with pytest.raises(ConfigError, match=r"x\.tsv: not a Snakemake benchmark file"):
         cost_table(tmp_path)
+
+
+def test_estimate_scales_measured_costs(repo_root):
+    from sheared.cost import (
+        SECONDS_PER_PERIOD_N500,
+        estimate_cost,
+        estimate_markdown,
+        resolved_config,
+    )
+
+    config = resolved_config(repo_root / "workflow" / "configs" / "authors.yaml", repo_root)
+    table = {c.rule: c for c in estimate_cost(config)}
+    osc = config["sweeps"]["oscillatory"]
+    n_osc = len(osc["phi"]) * len(osc["gamma0"]) * len(osc["Sr"]) * len(osc["seeds"])
+    steady = config["sweeps"]["steady"]
+    n_steady = len(steady["phi"]) * len(steady["Sr"]) * len(steady["seeds"])
+    assert table["simulate"].jobs == n_osc + n_steady
+    # N = 500 and 50 samples: each oscillatory run is 5000 periods x the measured 0.54 s
+    assert table["simulate"].longest_s >= 5000 * SECONDS_PER_PERIOD_N500 - 1e-6
+    # onset runs are counted to their caps: an upper bound
+    caps = 600 * 10.0
+    assert table["onset_run"].longest_s == pytest.approx(
+        max(caps, config["run_length"]["control_periods"]) * SECONDS_PER_PERIOD_N500
+    )
+    text = estimate_markdown(list(table.values()))
+    assert text.splitlines()[-1].startswith("| **total** |")
+    assert (
+        main(
+            [
+                "--estimate",
+                str(repo_root / "workflow/configs/authors.yaml"),
+                "--root",
+                str(repo_root),
+            ]
+        )
+        == 0
+    )
