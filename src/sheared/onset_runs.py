@@ -64,7 +64,7 @@ def onset_config(
     max_periods: int,
     seed_file: str | None = None,
     seed: int = 1,
-    samples_per_period: int = CREEP_FREE_SAMPLES,
+    samples_per_period: int | None = None,
     taper: float = CREEP_FREE_TAPER,
     mu_c: float = 0.5,
 ) -> dict[str, Any]:
@@ -72,7 +72,12 @@ def onset_config(
 
     ``seed_file`` (the authors' format) sets the initial state; without it a seeded random
     packing of ``n_particles`` at ``phi`` is used. ``sr`` may be ``math.inf`` (no attraction).
+    ``samples_per_period`` (steps per period) defaults to 50 at gamma0 <= 0.05 and to
+    50 gamma0 / 0.05 above, so that every amplitude takes the same strain per step: at
+    gamma0 = 0.2 and 50 steps the first contacts made the CG solve fail (CG 1e-9).
     """
+    if samples_per_period is None:
+        samples_per_period = max(CREEP_FREE_SAMPLES, round(CREEP_FREE_SAMPLES * gamma0 / 0.05))
     if max_periods < 1:
         raise ConfigError(f"onset_config: max_periods must be >= 1, got {max_periods!r}")
     config: dict[str, Any] = {
@@ -172,6 +177,7 @@ def run_until_contact(
     """Run ``config`` (an oscillatory run config, e.g. from :func:`onset_config`) in chunks of
     ``chunk_periods`` periods until ``extra_periods`` after the first contact, or to its
     length (censored). Works in a scratch folder (or ``workdir``), removed afterwards."""
+    from sheared.errors import SimulationError
     from sheared.simulation import initial_packing, load_run_config, simulate
 
     if extra_periods < 0 or chunk_periods < 1:
@@ -193,14 +199,23 @@ def run_until_contact(
         out = Path(tmp) / "run.nc"
         done = 0
         summary: dict[str, Any] = {}
+        failure = ""
         while done < max_periods:
             chunk = min(chunk_periods, max_periods - done)
-            written = simulate(full, out, stop_after_samples=chunk * per_period)
+            try:
+                written = simulate(full, out, stop_after_samples=chunk * per_period)
+            except SimulationError as err:
+                # the run cannot go on: what it says is the periods done before (a lower
+                # bound on the onset if none was seen), and the failure, recorded
+                failure = f"after period {done}: {err}"
+                break
             done += chunk
             active, positions = _read_progress(written, done)
             summary = _summarise(active, positions, box)
             if summary["onset"] is not None and done >= summary["onset"] + extra_periods:
                 break
+    if not summary:
+        raise ConfigError(f"run_until_contact: the run failed in its first chunk: {failure}")
     onset = summary["onset"]
     initial = full["initial"]
     return OnsetRun(
@@ -210,7 +225,8 @@ def run_until_contact(
         Sr=float(full["Sr"]),
         seed_file=Path(initial["file"]).name if initial["packing"] == "file" else "",
         seed=int(full["seed"]),
-        max_periods=max_periods,
+        # a failed run without an onset is censored at the periods it completed
+        max_periods=done if failure and onset is None else max_periods,
         periods_simulated=done,
         onset_period=onset,
         censored=onset is None,
@@ -229,6 +245,8 @@ def run_until_contact(
             "initial": initial["packing"],
             "extra_periods": extra_periods,
             "chunk_periods": chunk_periods,
+            "failure": failure,
+            "planned_max_periods": max_periods,
         },
     )
 
