@@ -61,9 +61,11 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   N: 100                        # spheres of a fresh random packing (the authors' seed: N = 500,
                                 #   benchmarks/run_length.py, compared below)
   seed: 1                       # packing seed
-  gamma0: [0.05, 0.2]           # amplitudes: the reference first, then the amplitude test
+  gamma0: [0.05, 0.1]           # amplitudes: the reference first, then the amplitude test
+                                #   (at 0.2 this packing has contacts every period, attraction
+                                #   or not: no onset is defined; benchmarks/run_length.py)
   Sr: [0.3, 0.5, 1.0, 2.0]      # Sr at the reference amplitude
-  amplitude_Sr: [0.5, 1.0]      # Sr at the other amplitudes
+  amplitude_Sr: [0.3, 0.5]      # Sr at the other amplitudes
   cap_periods_per_Sr: 600       # cap of a run: max(min_periods, 600 Sr) periods (censored beyond)
   min_periods: 40
   control_periods: 100          # Sr = inf control per amplitude

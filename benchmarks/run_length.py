@@ -10,11 +10,15 @@ M. This measures that law:
   seed at --phi (0.40; add 0.50 with --phi 0.4 0.5), plus a Sr = inf control;
 * ``small``: the same Sr on a fresh seeded random packing of --small-n (100) particles, to show
   that N does not change the conclusion, plus its control;
-* ``amplitude``: gamma0 = 0.2 against 0.05 at two Sr (--amplitude-sr, default 0.5 and 1) on the
-  small packing, plus a gamma0 = 0.2 control. Prediction (the pair picture, tested here, not
-  assumed): onset period ~ Sr / gamma0, i.e. equal accumulated strain gamma_tot = 4 gamma0 M.
-  The gamma0 = 0.2 runs get the same cap in periods as the gamma0 = 0.05 ones, so that both
-  outcomes (equal periods, equal gamma_tot) can be seen.
+* ``amplitude``: gamma0 = 0.1 (--amplitude-gamma0) against 0.05 at two Sr (--amplitude-sr,
+  default 0.3 and 0.5) on the small packing, with a control at 0.1. Prediction (the pair
+  picture, tested here, not assumed): onset period ~ Sr / gamma0, i.e. equal accumulated strain
+  gamma_tot = 4 gamma0 M. The runs at the larger amplitude get the same cap in periods as the
+  gamma0 = 0.05 ones, so that both outcomes (equal periods, equal gamma_tot) can be seen, and
+  the same strain per step (50 gamma0 / 0.05 samples per period);
+* ``probe``: 10-period runs at gamma0 = 0.2 (--probe-gamma0), Sr = inf and 0.5: there the small
+  packing has contacts in every period with or without attraction (f_a ~ 0.6), so no
+  attraction onset is defined and gamma0 = 0.2 cannot enter the amplitude test.
 
 Numerics: the creep-free trapezoidal settings (sheared.onset_runs.creep_free_integrator: one
 symmetric step per sample, 50 samples per period, CG 1e-9, lubrication_taper 0.02). Each run
@@ -108,18 +112,33 @@ def plan(args: argparse.Namespace) -> list[tuple[str, dict]]:
             )
         )
     if "amplitude" in args.groups:
-        for sr in sorted(args.amplitude_sr):
-            m = small_caps.get(sr, cap(sr, args.small_cap_factor, args.min_periods))
-            if sr not in small_caps or "small" not in args.groups:
-                # its gamma0 = 0.05 partner, if the small group did not run it
-                runs.append(("amplitude", onset_config(**small, gamma0=0.05, sr=sr, max_periods=m)))
-            runs.append(("amplitude", onset_config(**small, gamma0=0.2, sr=sr, max_periods=m)))
-        runs.append(
-            (
-                "amplitude",
-                onset_config(**small, gamma0=0.2, sr=math.inf, max_periods=args.control_periods),
+        for g in args.amplitude_gamma0:
+            # the control first: the test needs a contact-free state at this amplitude
+            runs.append(
+                (
+                    "amplitude",
+                    onset_config(**small, gamma0=g, sr=math.inf, max_periods=args.control_periods),
+                )
             )
-        )
+            for sr in sorted(args.amplitude_sr):
+                m = small_caps.get(sr, cap(sr, args.small_cap_factor, args.min_periods))
+                if sr not in small_caps or "small" not in args.groups:
+                    # its gamma0 = 0.05 partner, if the small group did not run it
+                    runs.append(
+                        ("amplitude", onset_config(**small, gamma0=0.05, sr=sr, max_periods=m))
+                    )
+                runs.append(("amplitude", onset_config(**small, gamma0=g, sr=sr, max_periods=m)))
+    if "probe" in args.groups:
+        # short runs at amplitudes whose state is not contact-free (so no onset is defined):
+        # the active fraction with and without attraction says so
+        for g in args.probe_gamma0:
+            for sr in (math.inf, 0.5):
+                runs.append(
+                    (
+                        "probe",
+                        onset_config(**small, gamma0=g, sr=sr, max_periods=args.probe_periods),
+                    )
+                )
     return runs
 
 
@@ -176,12 +195,21 @@ def main() -> None:
     parser.add_argument(
         "--groups",
         nargs="+",
-        choices=["ladder", "small", "amplitude"],
-        default=["ladder", "small", "amplitude"],
+        choices=["ladder", "small", "amplitude", "probe"],
+        default=["ladder", "small", "amplitude", "probe"],
     )
     parser.add_argument("--sr", type=float, nargs="+", default=[0.3, 0.5, 1.0, 2.0])
     parser.add_argument("--phi", type=float, nargs="+", choices=[0.4, 0.5], default=[0.4])
-    parser.add_argument("--amplitude-sr", type=float, nargs="+", default=[0.5, 1.0])
+    parser.add_argument("--amplitude-sr", type=float, nargs="+", default=[0.3, 0.5])
+    parser.add_argument(
+        "--amplitude-gamma0",
+        type=float,
+        nargs="+",
+        default=[0.1],
+        help="amplitudes tested against 0.05 (0.2 is not contact-free: see --probe-gamma0)",
+    )
+    parser.add_argument("--probe-gamma0", type=float, nargs="+", default=[0.2])
+    parser.add_argument("--probe-periods", type=int, default=10)
     parser.add_argument("--cap-factor", type=float, default=1.5)
     parser.add_argument("--small-cap-factor", type=float, default=2.5)
     parser.add_argument("--min-periods", type=int, default=40)

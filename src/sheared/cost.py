@@ -170,8 +170,10 @@ def estimate_cost(
     if "run_length" in config:
         section = config["run_length"]
         onset_scale = (section["N"] / 500.0) ** exponent
+        # an onset run takes 50 gamma0/0.05 steps per period above gamma0 = 0.05
+        # (sheared.onset_runs.onset_config): the cost of a period scales with them
         onsets = [
-            spec["max_periods"] * onset_period * onset_scale
+            spec["max_periods"] * onset_period * onset_scale * max(1.0, spec["gamma0"] / 0.05)
             for spec in ladder_runs(section).values()
         ]
         out.append(CostEstimate("onset_run", len(onsets), sum(onsets), max(onsets, default=0.0)))

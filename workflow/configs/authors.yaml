@@ -55,9 +55,9 @@ run_length:
   phi: 0.4
   N: 500
   seed_file: tests/fixtures/seeds/D3N500VF0.4Bidi1.4_0.5Cubic_1_.dat   # the authors' seed
-  gamma0: [0.05, 0.2]
+  gamma0: [0.05, 0.1]
   Sr: [0.3, 1.0, 3.0, 10.0]     # onsets predicted at ~70-2400 periods (Fig. 6 law)
-  amplitude_Sr: [1.0, 3.0]
+  amplitude_Sr: [0.3, 1.0]
   cap_periods_per_Sr: 600       # caps 180-6000 periods (Sr = 10: above the authors' length)
   min_periods: 40
   control_periods: 5000         # Sr = inf controls over the authors' whole run length

@@ -40,7 +40,7 @@ figures:
 
 run_length:                     # Fig. 6 at CI size: onsets within tens of periods at Sr <= 0.2
   N: 50
-  gamma0: [0.05, 0.2]
+  gamma0: [0.05, 0.1]
   Sr: [0.05, 0.1, 0.2]
   amplitude_Sr: [0.1]
   cap_periods_per_Sr: 600

@@ -249,7 +249,7 @@ properties:
         description: >
           Strain amplitudes; the first is the reference (all of Sr), the others run
           amplitude_Sr (the amplitude test: equal periods or equal gamma_tot?).
-        default: [0.05, 0.2]
+        default: [0.05, 0.1]
       Sr:
         type: array
         minItems: 1
@@ -260,7 +260,7 @@ properties:
         type: array
         items: {type: number, exclusiveMinimum: 0.0}
         description: Sr of the runs at the other amplitudes.
-        default: [0.5, 1.0]
+        default: [0.3, 0.5]
       cap_periods_per_Sr:
         type: number
         exclusiveMinimum: 0.0
