@@ -67,11 +67,14 @@ def test_estimate_scales_measured_costs(repo_root):
     assert table["simulate"].jobs == n_osc + n_steady
     # N = 500 and 50 samples: each oscillatory run is 5000 periods x the measured 0.54 s
     assert table["simulate"].longest_s >= 5000 * SECONDS_PER_PERIOD_N500 - 1e-6
-    # onset runs are counted to their caps: an upper bound
-    caps = 600 * 10.0
-    assert table["onset_run"].longest_s == pytest.approx(
-        max(caps, config["run_length"]["control_periods"]) * SECONDS_PER_PERIOD_N500
+    # onset runs are counted to their caps (an upper bound), at 50 gamma0/0.05 steps per period
+    from sheared.onset_runs import ladder_runs
+
+    longest = max(
+        s["max_periods"] * max(1.0, s["gamma0"] / 0.05)
+        for s in ladder_runs(config["run_length"]).values()
     )
+    assert table["onset_run"].longest_s == pytest.approx(longest * SECONDS_PER_PERIOD_N500)
     text = estimate_markdown(list(table.values()))
     assert text.splitlines()[-1].startswith("| **total** |")
     assert (
