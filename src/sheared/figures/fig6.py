@@ -18,7 +18,7 @@ import os
 import numpy as np
 import xarray as xr
 
-from sheared.figures.style import panel_title, plain_log_ticks, use_style
+from sheared.figures.style import decade_limits, panel_title, plain_log_ticks, use_style
 
 INPUTS = {"run_length": "run_length"}
 CONFIG_OPTIONS: tuple[str, ...] = ()
@@ -41,6 +41,8 @@ def build(*, run_length: str | os.PathLike[str]):
     n = ds["N"].values
     gammas = sorted(set(g0.tolist()))
     fitted = bool(int(ds["law_fitted"]))
+    # whole decades of Sr, so that the axis carries two labelled powers of ten
+    sr_lo, sr_hi = decade_limits(sr)
     with use_style():
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(6.6, 3.3), layout="constrained")
         for i, g in enumerate(gammas):
@@ -76,7 +78,7 @@ def build(*, run_length: str | os.PathLike[str]):
                         label=f"no contact by the cap ($\\gamma_0$ = {g:g}, {tag})",
                     )
             if fitted:
-                xs = np.geomspace(sr.min() / 1.5, sr.max() * 1.5, 50)
+                xs = np.geomspace(sr_lo, sr_hi, 50)
                 q = float(ds["exponent_gamma0"])
                 ratio = 0.0 if math.isnan(q) else q * math.log10(g / float(ds.attrs["gamma0_ref"]))
                 ys = 10 ** (
@@ -85,6 +87,7 @@ def build(*, run_length: str | os.PathLike[str]):
                 ax.plot(xs, ys, color=colour, lw=0.9, ls="-" if i == 0 else "--")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.set_xlim(sr_lo, sr_hi)
         ax.set_xlabel("Sr")
         ax.set_ylabel("onset $M_{on}$ (period of first contact)")
         if fitted:
