@@ -18,8 +18,10 @@ run_defaults: {}                # model and numerics shared by every run of the 
 # kt_over_kn                    k_t / k_n
 # h_inner, h_outer              lubrication cutoffs (gap / a_1); h_outer also cuts van der Waals
 # eps2                          van der Waals regularisation eps^2 / a_1^2
+# lubrication_taper             width (a_1) of the smooth lubrication cutoff at h_outer (0 = a jump)
 # integrator:                   time integration (docs/integrators.md, docs/parameters.md)
 #   scheme                      implicit (overdamped, the default) or verlet (explicit reference)
+#   stepper                     implicit: heun (default) or trapezoidal (time-symmetric, no creep)
 #   tolerance, cg_tolerance     implicit: displacement budget per step; CG relative residual
 #   dt_max                      implicit: largest step (1/gdot_ref = strain at the peak rate)
 #   dt, St                      verlet: fixed step (1/gdot_ref) and Stokes number
@@ -61,13 +63,14 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   N: 100                        # spheres of a fresh random packing (the authors' seed: N = 500,
                                 #   benchmarks/run_length.py, compared below)
   seed: 1                       # packing seed
+  seed_file: ""                 # or an authors' seed file instead of the packing (authors.yaml)
   gamma0: [0.05, 0.1]           # amplitudes: the reference first, then the amplitude test
                                 #   (at 0.2 this packing has contacts every period, attraction
                                 #   or not: no onset is defined; benchmarks/run_length.py)
   Sr: [0.3, 0.5, 1.0, 2.0]      # Sr at the reference amplitude
   amplitude_Sr: [0.3, 0.5]      # Sr at the other amplitudes
   cap_periods_per_Sr: 600       # cap of a run: max(min_periods, 600 Sr) periods (censored beyond)
-  min_periods: 40
+  min_periods: 40               # smallest cap (periods)
   control_periods: 100          # Sr = inf control per amplitude
   extra_periods: 3              # periods run after the first contact
   compare: data/simulations/run_length_N500.json  # committed N = 500 benchmark copy ("" for none)

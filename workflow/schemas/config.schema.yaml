@@ -253,17 +253,18 @@ properties:
       Sr:
         type: array
         minItems: 1
-        items: {type: number, exclusiveMinimum: 0.0}
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 1.0e+6}
         description: Sr of the reference-amplitude onset runs.
         default: [0.3, 0.5, 1.0, 2.0]
       amplitude_Sr:
         type: array
-        items: {type: number, exclusiveMinimum: 0.0}
+        items: {type: number, exclusiveMinimum: 0.0, maximum: 1.0e+6}
         description: Sr of the runs at the other amplitudes.
         default: [0.3, 0.5]
       cap_periods_per_Sr:
         type: number
         exclusiveMinimum: 0.0
+        maximum: 1.0e+6
         description: >
           Cap of a run, periods per unit Sr (at every amplitude); a run with no contact by its
           cap is censored.
@@ -271,16 +272,19 @@ properties:
       min_periods:
         type: integer
         minimum: 1
+        maximum: 1000000
         description: Smallest cap (periods).
         default: 40
       control_periods:
         type: integer
         minimum: 1
+        maximum: 1000000
         description: Length of the Sr = inf control at each amplitude (periods).
         default: 100
       extra_periods:
         type: integer
         minimum: 0
+        maximum: 1000
         description: Periods run after the first contact.
         default: 3
       compare:
@@ -301,6 +305,7 @@ properties:
       authors_periods:
         type: integer
         minimum: 1
+        maximum: 10000000
         description: The authors' run length (periods) for the claim "Sr_c at the authors' run length".
         default: 5000
 
