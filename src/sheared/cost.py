@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import os
 import sys
 from collections.abc import Sequence
@@ -112,6 +113,10 @@ def markdown(table: Sequence[RuleCost]) -> str:
 SECONDS_PER_PERIOD_N500 = 0.54
 #: the same for Heun (the default stepper): 0.23 s per period (work_precision.nc)
 SECONDS_PER_PERIOD_N500_HEUN = 0.23
+#: implicit_inertial (heun) at 100 steps per period, N = 500: 0.78 CPU s per period, measured
+#: on a 2-core machine at load 5-6 (results/benchmarks/inertia.json, 2026-12-21; idle about
+#: half, as for the trapezoidal runs): the estimate is an upper bound
+SECONDS_PER_PERIOD_N500_INERTIAL_100 = 0.78
 SECONDS_PER_STRAIN_N500 = 2.85
 N_EXPONENT = 1.12
 
@@ -155,12 +160,21 @@ def estimate_cost(
     )
     onset_period = seconds_per_period or SECONDS_PER_PERIOD_N500
     n_scale = (defaults["N"] / 500.0) ** exponent
+    inertial = defaults["integrator"].get("scheme") == "implicit_inertial"
     sims = []
     for rid in run_ids(config):
-        if parse_run_id(rid)["protocol"] == "oscillatory":
+        values = parse_run_id(rid)
+        if values["protocol"] == "oscillatory":
             periods = config["sweeps"]["oscillatory"]["periods"]
             steps = defaults["samples_per_period"] / 50.0
-            sims.append(periods * sweep_period * n_scale * steps)
+            per_period = sweep_period
+            if inertial and seconds_per_period is None:
+                # its steps are dt_max's (tolerance 1), whatever the sampling
+                per_step = SECONDS_PER_PERIOD_N500_INERTIAL_100 / 100.0
+                dt_max = float(defaults["integrator"].get("dt_max", 0.0035))
+                per_period = per_step * max(2 * math.pi * values["gamma0"] / dt_max, 1.0)
+                steps = 1.0
+            sims.append(periods * per_period * n_scale * steps)
         else:
             strain = config["sweeps"]["steady"]["strain"]
             sims.append(

@@ -116,7 +116,14 @@ def run_config(
     run: dict[str, Any] = {
         key: value
         for key, value in defaults.items()
-        if key not in ("integrator", "samples_per_period", "samples_per_strain", "packing_min_gap")
+        if key
+        not in (
+            "integrator",
+            "samples_per_period",
+            "samples_per_strain",
+            "packing_min_gap",
+            "pre_shear_strain",
+        )
     }
     run["integrator"] = dict(defaults["integrator"])
     run["sampling"] = {
@@ -139,6 +146,8 @@ def run_config(
     # The packing's gap goes into the run config in both cases, so that it is part of the run's
     # provenance and of its config hash.
     run["initial"] = {"min_gap": defaults["packing_min_gap"]}
+    if protocol == "oscillatory" and defaults["pre_shear_strain"]:
+        run["initial"]["pre_shear_strain"] = defaults["pre_shear_strain"]
     if packing_file is not None:
         run["initial"].update(packing="file", file=str(packing_file))
     return run

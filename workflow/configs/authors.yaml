@@ -1,5 +1,4 @@
-# The authors' protocol (Ge et al. 2021, released HLGD driver; issue 13), as far as the
-# OVERDAMPED model goes. For a cluster:
+# The authors' protocol (Ge et al. 2021, released HLGD driver; issue 13). For a cluster:
 #   snakemake --profile profiles/slurm --configfile workflow/configs/authors.yaml -n   # dry run
 #   snakemake --profile profiles/slurm --configfile workflow/configs/authors.yaml
 # Estimated cost (an estimate scaled from measured per-period costs, not a measurement of
@@ -12,30 +11,35 @@
 #   before the restart and 5,700 at the end: 5000 periods here;
 # * N = 500 bidisperse spheres (size ratio 1.4, equal volumes), phi = 0.40 and 0.50,
 #   gamma0 = 0.05, mu_c = 0.5;
-# * the onset runs of Fig. 6 start from the authors' own N = 500 seed (tests/fixtures/seeds).
+# * inertia, St = 0.005: measured to matter (benchmarks/inertia_onset.py, data/simulations/
+#   inertia_onset.json): from the authors' phi = 0.40 seed the inertial runs make their first
+#   contact near period 190 at every Sr (inf, 100, 10), where the overdamped model needs
+#   ~240 Sr periods, and only inertia gives a finite D^inf (3.3e-8 a_1^2 per period; the
+#   overdamped one sits at the 1e-19 floor, so D/D^inf means nothing there). The sweeps run
+#   the implicit_inertial scheme at 100 steps per period with the lubrication taper
+#   (docs/integrators.md: eta' within 0.2%, eta'' within 0.5% and the MSD within a few % of
+#   Verlet at the authors' dt);
+# * the onset runs of Fig. 6 start from the authors' own N = 500 seed (tests/fixtures/seeds)
+#   and stay overdamped with the creep-free trapezoidal settings (sheared.onset_runs): they
+#   measure the attraction-only onset law, whose Sr = inf control creeps 6e-10 a_1 per period.
 # What does not (and why):
-# * inertia: the authors run St = 0.005 (velocity Verlet). This config stays overdamped (the
-#   implicit scheme); an implicit-inertia scheme is another issue's work. TODO: set St here
-#   once that scheme lands (issue 13, experiment 3).
-# * initial state / pre-shear: the authors start from long restart chains and have a
-#   pre-shear option. The run schema (src/sheared/schemas/run.schema.yaml) has NO pre-shear
-#   option and the sweeps start from fresh random packings. TODO: add a pre-shear stage to the
-#   run schema and set it here (issue 13, experiment 4).
-# * numerics: not the authors' explicit steps but the creep-free trapezoidal settings
-#   (docs/integrators.md: 50 symmetric steps per period, CG 1e-9, lubrication taper 0.02),
-#   whose Sr = inf control creeps 6e-10 a_1 per period, 3e-6 a_1 over 5000 periods: far
-#   below the attraction's drift at every Sr of the ladder below (~4e-5/Sr a_1 per period).
+# * initial state: the authors start from long restart chains and have a pre-shear option;
+#   run_defaults.pre_shear_strain (steady shear at the same A before each oscillation) is
+#   left at 0 here until benchmarks/pre_shear.py says what it changes (issue 13,
+#   experiment 4).
 
 run_defaults:
   N: 500
   mu_c: 0.5
-  lubrication_taper: 0.02       # continuous lubrication cutoff (the trapezoidal rule needs it)
+  pre_shear_strain: 0           # see above
+  lubrication_taper: 0.02       # continuous lubrication cutoff (implicit_inertial needs it)
   integrator:
-    scheme: implicit            # overdamped
-    stepper: trapezoidal        # time-symmetric: no creep in an absorbing state
-    tolerance: 1.0              # one step per sample ...
-    dt_max: 0.0062838           # ... 1.0001 x 2 pi gamma0 / 50 at gamma0 = 0.05
-    cg_tolerance: 1.0e-9
+    scheme: implicit_inertial   # the authors' inertia, St = 0.005
+    St: 0.005
+    stepper: heun
+    tolerance: 1.0              # fixed steps ...
+    dt_max: 0.0031419           # ... 1.0001 x 2 pi gamma0 / 100 at gamma0 = 0.05
+    cg_tolerance: 1.0e-8
   samples_per_period: 50
 
 sweeps:

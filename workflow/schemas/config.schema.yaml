@@ -32,6 +32,12 @@ properties:
           Smallest surface gap (a_1) of the random initial packings (the run schema's
           initial.min_gap). The authors' seeds have none below 0.012; 1e-3 leaves hundreds of
           pairs inside the attraction range eps = 3.2e-3.
+      pre_shear_strain:
+        $ref: "sheared:run.schema.yaml#/properties/initial/properties/pre_shear_strain"
+        description: >
+          Whole strain units of steady shear at the same Hamaker constant applied to each
+          oscillatory run's initial packing before the oscillation (the run schema's
+          initial.pre_shear_strain; 0 = none).
       mu_c: {$ref: "sheared:run.schema.yaml#/properties/mu_c"}
       stiffness: {$ref: "sheared:run.schema.yaml#/properties/stiffness"}
       kt_over_kn: {$ref: "sheared:run.schema.yaml#/properties/kt_over_kn"}
