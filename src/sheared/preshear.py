@@ -3,7 +3,8 @@
 The authors' runs start from long restart chains or a pre-shear; ours start from fresh packings.
 ``initial.pre_shear_strain`` = S > 0 first shears the initial packing steadily for S strain
 units at the peak rate of the oscillation, gdot = gamma0 omega, with the same model (Hamaker
-constant, springs, friction, integrator), then starts the oscillation from the sheared
+constant, springs, friction, integration scheme; the steady stage takes the schema's default
+step control), then starts the oscillation from the sheared
 positions. The strain is a whole number so that the Lees-Edwards images are back in register
 (shift S L mod L = 0) when the oscillation starts at gamma = 0. The contact history (tangential
 stretches) is not carried over: the oscillation starts with every contact sticking afresh.
@@ -44,9 +45,14 @@ def pre_shear_config(config: Mapping[str, Any]) -> dict[str, Any]:
     steady["record"] = {**steady["record"], "stroboscopic": False}
     steady["progress"] = False
     # period skipping is for the oscillation only (the steady pre-shear has no period)
+    # The scheme (and St) carry over; the step control is the schema's default for steady
+    # shear (Heun, displacement budget): an oscillation's creep-free one-step-per-sample
+    # settings would cut steady shear with contacts into needlessly many corrector solves.
     integrator = dict(steady.get("integrator", {}))
-    integrator["period_skipping"] = {**integrator.get("period_skipping", {}), "enabled": False}
-    steady["integrator"] = integrator
+    steady["integrator"] = {
+        key: integrator[key] for key in ("scheme", "St", "dt", "skin") if key in integrator
+    }
+    steady["integrator"]["period_skipping"] = {"enabled": False}
     return steady
 
 
