@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
-from test_integrators import n100_config, observed_order
+from test_integrators import free_sphere_x, n100_config, observed_order
 from test_simulation import base_config, initialised_stepper, lattice_seed, two_sphere_seed
 
 from sheared.config import ConfigError, ConfigWarning
@@ -102,17 +102,8 @@ def test_oscillatory_lag_of_free_spheres_converges_at_first_order(tmp_path):
     the lag amplitude tau * gamma0 * omega * |y - L/2|."""
     seed, packing = lattice_seed(tmp_path)
     st, gamma0 = 0.2, 0.05
-    omega, box = 1 / gamma0, packing.box_length
-    period, tau = 2 * math.pi / omega, 2 / 9 * st
-
-    def exact_x(x0, y0, t):
-        amp = y0 - box / 2
-        r = 1 + (omega * tau) ** 2
-        c = amp * (omega * tau) ** 2 / r
-        lag = amp / r * (math.sin(omega * t) / omega + tau * (1 - math.cos(omega * t)))
-        return x0 + lag + c * tau * (1 - math.exp(-t / tau))
-
-    expected = np.array([exact_x(x, y, period) for x, y in packing.positions[:, :2]]) % box
+    box, period, tau = packing.box_length, 2 * math.pi * gamma0, 2 / 9 * st
+    expected = free_sphere_x(packing, st, gamma0, period)
     amplitude = tau * np.abs(packing.positions[:, 1] - box / 2).max()
     steps, errors = [], []
     for per_period in (50, 100, 200):

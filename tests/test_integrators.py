@@ -56,24 +56,30 @@ def test_implicit_scheme_is_second_order_on_two_sphere_squeeze(tmp_path):
     assert observed_order(steps, errors) == pytest.approx(2.0, abs=0.25)
 
 
+def free_sphere_x(packing, st, gamma0, t):
+    """Flow-direction positions (wrapped) at time t of free spheres of radius 1 that start at
+    rest relative to the oscillatory flow gamma0 sin(omega t), omega = 1 / gamma0 (code
+    units): the exact solution of m dv/dt = -6 pi a (v - U_inf(y, t)), tau = 2 St / 9."""
+    omega, box = 1 / gamma0, packing.box_length
+    tau = 2 / 9 * st
+    x0, y0 = packing.positions[:, 0], packing.positions[:, 1]
+    amp = y0 - box / 2
+    r = 1 + (omega * tau) ** 2
+    c = amp * (omega * tau) ** 2 / r
+    lag = amp / r * (math.sin(omega * t) / omega + tau * (1 - math.cos(omega * t)))
+    return (x0 + lag + c * tau * (1 - math.exp(-t / tau))) % box
+
+
 def test_reference_scheme_is_first_order_for_drag(tmp_path):
     """Groot-Warren velocity-Verlet (lambda = 1/2) evaluates the drag at the predicted
     velocity, which makes it first order for velocity-dependent forces. Checked on free
     spheres lagging an oscillatory flow: m dv/dt = -6 pi a (v - U_inf(t))."""
     seed, packing = lattice_seed(tmp_path)
     st, gamma0 = 0.2, 0.05
-    omega, box = 1 / gamma0, packing.box_length
-    period, tau = 2 * math.pi / omega, 2 / 9 * st
-
-    def exact_x(x0, y0, t):
-        amp = y0 - box / 2
-        r = 1 + (omega * tau) ** 2
-        c = amp * (omega * tau) ** 2 / r
-        lag = amp / r * (math.sin(omega * t) / omega + tau * (1 - math.cos(omega * t)))
-        return x0 + lag + c * tau * (1 - math.exp(-t / tau))
-
-    expected = np.array([exact_x(x, y, period) for x, y in packing.positions[:, :2]]) % box
+    period = 2 * math.pi * gamma0
+    expected = free_sphere_x(packing, st, gamma0, period)
     steps, errors = [], []
+    box = packing.box_length
     for n in (10, 20, 40):
         dt = period / (10 * n) * (1 + 1e-7)
         config = base_config(
