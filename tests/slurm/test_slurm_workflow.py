@@ -29,6 +29,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from sheared.figures import FIGURES
+
 pytestmark = pytest.mark.slurm
 
 HERE = Path(__file__).resolve().parent
@@ -270,7 +272,7 @@ def test_products_identical_to_local_run(runs):
     with open(runs.local / claims, newline="") as handle:
         assert len(list(csv.reader(handle))) > 1
     figures = sorted((runs.local / "results" / "figures").glob("fig*.*"))
-    assert len(figures) == 10, figures  # fig1-fig5, PDF and PNG
+    assert len(figures) == 2 * len(FIGURES), figures  # every figure, PDF and PNG
     for local_figure in figures:
         slurm_figure = runs.slurm / local_figure.relative_to(runs.local)
         assert _figure_bytes(slurm_figure) == _figure_bytes(local_figure), local_figure.name
