@@ -23,10 +23,12 @@
 #   and stay overdamped with the creep-free trapezoidal settings (sheared.onset_runs): they
 #   measure the attraction-only onset law, whose Sr = inf control creeps 6e-10 a_1 per period.
 # What does not (and why):
-# * initial state: the authors start from long restart chains and have a pre-shear option;
-#   run_defaults.pre_shear_strain (steady shear at the same A before each oscillation) is
-#   left at 0 here until benchmarks/pre_shear.py says what it changes (issue 13,
-#   experiment 4).
+# * initial state: the authors start from long restart chains and have a pre-shear option,
+#   whose use in the paper's runs is not published; run_defaults.pre_shear_strain (steady
+#   shear at the same A before each oscillation) stays 0 here. It matters: after 3 strain
+#   units of it the authors' phi = 0.40 seed keeps 60% of its particles in contact every
+#   period at Sr = inf, where the fresh seed makes none in 100 periods
+#   (data/simulations/pre_shear_partial.json; issue 13, experiment 4).
 
 run_defaults:
   N: 500
