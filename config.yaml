@@ -13,6 +13,8 @@ run_defaults: {}                # model and numerics shared by every run of the 
 # size_ratio                    a_2 / a_1
 # volume_ratio                  phi_2 / phi_1 (1 = equal volumes)
 # packing_min_gap               smallest gap of the initial packings (authors' seeds: 0.012)
+# pre_shear_strain              whole strain units of steady shear at the same A before each
+#                                 oscillation (0 = none; docs/model.md §8)
 # mu_c                          Coulomb friction coefficient (0 = frictionless)
 # stiffness                     k_n / (6 pi mu a_1 gdot_ref); authors: k_n = 1e4 at gdot_ref = 0.005
 # kt_over_kn                    k_t / k_n
