@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 import xarray as xr
-from test_integrators import free_sphere_x, n100_config, observed_order
+from test_integrators import free_sphere_error, n100_config, observed_order
 from test_simulation import base_config, initialised_stepper, lattice_seed, two_sphere_seed
 
 from sheared.config import ConfigError, ConfigWarning
@@ -103,24 +103,12 @@ def test_oscillatory_lag_of_free_spheres_converges_at_first_order(tmp_path):
     seed, packing = lattice_seed(tmp_path)
     st, gamma0 = 0.2, 0.05
     box, period, tau = packing.box_length, 2 * math.pi * gamma0, 2 / 9 * st
-    expected = free_sphere_x(packing, st, gamma0, period)
     amplitude = tau * np.abs(packing.positions[:, 1] - box / 2).max()
     steps, errors = [], []
     for per_period in (50, 100, 200):
         dt = period / per_period * (1 + 1e-7)
-        config = base_config(
-            seed,
-            packing,
-            protocol="oscillatory",
-            gamma0=gamma0,
-            length={"periods": 1},
-            sampling={"per_period": 10},
-            integrator={"scheme": "implicit_inertial", "St": st, "dt_max": dt, "tolerance": 1},
-        )
-        simulate(config, tmp_path / "free.nc")
-        with xr.open_dataset(tmp_path / "free.nc") as ds:
-            diff = (ds.final_position.values[:, 0] - expected + box / 2) % box - box / 2
-        errors.append(np.abs(diff).max())
+        integrator = {"scheme": "implicit_inertial", "St": st, "dt_max": dt, "tolerance": 1}
+        errors.append(free_sphere_error(tmp_path, seed, packing, integrator, st, gamma0))
         steps.append(dt)
         assert errors[-1] < math.pi / per_period * amplitude, (per_period, errors[-1])
     assert observed_order(steps, errors) == pytest.approx(1.0, abs=0.15)

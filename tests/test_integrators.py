@@ -70,6 +70,26 @@ def free_sphere_x(packing, st, gamma0, t):
     return (x0 + lag + c * tau * (1 - math.exp(-t / tau))) % box
 
 
+def free_sphere_error(tmp_path, seed, packing, integrator, st, gamma0):
+    """Largest flow-direction error after one period of free spheres run with ``integrator``
+    against :func:`free_sphere_x`."""
+    box, period = packing.box_length, 2 * math.pi * gamma0
+    config = base_config(
+        seed,
+        packing,
+        protocol="oscillatory",
+        gamma0=gamma0,
+        length={"periods": 1},
+        sampling={"per_period": 10},
+        integrator=integrator,
+    )
+    simulate(config, tmp_path / "free.nc")
+    with xr.open_dataset(tmp_path / "free.nc") as ds:
+        expected = free_sphere_x(packing, st, gamma0, period)
+        diff = (ds.final_position.values[:, 0] - expected + box / 2) % box - box / 2
+    return np.abs(diff).max()
+
+
 def test_reference_scheme_is_first_order_for_drag(tmp_path):
     """Groot-Warren velocity-Verlet (lambda = 1/2) evaluates the drag at the predicted
     velocity, which makes it first order for velocity-dependent forces. Checked on free
@@ -77,25 +97,12 @@ def test_reference_scheme_is_first_order_for_drag(tmp_path):
     seed, packing = lattice_seed(tmp_path)
     st, gamma0 = 0.2, 0.05
     period = 2 * math.pi * gamma0
-    expected = free_sphere_x(packing, st, gamma0, period)
     steps, errors = [], []
-    box = packing.box_length
     for n in (10, 20, 40):
         dt = period / (10 * n) * (1 + 1e-7)
-        config = base_config(
-            seed,
-            packing,
-            protocol="oscillatory",
-            gamma0=gamma0,
-            length={"periods": 1},
-            sampling={"per_period": 10},
-            integrator={"scheme": "verlet", "St": st, "dt": dt},
-        )
-        simulate(config, tmp_path / "free.nc")
-        with xr.open_dataset(tmp_path / "free.nc") as ds:
-            diff = (ds.final_position.values[:, 0] - expected + box / 2) % box - box / 2
-            errors.append(np.abs(diff).max())
-            steps.append(dt)
+        integrator = {"scheme": "verlet", "St": st, "dt": dt}
+        errors.append(free_sphere_error(tmp_path, seed, packing, integrator, st, gamma0))
+        steps.append(dt)
     assert observed_order(steps, errors) == pytest.approx(1.0, abs=0.1)
 
 
