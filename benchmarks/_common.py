@@ -102,11 +102,18 @@ def save_plot(fig, name: str) -> None:
 
 
 def seed_run_config(
-    sr, gamma0: float, periods: int, integrator: dict, per_period: int, phi: float = 0.4
+    sr,
+    gamma0: float,
+    periods: int,
+    integrator: dict,
+    per_period: int,
+    phi: float = 0.4,
+    n: int = 500,
 ) -> dict:
     """Oscillatory run from the authors' seed at ``phi`` (0.4 or 0.5; N = 500, mu_c = 0.5);
-    ``sr`` may be "inf" (or math.inf) for no attraction."""
-    return {
+    ``sr`` may be "inf" (or math.inf) for no attraction. ``n`` other than 500: a seeded random
+    packing of ``n`` spheres instead (packing seed 2, smallest gap 0.01 a_1)."""
+    config = {
         "protocol": "oscillatory",
         "phi": phi,
         "N": 500,
@@ -119,6 +126,11 @@ def seed_run_config(
         "integrator": integrator,
         "sampling": {"per_period": per_period},
     }
+    if n != 500:
+        config["N"] = n
+        config["initial"] = {"packing": "random", "min_gap": 0.01}
+        config["seed"] = 2
+    return config
 
 
 def msd_per_period(ds: Any) -> Any:

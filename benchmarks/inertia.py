@@ -70,11 +70,7 @@ def case_run_config(sr, phi: float, n: int, taper: float, periods: int, integrat
     """N = 500: the authors' seed at ``phi``; otherwise a seeded random packing of N spheres
     (smallest gap 0.01, packing seed 2). ``taper``: lubrication_taper (0 = the authors' jump
     of the lubrication cutoff)."""
-    config = seed_run_config(sr, GAMMA0, periods, integrator, SAMPLES, phi)
-    if n != 500:
-        config["N"] = n
-        config["initial"] = {"packing": "random", "min_gap": 0.01}
-        config["seed"] = 2
+    config = seed_run_config(sr, GAMMA0, periods, integrator, SAMPLES, phi, n)
     config["lubrication_taper"] = taper
     return config
 

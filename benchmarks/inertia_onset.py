@@ -3,16 +3,17 @@
 The authors run St = 0.005; the overdamped model keeps a contact-free state absorbing, so its
 D^inf sits at the numerical floor and attraction alone has to close gaps, which takes ~240 Sr
 periods (attraction_onset.py). With inertia the dynamics is irreversible by itself: particles
-lag the flow reversal, collide and diffuse at Sr = inf. This runs the authors' phi seed
-(N = 500, gamma0 = 0.05, mu_c = 0.5) with the overdamped scheme (creep-free trapezoidal
-settings) and with the implicit-inertia scheme at St = --st, at Sr = inf and the --sr values,
-for --periods periods each, and records per period the active fraction f_a (particles with a
-contact, h < 0), the contacts per sample and the stroboscopic MSD; per run the first contact
-period, the diffusivity D = MSD per period / (2 d) over the last half (a_1^2 per period, d = 3)
-and its ratio to the Sr = inf run of the same scheme, eta' and eta''.
+lag the flow reversal, collide and diffuse at Sr = inf. This runs the authors' phi seed (N =
+500, gamma0 = 0.05, mu_c = 0.5; with --N, a seeded random packing of N spheres) with the
+overdamped scheme (creep-free trapezoidal settings) and with the implicit-inertia scheme at St
+= --st, at Sr = inf and the --sr values, for --periods periods each, and records per period the
+active fraction f_a (particles with a contact, h < 0), the contacts per sample and the
+stroboscopic MSD; per run the first contact period, the diffusivity D = MSD per period / (2 d)
+over the last half (a_1^2 per period, d = 3) and its ratio to the Sr = inf run of the same
+scheme, eta' and eta''.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/inertia_onset.py [--periods 200]
-  [--sr 100 10] [--st 0.005] [--phi 0.4] [--steps 100]
+  [--sr 100 10] [--st 0.005] [--phi 0.4] [--steps 100] [--N 500]
 Writes results/benchmarks/inertia_onset.json and inertia_onset.pdf/png.
 """
 
@@ -96,6 +97,12 @@ def main() -> None:
     parser.add_argument("--st", type=float, default=0.005)
     parser.add_argument("--phi", type=float, choices=[0.4, 0.5], default=0.4)
     parser.add_argument("--steps", type=int, default=100, help="inertial steps per period")
+    parser.add_argument(
+        "--N",
+        type=int,
+        default=500,
+        help="500: the authors' seed; otherwise a seeded random packing of N spheres",
+    )
     parser.add_argument("--schemes", default="inertial,overdamped")
     parser.add_argument(
         "--taper",
@@ -120,9 +127,13 @@ def main() -> None:
         taper = 0.02 if scheme == "overdamped" else args.taper
         for sr in srs:
             value = "inf" if sr == "inf" else float(sr)
-            config = seed_run_config(value, GAMMA0, args.periods, integrator, SAMPLES, args.phi)
+            config = seed_run_config(
+                value, GAMMA0, args.periods, integrator, SAMPLES, args.phi, args.N
+            )
             config["lubrication_taper"] = taper
-            tag = f"{scheme}_phi{args.phi}_Sr{sr}_P{args.periods}"
+            tag = f"{scheme}_phi{args.phi}_Sr{sr}_P{args.periods}" + (
+                f"_N{args.N}" if args.N != 500 else ""
+            )
             if scheme == "inertial":
                 tag += f"_St{args.st}_n{args.steps}" + (
                     f"_taper{args.taper:g}" if args.taper else ""
@@ -150,6 +161,8 @@ def main() -> None:
         {
             "description": __doc__.splitlines()[0],
             "phi": args.phi,
+            "N": args.N,
+            "packing": "authors' seed" if args.N == 500 else "random, seed 2, min gap 0.01",
             "gamma0": GAMMA0,
             "St": args.st,
             "inertial_steps_per_period": args.steps,
