@@ -54,3 +54,26 @@ def test_missing_activity_flags_is_a_clear_error():
     run = oscillatory_run(stroboscopic=False)
     with pytest.raises(AnalysisError, match=r"missing variable\(s\) active"):
         active_fraction(run)
+
+
+def test_gap_definition_counts_near_contacts_by_threshold():
+    run = oscillatory_run(n_periods=10, n_particles=N, active=_flags([0.2] * 10))
+    closest = np.full((10, N), np.inf, dtype=np.float32)
+    closest[:, :10] = -1e-4  # the contacts (h < 0): the run's active flags
+    closest[:, 10:20] = 5e-4  # within h_inner = 1e-3
+    closest[:, 20:30] = 3e-3  # within eps = 3.16e-3 only
+    closest[:, 30:40] = 0.05  # a neighbour inside the range, far from contact
+    run["closest_gap"] = (("period", "particle"), closest)
+    expected = {None: 0.2, 0.0: 0.2, 1e-3: 0.4, 10**-2.5: 0.6, 0.1: 0.8}
+    for threshold, fraction in expected.items():
+        res = active_fraction(run, definition="gap", threshold=threshold)
+        np.testing.assert_allclose(res["f_a"].values, fraction)
+    assert res.attrs["threshold"] == 0.1
+    contact = active_fraction(run)
+    np.testing.assert_array_equal(contact["f_a"].values, 0.2)
+
+
+def test_gap_definition_without_closest_gap_is_a_clear_error():
+    run = oscillatory_run(n_periods=4, n_particles=N, active=_flags([0.2] * 4))
+    with pytest.raises(AnalysisError, match=r"missing variable\(s\) closest_gap"):
+        active_fraction(run, definition="gap", threshold=1e-3)

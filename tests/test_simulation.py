@@ -288,3 +288,65 @@ def test_run_config_errors_name_the_key():
         load_run_config({"integrator": {"dt": -1}})
     with pytest.raises(ConfigError, match=r"initial\.file"):
         load_run_config({"initial": {"packing": "file"}})
+
+
+@pytest.mark.parametrize(
+    "integrator",
+    [
+        {"scheme": "implicit"},
+        {"scheme": "verlet", "St": 1e-3, "dt": 5e-7},
+    ],
+    ids=["implicit", "verlet"],
+)
+def test_closest_gap_per_period_is_the_smallest_gap_the_pair_reached(tmp_path, integrator):
+    """Two spheres along the vorticity axis, pulled shut by the attraction over a few periods:
+    each period's closest_gap of both spheres is the smallest min_gap of that period's samples,
+    active is closest_gap < 0, and the pair does close (so the record is not vacuous)."""
+    seed, packing = two_sphere_seed(tmp_path, 0.02)
+    out = tmp_path / "pair.nc"
+    config = base_config(
+        seed,
+        packing,
+        protocol="oscillatory",
+        gamma0=0.05,
+        Sr=0.002,
+        length={"periods": 4},
+        sampling={"per_period": 10},
+        integrator=integrator,
+    )
+    simulate(config, out)
+    with xr.open_dataset(out) as ds:
+        per_sample = ds.min_gap.values.reshape(4, 10).min(axis=1)
+        closest = ds.closest_gap.values
+        assert closest.shape == (4, 2)
+        np.testing.assert_array_equal(closest[:, 0], closest[:, 1])
+        np.testing.assert_allclose(closest[:, 0], per_sample, rtol=1e-6)
+        np.testing.assert_array_equal(ds.active.values, (closest < 0).astype(np.int8))
+        assert closest[0, 0] > 0 > closest[-1, 0], closest[:, 0]
+
+
+def test_verlet_step_beyond_the_squeeze_limit_stops_the_run_naming_the_pair(tmp_path):
+    """At St = 1e-3 the limit is dt <= 2 m_red / (X_A(h_inner) + 3 pi a) = 8.8e-7: at
+    dt = 2e-6 an attracting pair stalls near h = 0.0022 instead of closing (the squeeze velocity
+    the forces see reverses every step), so the run must stop when the pair gets there; at
+    5e-7 the same pair closes (the closest-gap test above)."""
+    from sheared.dimensionless import largest_verlet_step, verlet_unstable_gap
+
+    seed, packing = two_sphere_seed(tmp_path, 0.02)
+    config = base_config(
+        seed,
+        packing,
+        protocol="oscillatory",
+        gamma0=0.05,
+        Sr=0.002,
+        length={"periods": 2},
+        sampling={"per_period": 10},
+        integrator={"scheme": "verlet", "St": 1e-3, "dt": 2e-6},
+    )
+    params = code_parameters(load_run_config(config))
+    assert largest_verlet_step(1.0, params) == pytest.approx(8.816e-7, rel=1e-3)
+    assert verlet_unstable_gap(1.0, params, 2e-6) == pytest.approx(0.002288, rel=1e-3)
+    assert verlet_unstable_gap(1.0, params, 5e-7) == -math.inf
+    with pytest.raises(SimulationError, match=r"particles 0 and 1 came within h = 0\.0022"):
+        simulate(config, tmp_path / "pair.nc")
+    assert not (tmp_path / "pair.nc").exists()

@@ -45,6 +45,7 @@ def save_checkpoint(
         arrays["rec_positions"] = rec.positions
         arrays["rec_frame_shift"] = rec.frame_shift
         arrays["rec_active"] = rec.active
+        arrays["rec_closest_gap"] = rec.closest_gap
         frames = rec.contact_frame or [np.zeros(0, dtype=np.int64)]
         pairs = rec.contact_pairs or [np.zeros((0, 2), dtype=np.int64)]
         arrays["rec_contact_frame"] = np.concatenate(frames)
@@ -71,6 +72,8 @@ def load_checkpoint(
             )
         expected = [f"state_{name}" for name in state.ARRAYS]
         expected += [f"rec_{name}" for name in rec.SERIES]
+        if rec.stroboscopic:
+            expected += ["rec_positions", "rec_active", "rec_closest_gap"]
         missing = [key for key in expected if key not in data.files]
         if missing:
             raise ConfigError(
@@ -85,6 +88,7 @@ def load_checkpoint(
             rec.positions[...] = data["rec_positions"]
             rec.frame_shift[...] = data["rec_frame_shift"]
             rec.active[...] = data["rec_active"]
+            rec.closest_gap[...] = data["rec_closest_gap"]
             rec.contact_frame = [data["rec_contact_frame"]]
             rec.contact_pairs = [data["rec_contact_pairs"]]
         if extra is not None:

@@ -25,6 +25,8 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
+
 from sheared.steps import equal_steps
 
 OSCILLATORY = "oscillatory"
@@ -145,6 +147,82 @@ def contact_damping_ratio(radius: float, params: CodeParameters, density: float)
     x_a = pair_resistances(radius, radius, params.h_inner, params.h_inner)[0]
     m_red = density * 4.0 / 3.0 * math.pi * radius**3 / 2.0
     return (x_a + 3.0 * math.pi * radius) / (2.0 * math.sqrt(m_red * params.k_n))
+
+
+def _squeeze_mode(radius: float, params: CodeParameters, gap: float) -> tuple[float, float]:
+    """(reduced mass, damping) of the squeeze mode of two spheres of ``radius`` at ``gap``
+    (resistance saturated below h_inner, none beyond h_outer), in code units."""
+    from sheared.kernels.resistance import pair_resistances
+
+    x_a = 0.0
+    if gap < params.h_outer:
+        x_a = pair_resistances(radius, radius, max(gap, params.h_inner), params.h_inner)[0]
+    m_red = params.density * 4.0 / 3.0 * math.pi * radius**3 / 2.0
+    return m_red, x_a + 3.0 * math.pi * radius
+
+
+def _spring_map_stable(dt: float, m_red: float, damping: float, stiffness: float) -> bool:
+    """Whether one step of the modified velocity-Verlet scheme (kernels/verlet.py) on the
+    linear mode m_red x'' = -damping x' - stiffness x has spectral radius <= 1."""
+    step = np.empty((2, 2))
+    for col, (x, v) in enumerate(((1.0, 0.0), (0.0, 1.0))):
+        a = (-damping * v - stiffness * x) / m_red
+        x1 = x + dt * v + 0.5 * dt * dt * a
+        a1 = (-damping * (v + 0.5 * dt * a) - stiffness * x1) / m_red
+        step[:, col] = (x1, v + 0.5 * dt * (a + a1))
+    return float(np.max(np.abs(np.linalg.eigvals(step)))) <= 1.0 + 1e-12
+
+
+def _largest_spring_step(m_red: float, damping: float, stiffness: float) -> float:
+    low = 1e-3 * min(m_red / damping, math.sqrt(m_red / stiffness))
+    high = 2.0 * low
+    while _spring_map_stable(high, m_red, damping, stiffness):
+        low, high = high, 2.0 * high
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (
+            (mid, high) if _spring_map_stable(mid, m_red, damping, stiffness) else (low, mid)
+        )
+    return low
+
+
+def largest_verlet_step(radius: float, params: CodeParameters) -> float:
+    """The largest Verlet dt (1/gdot_ref) that two spheres of ``radius`` (a_1) closing to
+    contact tolerate. Two limits:
+
+    * lubrication: the velocity every force is evaluated at, v + dt/2 a (kernels/verlet.py),
+      must not reverse the squeeze velocity, dt <= 2 m_red / (X_A(h) + 3 pi a) at every gap,
+      the smallest at h_inner. Beyond it a pair pulled together stalls and backs away at the
+      gap where the bound is crossed (measured on an attracting pair: the stall sits where
+      dt X_A / (2 m_red) = 1.03-1.07 at two dt), although the linearised map is still stable
+      there;
+    * contact: the linearised step of the touching squeeze mode (spring k_n, damping
+      X_A(h_inner) + 3 pi a) has spectral radius <= 1.
+    """
+    m_red, damping = _squeeze_mode(radius, params, params.h_inner)
+    return min(2.0 * m_red / damping, _largest_spring_step(m_red, damping, params.k_n))
+
+
+def verlet_unstable_gap(radius: float, params: CodeParameters, dt: float) -> float:
+    """The surface gap (a_1) below which Verlet's step ``dt`` breaks a limit of
+    :func:`largest_verlet_step` for two spheres of ``radius``: -inf when it holds at every gap
+    and in contact, 0 when only the contact limit fails, h_outer when even the free drag
+    breaks it. The Verlet run stops with a clear error when a pair comes closer."""
+
+    def holds(gap: float) -> bool:
+        m_red, damping = _squeeze_mode(radius, params, gap)
+        return dt * damping <= 2.0 * m_red
+
+    if holds(params.h_inner):
+        m_red, damping = _squeeze_mode(radius, params, params.h_inner)
+        return -math.inf if _spring_map_stable(dt, m_red, damping, params.k_n) else 0.0
+    if not holds(params.h_outer):
+        return params.h_outer
+    low, high = params.h_inner, params.h_outer  # broken at low, holds at high
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if holds(mid) else (mid, high)
+    return high
 
 
 def largest_implicit_stokes(radius: float, params: CodeParameters) -> float:

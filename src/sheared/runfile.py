@@ -261,6 +261,16 @@ def build_run_dataset(
             "1",
             "1 if the particle had a contact (h < 0) during the period",
         )
+        data["closest_gap"] = _var(
+            ("period", "particle"),
+            recorder.closest_gap,
+            "a_1",
+            "smallest surface gap h of the particle to any neighbour during the period",
+            comment="over the step starts and stage evaluations of the pair forces; inf: no "
+            "neighbour inside the interaction range; NaN: a period extrapolated by period "
+            "skipping. active = closest_gap < 0; other contact thresholds (h_inner, eps) read "
+            "from it (sheared.analysis.activity.active_fraction_below)",
+        )
         frames = (
             np.concatenate(recorder.contact_frame)
             if recorder.contact_frame

@@ -28,6 +28,8 @@ from sheared.dimensionless import (
     code_parameters,
     contact_damping_ratio,
     largest_implicit_stokes,
+    largest_verlet_step,
+    verlet_unstable_gap,
 )
 from sheared.envelope import EXTRAPOLATE, REJECT, EnvelopeController, SkipSettings
 from sheared.errors import SimulationError
@@ -116,7 +118,7 @@ class State:
         "touching",
         "disp",
         "list_state",
-        "active",
+        "closest",
         "dt_next",
         "steps_done",
         "energy",
@@ -136,7 +138,9 @@ class State:
         self.touching = np.zeros(capacity, dtype=np.int8)
         self.disp = np.zeros((n, 3))
         self.list_state = np.zeros(2)
-        self.active = np.zeros(n, dtype=np.int8)
+        # smallest surface gap of each sphere since the last stroboscopic frame (a_1; inf:
+        # no neighbour inside the interaction range), lowered by the pair kernels
+        self.closest = np.full(n, np.inf)
         self.dt_next = np.zeros(1)
         self.steps_done = np.zeros(1, dtype=np.int64)
         # energy integrals since t = 0 and the last powers (forces.E_* indices)
@@ -193,6 +197,7 @@ class Recorder:
             self.positions = np.zeros((n_frames, n_particles, 3))
             self.frame_shift = np.zeros(n_frames)
             self.active = np.zeros((max(n_frames - 1, 0), n_particles), dtype=np.int8)
+            self.closest_gap = np.full((max(n_frames - 1, 0), n_particles), np.inf, np.float32)
             self.contact_frame: list[np.ndarray] = []
             self.contact_pairs: list[np.ndarray] = []
 
@@ -228,6 +233,13 @@ class Setup:
             raise ConfigError(
                 f"run config: lubrication_taper = {taper} must be below "
                 f"2 (h_outer - h_inner) = {2.0 * (params.h_outer - params.h_inner):g}"
+            )
+        vector[kf.P_UNSTABLE_GAP] = -math.inf
+        self.stokes = params.density
+        self.verlet_dt_limit = largest_verlet_step(float(self.radius.min()), params)
+        if config["integrator"]["scheme"] == VERLET:
+            vector[kf.P_UNSTABLE_GAP] = verlet_unstable_gap(
+                float(self.radius.min()), params, config["integrator"]["dt"]
             )
         self.params = vector
         if config["integrator"]["scheme"] == IMPLICIT_INERTIAL:
@@ -337,7 +349,7 @@ class Stepper:
 
     def tally(self, diag: np.ndarray) -> tuple[np.ndarray, ...]:
         """The kernels' tally tuple (layout.TALLY_FIELDS) of a sample with diagnostics ``diag``."""
-        return (diag, self.state.active, self.state.energy, self.stats)
+        return (diag, self.state.closest, self.state.energy, self.stats)
 
     def initialise(self) -> None:
         """Pair list, affine start velocities and (Verlet) the initial accelerations."""
@@ -385,7 +397,7 @@ class Stepper:
         )
         st.acc[...] = self.force * su.inv_mass[:, None]
         st.ang_acc[...] = self.torque * su.inv_inertia[:, None]
-        st.active[:] = 0
+        st.closest[:] = np.inf
 
     def advance(self, k: int, diag: np.ndarray) -> tuple[int, int, float]:
         """Integrate from sample k-1 to sample k; stresslet sums are left in ``self.stress``.
@@ -416,7 +428,12 @@ class Stepper:
         if status != kf.STATUS_OK:
             step = int(st.steps_done[0]) + int(self.fail_step[0])
             t_fail = t0 + (int(self.fail_step[0]) + 1) * sc.dt
-            raise SimulationError(_failure_message(status, step, t_fail, diag))
+            message = _failure_message(status, step, t_fail, diag)
+            if status == kf.STATUS_UNSTABLE_STEP:
+                message += (
+                    f" of {su.verlet_dt_limit:.3g} at St = {su.stokes:g} (docs/integrators.md)"
+                )
+            raise SimulationError(message)
         st.steps_done[0] += sc.steps_per_sample
         return sc.steps_per_sample, 0, sc.dt
 
@@ -511,6 +528,14 @@ def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) 
             f"overlap {diag[kf.D_BAD_VALUE]:.4g} a_1 between particles {int(diag[kf.D_BAD_I])} "
             f"and {int(diag[kf.D_BAD_J])} exceeds limits.max_overlap at step {step} "
             f"(t = {t:.9g} / gdot_ref)"
+        )
+    if status == kf.STATUS_UNSTABLE_STEP:
+        return (
+            f"particles {int(diag[kf.D_BAD_I])} and {int(diag[kf.D_BAD_J])} came within "
+            f"h = {diag[kf.D_BAD_VALUE]:.4g} a_1 at step {step} (t = {t:.9g} / gdot_ref), where "
+            "integrator.dt is beyond the verlet scheme's stability limit (the squeeze velocity "
+            "the forces see reverses every step: the pair would stall instead of closing); "
+            "lower integrator.dt below the limit"
         )
     if status == kf.STATUS_NONFINITE:
         return f"non-finite force, position or velocity at step {step} (t = {t:.9g} / gdot_ref)"
@@ -696,6 +721,7 @@ def _extrapolate(k, skipper, stepper, setup, schedule, rec) -> int:
         rec.positions[last] = state.pos
         rec.frame_shift[first + 1 : last + 1] = shift
         rec.active[first:last] = 0
+        rec.closest_gap[first:last] = np.nan
     return k_new
 
 
@@ -738,8 +764,9 @@ def _record_frame(rec, k, state, setup, schedule):
     shift, _ = kp.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
     rec.positions[frame] = state.pos
     rec.frame_shift[frame] = shift
-    rec.active[frame - 1] = state.active
-    state.active[:] = 0
+    rec.closest_gap[frame - 1] = state.closest
+    rec.active[frame - 1] = state.closest < 0.0
+    state.closest[:] = np.inf
     contacts = kf.list_contacts(
         state.pos,
         setup.radius,

@@ -28,11 +28,10 @@ sweeps:
     strain: 3.0
     seeds: [1]
 
-run_length:                     # Fig. 6 at the CI config's size (workflow/configs/ci.yaml): the
-  N: 50                         #   defaults' N = 100 ladder runs to ~700 periods
-  gamma0: [0.05, 0.1]
+run_length:                     # Fig. 6 at the CI config's size (workflow/configs/ci.yaml), one
+  N: 50                         #   amplitude only: three onsets fit the law's two parameters, and
+  gamma0: [0.05]                #   every job saved is ~15 s of SLURM start-up twice over
   Sr: [0.05, 0.1, 0.2]
-  amplitude_Sr: [0.1]
   cap_periods_per_Sr: 600
   min_periods: 40
   control_periods: 10

@@ -1,12 +1,16 @@
 """Fraction of active particles per period and its long-time mean <f_a^inf>.
 
-Two definitions (docs/claims.md):
+Three definitions (docs/claims.md):
 
 * ``"contact"`` (primary, used for Fig. 4b): a particle is active in period ``k`` when it had at
   least one contact (``h < 0``) at any step of the period: the run's ``active`` flags.
 * ``"displacement"``: a particle is active in period ``k`` when its stroboscopic displacement
   ``|Delta_k| / a`` over the period exceeds ``threshold`` (default 0.1; ``a = a_1`` unless
   ``length="a_i"``).
+* ``"gap"``: a particle is active in period ``k`` when its smallest surface gap to any neighbour
+  during the period (the run's ``closest_gap``) fell below ``threshold`` (a_1; default 0, which
+  is the contact definition; ``h_inner`` or ``eps`` count near-contacts too). Runs written
+  before ``closest_gap`` was recorded have only the contact definition.
 
 ``f_a(k)`` is the fraction of the ``N`` particles active in period ``k``. ``<f_a^inf>`` is the
 batch-means average of ``f_a(k)`` after the transient cut by MSER on ``f_a(k)``
@@ -36,17 +40,28 @@ from sheared.analysis.diffusion import stroboscopic_displacements
 from sheared.analysis.stats import steady_state_mean
 
 DEFAULT_DISPLACEMENT_THRESHOLD = 0.1
+DEFAULT_GAP_THRESHOLD = 0.0
+
+
+def _threshold(definition: str, threshold: float | None) -> float:
+    if threshold is not None:
+        return float(threshold)
+    return DEFAULT_GAP_THRESHOLD if definition == "gap" else DEFAULT_DISPLACEMENT_THRESHOLD
 
 
 def active_flags(
     run: RunLike,
     *,
     definition: str = "contact",
-    threshold: float = DEFAULT_DISPLACEMENT_THRESHOLD,
+    threshold: float | None = None,
     length: str = "a_1",
 ) -> xr.DataArray:
-    """Per-period, per-particle activity flags ``(period, particle)`` (int8, 0/1)."""
+    """Per-period, per-particle activity flags ``(period, particle)`` (int8, 0/1).
+
+    ``threshold``: the displacement (in ``length``) or gap (a_1) threshold of the definition;
+    None takes its default (0.1 and 0)."""
     ds = open_run(run)
+    threshold = _threshold(definition, threshold)
     if definition == "contact":
         require(ds, ["active"], "the active fraction")
         flags = np.asarray(ds["active"].values)
@@ -63,8 +78,16 @@ def active_flags(
             raise ValueError(f"length must be 'a_1' or 'a_i', got {length!r}")
         flags = np.linalg.norm(steps, axis=-1) > threshold
         long_name = f"1 if the stroboscopic displacement over the period exceeds {threshold} a"
+    elif definition == "gap":
+        require(ds, ["closest_gap"], "the active fraction by a gap threshold")
+        closest = np.asarray(ds["closest_gap"].values, dtype=float)
+        # NaN (extrapolated periods) compares False; active_fraction masks those periods
+        flags = closest < threshold
+        long_name = f"1 if the particle came within h < {threshold:g} a_1 during the period"
     else:
-        raise ValueError(f"definition must be 'contact' or 'displacement', got {definition!r}")
+        raise ValueError(
+            f"definition must be 'contact', 'displacement' or 'gap', got {definition!r}"
+        )
     n_per = flags.shape[0]
     return variable(
         flags.astype(np.int8),
@@ -83,7 +106,7 @@ def active_fraction(
     run: RunLike,
     *,
     definition: str = "contact",
-    threshold: float = DEFAULT_DISPLACEMENT_THRESHOLD,
+    threshold: float | None = None,
     length: str = "a_1",
     discard_periods: int | None = None,
 ) -> xr.Dataset:
@@ -101,6 +124,7 @@ def active_fraction(
     """
     ds = open_run(run)
     require_protocol(ds, "oscillatory", "the active fraction")
+    threshold = _threshold(definition, threshold)
     flags = active_flags(ds, definition=definition, threshold=threshold, length=length)
     fa = flags.values.mean(axis=1)
     # Periods that period skipping extrapolated are unknown (NaN), as are, by displacement,
@@ -113,7 +137,11 @@ def active_fraction(
     src = run_source(ds)
     cut = steady_state_mean(fa[~unknown], discard=discard_periods, what=f"{src}: f_a period series")
     est = cut.estimate
-    label = "contact" if definition == "contact" else f"displacement > {threshold} a"
+    label = {
+        "contact": "contact",
+        "displacement": f"displacement > {threshold} a",
+        "gap": f"gap < {threshold:g} a_1",
+    }[definition]
     out = xr.Dataset(
         {
             "f_a": variable(
@@ -145,7 +173,7 @@ def active_fraction(
         ds,
         title="active fraction",
         definition=definition,
-        threshold=float(threshold) if definition == "displacement" else None,
+        threshold=float(threshold) if definition != "contact" else None,
         length_scale=length if definition == "displacement" else None,
         transient_rule="MSER on f_a per period",
         block_rule="batch means, block size max(1, n // 10), Student t 95% interval",

@@ -59,7 +59,7 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     radius, species, lub_table, params, flags = model  # layout.MODEL_FIELDS
     pairs, n_pairs, stretch, touching = pair_history(plist)
     act_k, act, _, _, _, attraction, special, _, _, _ = solver  # layout.SOLVER_FIELDS
-    diag, active, _, _ = tally  # layout.TALLY_FIELDS
+    diag, closest, _, _ = tally  # layout.TALLY_FIELDS
     h_inner = params[kf.P_H_INNER]
     use_lub = (flags & kf.USE_LUBRICATION) != 0
     box = params[kf.P_BOX]
@@ -99,11 +99,10 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
         fnz = 0.0
         if gap < diag[kf.D_MIN_GAP]:
             diag[kf.D_MIN_GAP] = gap
+        kf.note_closest(closest, i, j, gap)
         if gap < 0.0:
             n_contacts += 1
-            fnx, fny, fnz = _contact_row(
-                row, k, i, j, -gap, params, flags, stretch, touching, active, diag
-            )
+            fnx, fny, fnz = _contact_row(row, k, i, j, -gap, params, flags, stretch, touching, diag)
             touching[k] = 1
         else:
             if use_friction and touching[k] != 0:
@@ -151,13 +150,11 @@ def _reset_row(row, nx, ny, nz, gap, offset):
 
 
 @nb.njit(cache=True, inline="always")
-def _contact_row(row, k, i, j, overlap, params, flags, stretch, touching, active, diag):
+def _contact_row(row, k, i, j, overlap, params, flags, stretch, touching, diag):
     """Diagnostics and explicit spring forces of a touching pair's row; returns the normal
     spring force on i (the tangential one goes to A_FT). New contacts start unstretched; the
     stretch of an old one is projected onto the current tangent plane. (Arrays, not the state
     tuples, per pair: taking an array out of a tuple costs a reference count.)"""
-    active[i] = 1
-    active[j] = 1
     kf.record_overlap(diag, i, j, overlap, params)
     fnx = 0.0
     fny = 0.0

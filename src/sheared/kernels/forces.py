@@ -45,8 +45,11 @@ __all__ = ["COMPONENTS", "CONTRIBUTIONS", "STORES"]
     P_LARGE_OVERLAP,
     P_OVERLAP_LIMIT,
     P_LUB_TAPER,  # width (a_1), centred on h_outer, of the lubrication taper (0: a jump)
-) = range(11)
-N_PARAMS = 11
+    # Verlet: the gap below which its dt is unstable for a closing pair (-inf: none; see
+    # dimensionless.verlet_unstable_gap)
+    P_UNSTABLE_GAP,
+) = range(12)
+N_PARAMS = 12
 
 # Interaction flag bits.
 USE_LUBRICATION = 1
@@ -94,6 +97,7 @@ STATUS_OK = 0
 STATUS_OVERLAP = 1
 STATUS_NONFINITE = 2
 STATUS_NEIGHBOUR_OVERFLOW = 3
+STATUS_UNSTABLE_STEP = 6  # (4 and 5: stage.py)
 
 
 def new_diagnostics() -> np.ndarray:
@@ -139,11 +143,14 @@ def record_overlap(diag, i, j, overlap, params):
 
 
 @nb.njit(cache=True, inline="always")
-def _mark_touching(diag, active, i, j, overlap, params):
-    """Flag spheres i and j as in contact, then :func:`record_overlap` (returned)."""
-    active[i] = 1
-    active[j] = 1
-    return record_overlap(diag, i, j, overlap, params)
+def note_closest(closest, i, j, gap):
+    """Lower the smallest gap seen by spheres i and j (``closest``, per sphere, a_1) to
+    ``gap``: the per-period record that any contact threshold (h < 0, h_inner, eps) is read
+    from afterwards."""
+    if gap < closest[i]:
+        closest[i] = gap
+    if gap < closest[j]:
+        closest[j] = gap
 
 
 @nb.njit(cache=True, inline="always")
@@ -351,7 +358,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
     radius, species, lub_table, params, flags = model  # layout.MODEL_FIELDS
     pairs, n_pairs, stretch, touching = pair_history(plist)
     force, torque, stress = out  # layout.FORCE_OUT_FIELDS
-    diag, active, _, _ = tally  # layout.TALLY_FIELDS
+    diag, closest, _, _ = tally  # layout.TALLY_FIELDS
     shift, u_shift, _ = flow
     box = params[P_BOX]
     h_outer = params[P_H_OUTER]
@@ -373,6 +380,12 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
             continue
         if gap < diag[D_MIN_GAP]:
             diag[D_MIN_GAP] = gap
+        note_closest(closest, i, j, gap)
+        if gap < params[P_UNSTABLE_GAP] and diag[D_BAD_I] < 0:
+            diag[D_BAD_I] = i
+            diag[D_BAD_J] = j
+            diag[D_BAD_VALUE] = gap
+            status = STATUS_UNSTABLE_STEP
         nx, ny, nz = dx / dist, dy / dist, dz / dist
         geom = (nx, ny, nz, dx, dy, dz)
         du[0] = vel[i, 0] - (vel[j, 0] + image * u_shift)
@@ -390,7 +403,7 @@ def _pair_forces(pos, vel, spin, model, plist, flow, dt, want_stress, out, tally
         if gap < 0.0:
             overlap = -gap
             n_contacts += 1
-            if _mark_touching(diag, active, i, j, overlap, params):
+            if record_overlap(diag, i, j, overlap, params):
                 status = STATUS_OVERLAP
             if (flags & USE_CONTACT) != 0:
                 xi = _contact(

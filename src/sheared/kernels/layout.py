@@ -52,8 +52,8 @@ L_STRAIN_SINCE_BUILD, L_N_BUILDS = range(2)
 #: What a sample accumulates (``tally`` tuple): diagnostics (forces.N_DIAG), per-sphere
 #: contact flags (N,) int8, energy integrals (forces.N_ENERGY) and integrator statistics
 #: (implicit.N_ISTAT; unused by the Verlet scheme).
-TALLY_FIELDS = ("diag", "active", "energy", "stats")
-T_DIAG, T_ACTIVE, T_ENERGY, T_STATS = range(len(TALLY_FIELDS))
+TALLY_FIELDS = ("diag", "closest", "energy", "stats")
+T_DIAG, T_CLOSEST, T_ENERGY, T_STATS = range(len(TALLY_FIELDS))
 
 #: Output of the force kernel (``out`` tuple): force (N, 3), torque (N, 3), stress (4, 6).
 FORCE_OUT_FIELDS = ("force", "torque", "stress")
