@@ -14,8 +14,9 @@ trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubri
   period over the span (stated in the result as ``cpu_s_brute_basis``);
 * at Sr = 100, the fast method over the span at several tolerances: cost against error (figure).
 
-Usage: NUMBA_NUM_THREADS=1 python benchmarks/long_runs.py [--quick]
-Writes results/benchmarks/long_runs.{json,pdf,png}.
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/long_runs.py [--quick] [--phi 0.4]
+  [--cases Sr:span:long,...] [--name long_runs]
+Writes results/benchmarks/<name>.{json,pdf,png}.
 """
 
 from __future__ import annotations
@@ -57,9 +58,10 @@ def trapezoidal_integrator(skipping: dict | None) -> dict:
     return integrator
 
 
-def run_case(sr, periods: int, skipping: dict | None) -> dict:
-    """One run; its CPU time and per-period series."""
-    config = seed_run_config(sr, GAMMA0, periods, trapezoidal_integrator(skipping), PER_PERIOD)
+def run_case(sr, periods: int, skipping: dict | None, phi: float = 0.4) -> dict:
+    """One run from the authors' seed at ``phi``; its CPU time and per-period series."""
+    integrator = trapezoidal_integrator(skipping)
+    config = seed_run_config(sr, GAMMA0, periods, integrator, PER_PERIOD, phi)
     config["lubrication_taper"] = 0.02
     cpu, ds = timed_run(config)
     sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods
@@ -121,12 +123,20 @@ def main() -> None:
     parser.add_argument("--horizon", type=int, default=10000, help="Sr = inf fast run length")
     parser.add_argument("--tolerances", type=float, nargs="+", default=[1e-6, 1e-4, 1e-3])
     parser.add_argument("--quick", action="store_true", help="short spans (a smoke test)")
+    parser.add_argument("--phi", type=float, choices=[0.4, 0.5], default=0.4, help="seed's phi")
+    parser.add_argument(
+        "--cases",
+        default=None,
+        help="Sr:span:long,... (Sr may be inf; long 0 = no fast-only long run); default "
+        "inf:SPAN:HORIZON,100:SPAN:LONG,1:SPAN_ACTIVE:0",
+    )
+    parser.add_argument("--name", default="long_runs", help="result file name")
     parser.add_argument(
         "--figure-only", action="store_true", help="redraw the figure from long_runs.json"
     )
     args = parser.parse_args()
     if args.figure_only:
-        figure(json.loads((RESULTS / "long_runs.json").read_text())["cases"])
+        figure(json.loads((RESULTS / f"{args.name}.json").read_text())["cases"], args.name)
         return
     if args.quick:
         args.span, args.span_active, args.long, args.horizon = 20, 20, 100, 200
@@ -135,16 +145,20 @@ def main() -> None:
     skipping = {"enabled": True}
     wall0 = time.time()
     cases = []
-    for sr, span, long in (
-        ("inf", args.span, args.horizon),
-        (100.0, args.span, args.long),
-        (1.0, args.span_active, 0),
-    ):
-        brute = run_case(sr, span, None)
-        fast = run_case(sr, span, skipping)
+    if args.cases is None:
+        specs = [("inf", args.span, args.horizon), (100.0, args.span, args.long)]
+        specs.append((1.0, args.span_active, 0))
+    else:
+        specs = []
+        for spec in args.cases.split(","):
+            sr_s, span_s, long_s = spec.split(":")
+            specs.append(("inf" if sr_s == "inf" else float(sr_s), int(span_s), int(long_s)))
+    for sr, span, long in specs:
+        brute = run_case(sr, span, None, args.phi)
+        fast = run_case(sr, span, skipping, args.phi)
         case = {
             "Sr": sr,
-            "phi": 0.4,
+            "phi": args.phi,
             "N": 500,
             "periods": span,
             "cpu_s_brute": brute["cpu_s"],
@@ -165,7 +179,7 @@ def main() -> None:
             "min_gap_brute": brute["min_gap"],
         }
         if long:
-            run = run_case(sr, long, skipping)
+            run = run_case(sr, long, skipping, args.phi)
             case["long"] = {
                 "periods": long,
                 "cpu_s_fast": run["cpu_s"],
@@ -193,7 +207,7 @@ def main() -> None:
             sweep = []
             for tol in args.tolerances:
                 s = {"enabled": True, "tolerance": tol}
-                r = run_case(sr, span, s)
+                r = run_case(sr, span, s, args.phi)
                 sweep.append({"tolerance": tol, "cpu_s": r["cpu_s"], **compare(brute, r)})
             default = trapezoidal_integrator(skipping)["period_skipping"]
             sweep.append(
@@ -212,7 +226,7 @@ def main() -> None:
     payload = {
         "description": __doc__.splitlines()[0],
         "settings": {
-            "seed": "authors' phi = 0.40, N = 500",
+            "seed": f"authors' phi = {args.phi:.2f}, N = 500",
             "gamma0": GAMMA0,
             "samples_per_period": PER_PERIOD,
             "integrator": trapezoidal_integrator(skipping),
@@ -223,11 +237,11 @@ def main() -> None:
         "wall_s": time.time() - wall0,
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
     }
-    write_result("long_runs", payload)
-    figure(cases)
+    write_result(args.name, payload)
+    figure(cases, args.name)
 
 
-def figure(cases: list[dict]) -> None:
+def figure(cases: list[dict], name: str = "long_runs") -> None:
     """Cost per period against the error of eta' per simulated period, one point per case (and
     per tolerance of the sweep), brute force's cost beside each."""
     import matplotlib.pyplot as plt
@@ -235,10 +249,10 @@ def figure(cases: list[dict]) -> None:
     from sheared.figures.style import use_style
 
     with use_style():
-        _draw(plt, cases)
+        _draw(plt, cases, name)
 
 
-def _draw(plt, cases: list[dict]) -> None:
+def _draw(plt, cases: list[dict], name: str) -> None:
     fig, ax = plt.subplots(1, 2, figsize=(7.0, 3.0))
     for i, case in enumerate(cases):
         colour = f"C{i}"
@@ -267,7 +281,7 @@ def _draw(plt, cases: list[dict]) -> None:
     ax[1].set_title("o: span; square: long run's cost at the span's error", fontsize=7)
     ax[0].legend(fontsize=6)
     fig.tight_layout()
-    save_plot(fig, "long_runs")
+    save_plot(fig, name)
 
 
 if __name__ == "__main__":

@@ -9,8 +9,8 @@ seed itself and after --strain strain units of steady shear at the same Hamaker 
 first contact period, f_a over the last half and eta'.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/pre_shear.py [--periods 100] [--sr 10 1]
-  [--strain 3]
-Writes results/benchmarks/pre_shear.json.
+  [--strain 3] [--N 500] [--name pre_shear]
+Writes results/benchmarks/<name>.json.
 """
 
 from __future__ import annotations
@@ -28,16 +28,22 @@ def main() -> None:
     parser.add_argument("--periods", type=int, default=100)
     parser.add_argument("--sr", type=float, nargs="+", default=[10.0, 1.0])
     parser.add_argument("--strain", type=int, default=3, help="pre-shear strain (whole units)")
+    parser.add_argument(
+        "--N", type=int, default=500, help="500: the authors' seed; else a random packing of N"
+    )
+    parser.add_argument("--name", default="pre_shear", help="result file name")
     args = parser.parse_args()
     warm_up()
     runs = []
     for sr in ["inf", *[f"{v:g}" for v in args.sr]]:
         for strain in (0, args.strain):
             value = "inf" if sr == "inf" else float(sr)
-            config = seed_run_config(value, GAMMA0, args.periods, overdamped(), SAMPLES, 0.4)
+            config = seed_run_config(
+                value, GAMMA0, args.periods, overdamped(), SAMPLES, 0.4, args.N
+            )
             config["lubrication_taper"] = 0.02
             config["initial"]["pre_shear_strain"] = strain
-            tag = f"Sr{sr}_pre{strain}_P{args.periods}"
+            tag = f"Sr{sr}_pre{strain}_P{args.periods}" + (f"_N{args.N}" if args.N != 500 else "")
             ds, cpu = run_or_reuse(RUNS, tag, config)
             row = summarise(ds, "pre-sheared" if strain else "fresh", sr, cpu)
             row["pre_shear_strain"] = strain
@@ -49,10 +55,12 @@ def main() -> None:
                 flush=True,
             )
     write_result(
-        "pre_shear",
+        args.name,
         {
             "description": __doc__.splitlines()[0],
             "phi": 0.4,
+            "N": args.N,
+            "packing": "authors' seed" if args.N == 500 else "random, seed 2, min gap 0.01",
             "gamma0": GAMMA0,
             "pre_shear_strain": args.strain,
             "runs": runs,
