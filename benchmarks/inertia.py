@@ -183,6 +183,9 @@ def main() -> None:
                 "relative_error": compared["relative_error"][key],
                 "target": target,
                 "within_target": compared["relative_error"][key] <= target,
+                # a quantity that is zero in both runs (no contact in either) agrees trivially:
+                # it is not a test of the scheme
+                "tested": not (reference[key] == 0 and compared[key] == 0),
             }
             for key, target in TARGETS.items()
         ]
