@@ -78,6 +78,13 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   compare: data/simulations/run_length_N500.json  # committed N = 500 benchmark copy ("" for none)
   authors_periods: 5000         # the authors' run length (~4,800-5,700 periods, issue 13)
 
+protocol_effects:               # "What sets Sr_c": inertia and pre-shear, from committed benchmark
+                                #   results (data/simulations/README.md; "" = not measured)
+  inertia: data/simulations/inertia_onset_long.json  # benchmarks/inertia_onset.py (final:
+                                #   data/simulations/inertia_long_N100.json)
+  pre_shear: data/simulations/pre_shear_partial.json  # benchmarks/pre_shear.py, or this
+                                #   partial hand-made copy
+
 figures:
   formats: [pdf, png]           # written for every figure
   dpi: 200                      # PNG resolution

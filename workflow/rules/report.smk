@@ -13,6 +13,7 @@ rule numbers:
         phase_diagram=rules.phase_diagram.output[0],
         budget=rules.stress_budget.output[0],
         run_length=rules.run_length.output[0],
+        protocol_effects=rules.protocol_effects.output[0],
         figures=rules.figures.input,
         # the claims' rules and tolerances: editing them re-decides the statuses
         code=REPORT_CODE,
@@ -36,6 +37,7 @@ rule numbers:
         "sheared numbers --rheology {input.rheology:q} --microstructure {input.microstructure:q}"
         " --hamaker {input.hamaker:q} --phase-diagram {input.phase_diagram:q}"
         " --budget {input.budget:q} --run-length {input.run_length:q}"
+        " --protocol-effects {input.protocol_effects:q}"
         " --figures {input.figures:q}"
         " --config-json {params.config:q} --reference-config-json {params.reference:q}"
         " -o {output.tex:q} --claims-csv {output.claims:q}"

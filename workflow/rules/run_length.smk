@@ -84,3 +84,39 @@ rule run_length:
         "sheared run-length {input.onsets:q} {params.compare} --default-periods"
         " {params.default_periods} --authors-periods {params.authors_periods} --gamma0-ref"
         " {params.gamma0_ref} -o {output:q} > {log:q} 2>&1"
+
+
+# What inertia and pre-shear change in the onset (report, "What sets Sr_c"; issue 13): the
+# measurements take hours at N = 500, so the workflow reads committed copies of the benchmark
+# results named by protocol_effects.inertia / .pre_shear (data/simulations/, relative to the
+# workflow folder; "" = not measured) and writes their numbers as one product.
+PROTOCOL_EFFECTS = {
+    key: str(Path(workflow.basedir) / path)
+    for key, path in config["protocol_effects"].items()
+    if path
+}
+
+
+rule protocol_effects:
+    input:
+        measured=list(PROTOCOL_EFFECTS.values()),
+        code=WORKFLOW_ANALYSIS_CODE,
+    output:
+        f"{FITS_DIR}/protocol_effects.nc",
+    params:
+        files=" ".join(
+            f"--{key.replace('_', '-')} {shlex.quote(path)}"
+            for key, path in PROTOCOL_EFFECTS.items()
+        ),
+    log:
+        f"{RESULTS}/logs/protocol_effects.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/rules/protocol_effects.tsv"
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        SHEARED_ENV
+    shell:
+        "sheared protocol-effects {params.files} -o {output:q} > {log:q} 2>&1"

@@ -315,6 +315,30 @@ properties:
         description: The authors' run length (periods) for the claim "Sr_c at the authors' run length".
         default: 5000
 
+  protocol_effects:
+    type: object
+    additionalProperties: false
+    description: >
+      What inertia and pre-shear change in the attraction onset (report, "What sets Sr_c";
+      issue 13): committed benchmark results read by the rule protocol_effects, not runs of
+      the workflow. Paths are relative to the workflow folder; "" for not measured.
+    default: {}
+    properties:
+      inertia:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]*$"
+        description: >
+          Result file of benchmarks/inertia_onset.py (inertial against overdamped runs per
+          Sr; "" for none).
+        default: data/simulations/inertia_onset_long.json
+      pre_shear:
+        type: string
+        pattern: "^[A-Za-z0-9_./-]*$"
+        description: >
+          Result file of benchmarks/pre_shear.py, or the hand-made partial copy (fresh
+          against pre-sheared starts per Sr; "" for none).
+        default: data/simulations/pre_shear_partial.json
+
   figures:
     type: object
     additionalProperties: false

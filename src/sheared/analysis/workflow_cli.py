@@ -9,7 +9,9 @@
   (:mod:`sheared.analysis.hamaker_product`);
 * ``sheared phase-diagram``: Fig. 5's critical amplitudes, regimes and reversible window
   (:mod:`sheared.analysis.phase_diagram_product`);
-* ``sheared cluster-snapshot``: Fig. 4d's clusters of one run (:mod:`sheared.analysis.snapshot`).
+* ``sheared cluster-snapshot``: Fig. 4d's clusters of one run (:mod:`sheared.analysis.snapshot`);
+* ``sheared protocol-effects``: what inertia and pre-shear change in the attraction onset, from
+  committed benchmark results (:mod:`sheared.analysis.protocol_effects`).
 
 Every output is netCDF with the provenance attributes of
 :func:`sheared.provenance.global_attributes`; its ``config_json`` holds the command's settings
@@ -192,6 +194,19 @@ def _cmd_cluster_snapshot(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_protocol_effects(args: argparse.Namespace) -> int:
+    from sheared.analysis.protocol_effects import protocol_effects_product
+
+    product = protocol_effects_product(args.inertia, args.pre_shear)
+    inputs = [p for p in (args.inertia, args.pre_shear) if p]
+    settings = {"inertia": str(args.inertia or ""), "pre_shear": str(args.pre_shear or "")}
+    _write(product, args.output, settings, inputs)
+    for tag in ("inertia", "pre_shear"):
+        path = product.attrs.get(f"{tag}_file") or "not given"
+        print(f"{tag}: {path}")
+    return 0
+
+
 def _guard(func):
     """Bad input ends the command with status 2 and the reason on stderr."""
 
@@ -206,7 +221,8 @@ def _guard(func):
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``aggregate``, ``fit``, ``hamaker``, ``phase-diagram`` and ``cluster-snapshot``."""
+    """Add ``aggregate``, ``fit``, ``hamaker``, ``run-length``, ``phase-diagram``,
+    ``cluster-snapshot`` and ``protocol-effects``."""
     p = sub.add_parser("aggregate", help="tables over runs from per-run analysis products")
     kinds = p.add_subparsers(dest="kind", metavar="TABLE", required=True)
     q = kinds.add_parser("viscosity", help="oscillatory and steady viscosity tables")
@@ -289,3 +305,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--frame", type=int, default=-1, help="stroboscopic frame (-1: the last)")
     p.add_argument("-o", "--output", type=Path, required=True)
     p.set_defaults(func=_guard(_cmd_cluster_snapshot))
+
+    p = sub.add_parser(
+        "protocol-effects",
+        help="what inertia and pre-shear change in the onset (committed benchmark results)",
+    )
+    p.add_argument(
+        "--inertia", type=Path, help="result of benchmarks/inertia_onset.py (omit: not measured)"
+    )
+    p.add_argument(
+        "--pre-shear",
+        type=Path,
+        help="result of benchmarks/pre_shear.py, or the partial hand-made file (omit: not "
+        "measured)",
+    )
+    p.add_argument("-o", "--output", type=Path, required=True)
+    p.set_defaults(func=_guard(_cmd_protocol_effects))
