@@ -34,6 +34,13 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "length' (not testable without it)",
     )
     p.add_argument(
+        "--protocol-effects",
+        type=Path,
+        metavar="NC",
+        help="protocol-effects product (sheared protocol-effects): the inertia and pre-shear "
+        "numbers (n/a without it)",
+    )
+    p.add_argument(
         "--figures", type=Path, nargs="*", default=[], help="figure files the report shows"
     )
     p.add_argument(
@@ -101,7 +108,7 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
         print(f"sheared numbers: error: --config-json: {exc}", file=sys.stderr)
         return 2
     paths = [args.rheology, args.microstructure, args.hamaker, args.phase_diagram, args.budget]
-    optional = [args.run_length] if args.run_length else []
+    optional = [p for p in (args.run_length, args.protocol_effects) if p]
     missing = [str(p) for p in [*paths, *optional] if not p.is_file()]
     if missing:
         print(f"sheared numbers: error: missing input {missing}", file=sys.stderr)
@@ -123,6 +130,7 @@ def _cmd_numbers(args: argparse.Namespace) -> int:
         *products,
         run_length=xr.load_dataset(args.run_length) if args.run_length else None,
         sr_grid=sr_grid,
+        protocol_effects=xr.load_dataset(args.protocol_effects) if args.protocol_effects else None,
     )
     claims = evaluate_claims(results)
     text = numbers_tex(

@@ -27,7 +27,7 @@ from sheared.report.claims import (
     format_uncertainty,
     format_value,
 )
-from sheared.report.results import Results
+from sheared.report.results import ProtocolResults, ProtocolRun, Results
 from sheared.report.sampling import Sampling, error_factor, sampling_rows
 
 # --------------------------------------------------------------------------------------------
@@ -431,6 +431,200 @@ def sr_c_macros(results: Results) -> list[str]:
     return out
 
 
+def _sr_tex(sr: float) -> str:
+    return r"$\infty$" if math.isinf(sr) else f"{sr:g}"
+
+
+def _first_contact_tex(run: ProtocolRun) -> str:
+    return f"none in {run.periods}" if _missing(run.first_contact) else f"{run.first_contact:.0f}"
+
+
+def _contact_phrase(run: ProtocolRun | None) -> str:
+    """``its first contact in period P`` or ``no contact in M periods`` (``n/a``)."""
+    if run is None:
+        return r"\mbox{n/a}"
+    if _missing(run.first_contact):
+        return f"no contact in {run.periods} periods"
+    return f"its first contact in period {run.first_contact:.0f}"
+
+
+def inertia_verdict(inf: ProtocolRun | None, over: ProtocolRun | None) -> str:
+    """What the Sr = inf runs show about contacts without attraction, in words."""
+    if inf is None:
+        return "no inertial run without attraction was measured"
+    if _missing(inf.first_contact):
+        return "without attraction the inertial run stayed free of contacts too"
+    if over is not None and not _missing(over.first_contact):
+        return "without attraction both schemes made contacts"
+    return "with inertia, contacts come without attraction"
+
+
+def pre_shear_verdict(fresh: ProtocolRun | None, pre: ProtocolRun | None) -> str:
+    """What the Sr = inf runs show about a pre-sheared start, in words ("most": late f_a
+    above one half)."""
+    if pre is None or _missing(pre.active_fraction):
+        return "no pre-sheared run without attraction was measured"
+    share = pre.active_fraction
+    if share > 0.5:
+        words = "most particles of the pre-sheared start are in contact"
+    elif share > 0:
+        words = "some particles of the pre-sheared start are in contact"
+    else:
+        words = "the pre-sheared start is free of contacts"
+    if not _missing(pre.first_contact) and pre.first_contact == 1:
+        words += " from the first period on"
+    if fresh is not None and share > 0 and _missing(fresh.first_contact):
+        words += ", where the fresh start has none"
+    return words
+
+
+def _ratio(x: float) -> str:
+    """Three significant digits (scientific outside [1e-3, 1e5)); ``n/a`` when missing."""
+    return tex_number(format_value(x))
+
+
+def _two(x: float) -> str:
+    from sheared.report.claims import format_two
+
+    return tex_number(format_two(x))
+
+
+def _span(values: Sequence[float], fmt: Any = "{:g}".format) -> str:
+    """``a`` if all values are equal, else ``min--max``; ``n/a`` if there are none."""
+    if not values:
+        return r"\mbox{n/a}"
+    lo, hi = fmt(min(values)), fmt(max(values))
+    return lo if lo == hi else f"{lo}--{hi}"
+
+
+def inertia_table_tex(runs: Sequence[ProtocolRun]) -> str:
+    """A ``tabular`` of the inertia runs, one row per (scheme, Sr): first contact, late f_a
+    and D with their ratios to the Sr = inf run of the same scheme, eta''."""
+    if not runs:
+        return r"\mbox{n/a}"
+    header = [
+        r"\textbf{scheme}",
+        r"\textbf{Sr}",
+        r"\textbf{first contact}",
+        r"$f_a$",
+        r"$f_a/f_a^\infty$",
+        r"$D$ ($a_1^2$/period)",
+        r"$D/D^\infty$",
+        r"$\eta''$",
+    ]
+    rows = [
+        [
+            tex_escape(r.name),
+            _sr_tex(r.sr),
+            _first_contact_tex(r),
+            _two(r.active_fraction),
+            _ratio(r.active_fraction_ratio),
+            _two(r.diffusivity),
+            _ratio(r.diffusivity_ratio),
+            _two(r.eta_double_prime),
+        ]
+        for r in runs
+    ]
+    return _tabular("llrrrrrr", header, rows)
+
+
+def pre_shear_table_tex(runs: Sequence[ProtocolRun]) -> str:
+    """A ``tabular`` of the pre-shear runs, one row per (Sr, start): pre-shear strain, periods
+    simulated, first contact and late f_a."""
+    if not runs:
+        return r"\mbox{n/a}"
+    header = [
+        r"\textbf{Sr}",
+        r"\textbf{start}",
+        r"\textbf{pre-shear strain}",
+        r"\textbf{periods}",
+        r"\textbf{first contact}",
+        r"$f_a$",
+    ]
+    order = sorted(runs, key=lambda r: (-r.sr, r.pre_shear_strain))
+    rows = [
+        [
+            _sr_tex(r.sr),
+            tex_escape(r.name),
+            f"{r.pre_shear_strain:g}",
+            str(r.periods),
+            _first_contact_tex(r),
+            _two(r.active_fraction),
+        ]
+        for r in order
+    ]
+    return _tabular("llrrrr", header, rows)
+
+
+def protocol_macros(p: ProtocolResults | None) -> list[str]:
+    """The inertia (``NumInertia*``, ``NumOverdamped*``, ``RunInertiaTable``) and pre-shear
+    (``NumPreShear*``, ``RunPreShearTable``) numbers of the report; every macro exists,
+    ``n/a`` where a measurement is absent."""
+    p = p or ProtocolResults()
+    na = r"\mbox{n/a}"
+    inertial = [r for r in p.inertia if r.name == "inertial"]
+    finite = [r for r in inertial if math.isfinite(r.sr)]
+
+    def control(runs: Sequence[ProtocolRun], name: str) -> ProtocolRun | None:
+        return next((r for r in runs if r.name == name and math.isinf(r.sr)), None)
+
+    inf = control(p.inertia, "inertial")
+    over = control(p.inertia, "overdamped")
+    contacts = [r.first_contact for r in inertial if not _missing(r.first_contact)]
+    fa_ratios = [r.active_fraction_ratio for r in finite if not _missing(r.active_fraction_ratio)]
+    d_ratios = [r.diffusivity_ratio for r in finite if not _missing(r.diffusivity_ratio)]
+    out = [
+        _macro("NumInertiaSt", f"{p.inertia_st:g}" if not _missing(p.inertia_st) else na),
+        _macro("NumInertiaN", f"{p.inertia_n:g}" if not _missing(p.inertia_n) else na),
+        _macro("NumInertiaPeriods", _span([r.periods for r in inertial])),
+        _macro("NumInertiaRuns", str(len(inertial))),
+        _macro("NumInertiaRunsContact", str(len(contacts))),
+        _macro("NumInertiaFirstContactMin", f"{min(contacts):.0f}" if contacts else na),
+        _macro("NumInertiaFirstContactMax", f"{max(contacts):.0f}" if contacts else na),
+        _macro("NumInertiaFirstContactInf", _contact_phrase(inf)),
+        _macro("NumInertiaSrMin", f"{min(r.sr for r in finite):g}" if finite else na),
+        _macro("NumInertiaSrMax", f"{max(r.sr for r in finite):g}" if finite else na),
+        _macro("NumInertiaFaInf", _two(inf.active_fraction) if inf else na),
+        _macro("NumInertiaDinf", _two(inf.diffusivity) if inf else na),
+        _macro("NumInertiaEtaDoublePrime", _two(inf.eta_double_prime) if inf else na),
+        _macro("NumOverdampedDinf", _two(over.diffusivity) if over else na),
+        _macro("NumOverdampedEtaDoublePrime", _two(over.eta_double_prime) if over else na),
+        _macro("NumOverdampedFirstContactInf", _contact_phrase(over)),
+        _macro("RunInertiaVerdict", inertia_verdict(inf, over)),
+        _macro("NumInertiaFaRatioMin", _ratio(min(fa_ratios)) if fa_ratios else na),
+        _macro("NumInertiaFaRatioMax", _ratio(max(fa_ratios)) if fa_ratios else na),
+        _macro("NumInertiaDRatioMin", _ratio(min(d_ratios)) if d_ratios else na),
+        _macro("NumInertiaDRatioMax", _ratio(max(d_ratios)) if d_ratios else na),
+        _macro("RunInertiaTable", inertia_table_tex(p.inertia)),
+    ]
+    fresh = control(p.pre_shear, "fresh")
+    pre = control(p.pre_shear, "pre-sheared")
+    srs = sorted({r.sr for r in p.pre_shear}, reverse=True)
+    note = {
+        "": "not measured",
+        "partial": "a partial record (the benchmark stopped for time; the quantities it did "
+        "not record are n/a)",
+        "pre_shear.py": "the benchmark's result",
+    }.get(p.pre_shear_format, tex_escape(p.pre_shear_format))
+    out += [
+        _macro(
+            "NumPreShearStrain",
+            f"{p.pre_shear_strain:g}" if not _missing(p.pre_shear_strain) else na,
+        ),
+        _macro("NumPreShearN", f"{p.pre_shear_n:g}" if not _missing(p.pre_shear_n) else na),
+        _macro("NumPreShearSr", ", ".join(_sr_tex(x) for x in srs) if srs else na),
+        _macro("NumPreShearFaFreshInf", _two(fresh.active_fraction) if fresh else na),
+        _macro("NumPreShearFaPreInf", _two(pre.active_fraction) if pre else na),
+        _macro("NumPreShearFirstContactFreshInf", _contact_phrase(fresh)),
+        _macro("NumPreShearFirstContactPreInf", _contact_phrase(pre)),
+        _macro("RunPreShearVerdict", pre_shear_verdict(fresh, pre)),
+        _macro("NumPreShearPeriodsPreInf", str(pre.periods) if pre else na),
+        _macro("RunPreShearRecord", note),
+        _macro("RunPreShearTable", pre_shear_table_tex(p.pre_shear)),
+    ]
+    return out
+
+
 def numbers_tex(
     claims: Sequence[Claim],
     results: Results,
@@ -508,6 +702,7 @@ def numbers_tex(
         _macro("NumRunsContactFromStart", str(sum(_missing(f) for f, _, _ in onsets))),
         _macro("NumRunsContactTabled", str(len(results.contact_onset))),
     ]
+    out += protocol_macros(results.protocol_effects)
     out.append(_macro("ClaimsTable", claims_table_tex(claims, results)))
     out.append(_macro("ClaimsReasons", claims_reasons_tex(claims, results)))
     return "\n".join(out) + "\n"

@@ -57,6 +57,8 @@ class Results:
     sr_grid: tuple[float, ...] = ()
     #: the run-length analysis (sheared run-length; Fig. 6): None when not given
     run_length: RunLengthResults | None = None
+    #: what inertia and pre-shear change (sheared protocol-effects): None when not given
+    protocol_effects: ProtocolResults | None = None
     notes: dict[str, str] = field(default_factory=dict)
 
 
@@ -106,6 +108,81 @@ class RunLengthResults:
     #: N of the fitted and of the comparison runs
     n_fitted: tuple[int, ...] = ()
     n_compare: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class ProtocolRun:
+    """One run of the inertia or pre-shear measurements (NaN = not recorded; Sr = inf: no
+    attraction; first_contact NaN: no contact in the run)."""
+
+    name: str
+    sr: float
+    periods: int
+    first_contact: float = math.nan
+    active_fraction: float = math.nan
+    diffusivity: float = math.nan
+    diffusivity_ratio: float = math.nan
+    active_fraction_ratio: float = math.nan
+    eta_double_prime: float = math.nan
+    pre_shear_strain: float = math.nan
+
+
+@dataclass
+class ProtocolResults:
+    """The inertia runs (inertial and overdamped schemes) and the pre-shear runs (fresh and
+    pre-sheared starts) of ``sheared protocol-effects``; empty lists when not measured."""
+
+    inertia: list[ProtocolRun] = field(default_factory=list)
+    inertia_st: float = math.nan
+    inertia_n: float = math.nan
+    pre_shear: list[ProtocolRun] = field(default_factory=list)
+    pre_shear_strain: float = math.nan
+    pre_shear_n: float = math.nan
+    #: "pre_shear.py" or "partial" (the hand-made file), "" when not measured
+    pre_shear_format: str = ""
+
+
+def extract_protocol_effects(ds: xr.Dataset) -> ProtocolResults:
+    """The numbers of the protocol-effects product (``sheared protocol-effects``)."""
+    out = ProtocolResults()
+    for dim, prefix, label in (
+        ("inertia_run", "", "scheme"),
+        ("pre_shear_run", "pre_shear_", "pre_shear_state"),
+    ):
+        if dim not in ds.dims:
+            continue
+        runs = []
+        for k in range(ds.sizes[dim]):
+
+            def value(name: str, k: int = k, prefix: str = prefix) -> float:
+                return float(ds[f"{prefix}{name}"].values[k])
+
+            runs.append(
+                ProtocolRun(
+                    name=str(ds[label].values[k]),
+                    sr=value("Sr"),
+                    periods=int(value("periods")),
+                    first_contact=value("first_contact_period"),
+                    active_fraction=value("active_fraction_late"),
+                    diffusivity=value("diffusivity_late"),
+                    diffusivity_ratio=value("diffusivity_ratio"),
+                    active_fraction_ratio=value("active_fraction_ratio"),
+                    eta_double_prime=value("eta_double_prime_late"),
+                    pre_shear_strain=float(ds["pre_shear_run_strain"].values[k])
+                    if prefix
+                    else math.nan,
+                )
+            )
+        if prefix:
+            out.pre_shear = runs
+        else:
+            out.inertia = runs
+    out.inertia_st = _f(ds, "inertia_St")
+    out.inertia_n = _f(ds, "inertia_N")
+    out.pre_shear_strain = _f(ds, "pre_shear_strain")
+    out.pre_shear_n = _f(ds, "pre_shear_N")
+    out.pre_shear_format = str(ds.attrs.get("pre_shear_format", "")) if out.pre_shear else ""
+    return out
 
 
 def extract_run_length(ds: xr.Dataset) -> RunLengthResults:
@@ -182,14 +259,18 @@ def extract_results(
     budget: xr.Dataset,
     run_length: xr.Dataset | None = None,
     sr_grid: tuple[float, ...] = (),
+    protocol_effects: xr.Dataset | None = None,
 ) -> Results:
     """The numbers of the claims from the workflow's products (``sheared fit``,
     ``sheared hamaker``, ``sheared phase-diagram``, ``sheared aggregate budget`` and, when
-    given, ``sheared run-length``); ``sr_grid`` is the oscillatory sweep's Sr."""
+    given, ``sheared run-length`` and ``sheared protocol-effects``); ``sr_grid`` is the
+    oscillatory sweep's Sr."""
     r = Results()
     r.sr_grid = tuple(float(x) for x in sr_grid)
     if run_length is not None:
         r.run_length = extract_run_length(run_length)
+    if protocol_effects is not None:
+        r.protocol_effects = extract_protocol_effects(protocol_effects)
     r.sr_c = _f(rheology, "Sr_c")
     r.sr_c_log10_se = _f(rheology, "Sr_c_log10_se")
     r.sr_c_used = _f(rheology, "Sr_c_used")
