@@ -34,6 +34,7 @@ WORKFLOW_CLI_RULES = (
     "phase_diagram",
     "cluster_snapshot",
     "run_length",
+    "protocol_effects",
 )
 #: They and everything downstream of them.
 FITS_AND_DOWNSTREAM = {

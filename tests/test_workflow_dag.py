@@ -108,6 +108,7 @@ ALL_STAGES = {
     "cluster_snapshot",
     "onset_run",
     "run_length",
+    "protocol_effects",
     *(f"figure:{name}" for name in FIGURES),
     "contact_sheet",
     "numbers",
@@ -200,7 +201,8 @@ def test_adding_a_sweep_point_reruns_only_the_new_runs_and_downstream(ci_copy):
     assert set(runs) == new
     assert rules["simulate"] == rules["analyse_run"] == len(new)
     # downstream of the new runs; the packings, the experiments, Fig. 1, the snapshot
-    # (of the smallest Sr) and the run-length analysis (its own runs, Fig. 6) are not
+    # (of the smallest Sr), the run-length analysis (its own runs, Fig. 6) and the protocol
+    # effects (committed benchmark results) are not
     assert set(rules) == ALL_STAGES - {
         "packing",
         "ingest_experiments",
@@ -208,6 +210,7 @@ def test_adding_a_sweep_point_reruns_only_the_new_runs_and_downstream(ci_copy):
         "cluster_snapshot",
         "onset_run",
         "run_length",
+        "protocol_effects",
         "figure:fig6",
     }
 
