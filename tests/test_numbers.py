@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import csv
+import json
 import math
 import re
 from dataclasses import replace
+from pathlib import Path
 
 import pytest
 
@@ -328,8 +330,26 @@ def test_numbers_cli_on_the_synthetic_sweep(products, tmp_path, capsys):
         ("budget", "budget"),
     ):
         argv += [f"--{key}", str(products[name])]
+    # the committed inertia and pre-shear results the default config names (protocol_effects)
+    from sheared.analysis.protocol_effects import protocol_effects_product
+    from sheared.config import load_yaml
+    from sheared.netcdf import write_dataset
+
+    repo = Path(__file__).resolve().parents[1]
+    files = {k: repo / v for k, v in load_yaml(repo / "config.yaml")["protocol_effects"].items()}
+    protocol = write_dataset(
+        protocol_effects_product(files["inertia"], files["pre_shear"]),
+        tmp_path / "protocol_effects.nc",
+    )
+    argv += ["--protocol-effects", str(protocol)]
     assert main(argv) == 0
     macros = _macros(out.read_text())
+    inertia = json.loads(files["inertia"].read_text())
+    inertial = [r for r in inertia["runs"] if r["name"] == "inertial"]
+    assert macros["NumInertiaRuns"] == str(len(inertial))
+    assert macros["NumInertiaSt"] == f"{inertia['St']:g}"
+    partial = "runs" not in json.loads(files["pre_shear"].read_text())
+    assert macros["RunPreShearRecord"].startswith("a partial" if partial else "the benchmark")
     # the shipped experiments are synthetic: the claims resting on them are not testable
     assert macros["ClaimHamakerStatus"] == NOT_TESTABLE
     assert "synthetic" in macros["ClaimHamakerReason"]
