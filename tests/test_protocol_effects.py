@@ -289,7 +289,7 @@ def test_macros_from_the_product(tmp_path):
     assert "overdamped & 10 & 7 &" in table[3]
     assert r"\ensuremath{4.00\times10^{7}}" in table[3] and r"\mbox{n/a}" in table[3]
     assert m["NumPreShearStrain"] == "3" and m["NumPreShearN"] == "100"
-    assert m["NumPreShearSr"] == r"$\infty$, 10"
+    assert m["NumPreShearSr"] == r"\ensuremath{\infty}, 10"
     assert m["NumPreShearFaPreInf"] == "0.60" and m["NumPreShearFaFreshInf"] == "0"
     assert m["NumPreShearFirstContactFreshInf"] == "no contact in 8 periods"
     assert m["RunPreShearVerdict"] == (
@@ -299,7 +299,8 @@ def test_macros_from_the_product(tmp_path):
     assert m["RunPreShearRecord"] == "the benchmark's result"
     rows = m["RunPreShearTable"].split(r"\tabularnewline")[1:-1]
     # Sr = inf first, fresh before pre-sheared
-    assert len(rows) == 4 and rows[0].endswith(r"$\infty$ & fresh & 0 & 8 & none in 8 & 0")
+    assert len(rows) == 4
+    assert rows[0].endswith(r"\ensuremath{\infty} & fresh & 0 & 8 & none in 8 & 0")
     assert rows[3].endswith("10 & pre-sheared & 3 & 8 & 1 & 0.90")
 
 
@@ -323,6 +324,7 @@ def test_macros_follow_the_data(tmp_path):
     empty = macros(protocol_macros(None))
     assert empty["NumInertiaSt"] == r"\mbox{n/a}" and empty["RunInertiaTable"] == r"\mbox{n/a}"
     assert empty["RunPreShearRecord"] == "not measured"
+    assert empty["NumOverdampedFirstContactInf"] == "not in this record"
     assert set(empty) == set(m)
 
 

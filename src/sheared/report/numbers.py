@@ -432,7 +432,7 @@ def sr_c_macros(results: Results) -> list[str]:
 
 
 def _sr_tex(sr: float) -> str:
-    return r"$\infty$" if math.isinf(sr) else f"{sr:g}"
+    return r"\ensuremath{\infty}" if math.isinf(sr) else f"{sr:g}"
 
 
 def _first_contact_tex(run: ProtocolRun) -> str:
@@ -440,9 +440,10 @@ def _first_contact_tex(run: ProtocolRun) -> str:
 
 
 def _contact_phrase(run: ProtocolRun | None) -> str:
-    """``its first contact in period P`` or ``no contact in M periods`` (``n/a``)."""
+    """``its first contact in period P``, ``no contact in M periods``, or ``not in this
+    record`` when there is no such run."""
     if run is None:
-        return r"\mbox{n/a}"
+        return "not in this record"
     if _missing(run.first_contact):
         return f"no contact in {run.periods} periods"
     return f"its first contact in period {run.first_contact:.0f}"
@@ -602,8 +603,8 @@ def protocol_macros(p: ProtocolResults | None) -> list[str]:
     srs = sorted({r.sr for r in p.pre_shear}, reverse=True)
     note = {
         "": "not measured",
-        "partial": "a partial record (the benchmark stopped for time; the quantities it did "
-        "not record are n/a)",
+        "partial": "a partial record: the benchmark stopped for time, and the quantities it "
+        "did not record are n/a",
         "pre_shear.py": "the benchmark's result",
     }.get(p.pre_shear_format, tex_escape(p.pre_shear_format))
     out += [
