@@ -163,6 +163,7 @@ def test_inertia_product_known_answers(tmp_path):
 def test_pre_shear_product_known_answers_both_formats(tmp_path):
     ds = protocol_effects_product(None, write(tmp_path, "pre.json", pre_shear_file()))
     assert ds.attrs["pre_shear_format"] == "pre_shear.py"
+    assert ds.attrs["pre_shear_packing"] == "random, seed 2, min gap 0.01"
     assert list(ds["pre_shear_state"].values) == ["fresh", "pre-sheared", "fresh", "pre-sheared"]
     assert list(ds["pre_shear_run_strain"].values) == [0, 3, 0, 3]
     assert float(ds["pre_shear_N"]) == 100 and float(ds["pre_shear_strain"]) == 3

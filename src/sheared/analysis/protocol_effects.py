@@ -399,6 +399,8 @@ def protocol_effects_product(
         else:
             ds, attrs["pre_shear_format"] = pre_shear_dataset(data, source)
             parts.append(ds)
+        # what was run on (the benchmark's words; absent in older files)
+        attrs[f"{tag}_packing"] = str(data.get("packing", "")) or None
     ds = xr.merge(parts, combine_attrs="override") if parts else xr.Dataset()
     return finish(
         ds,
