@@ -1,12 +1,15 @@
 """The implicit-inertia scheme against the reference integrator (velocity Verlet at its
 converged dt) on the quantities inertia produces.
 
-Cases (``--cases`` phi:St:Sr[:N[:taper]]): the authors' seeds (N = 500, mu_c = 0.5) or seeded
-random packings of N spheres, gamma0 = 0.05, ``--periods`` periods (default 20), with the
-authors' lubrication cutoff (a jump at h_outer, taper 0) or a tapered one. The default set:
-the phi = 0.40 seed at St = 0.005, Sr = inf; N = 100 at St = 0.005 with and without the taper,
-and at St = 0.01 with it (a Verlet period costs ~21 s at N = 500 and ~4 s at N = 100, single
-core, idle machine). Per case the reference
+Cases (``--cases`` phi:St:Sr[:N[:taper[:pre]]]): the authors' seeds (N = 500, mu_c = 0.5)
+or seeded random packings of N spheres, gamma0 = 0.05, ``--periods`` periods (default 20),
+with the authors' lubrication cutoff (a jump at h_outer, taper 0) or a tapered one; ``pre`` > 0
+starts both schemes from the packing after that many strain units of overdamped steady shear,
+a state with contacts every period (the only way to compare contact rates within 20 periods:
+neither scheme makes a contact from the fresh packings in that time). The default set covers
+phi = 0.40 and 0.50, St = 0.005 and 0.01, Sr = inf and 10 on the authors' seeds, and N = 100
+packings with and without the taper and pre-sheared (a Verlet period costs ~21 s at N = 500
+and ~4 s at N = 100 on an idle core, 50-65 s and ~10 s at load 2-4). Per case the reference
 (verlet, dt = 1e-6) and the implicit_inertial scheme at a ladder of steps per period (the
 work-precision curve; the compared setting is ``--compare`` steps per period). Quantities
 (all after the first ``--skip`` periods, the start-up transient from affine velocities):
@@ -23,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 import numpy as np
 from _common import (
@@ -66,13 +70,48 @@ def implicit_inertial(steps_per_period: int, stepper: str) -> dict:
     }
 
 
-def case_run_config(sr, phi: float, n: int, taper: float, periods: int, integrator: dict) -> dict:
+def case_run_config(
+    sr, phi: float, n: int, taper: float, periods: int, integrator: dict, pre: int = 0
+) -> dict:
     """N = 500: the authors' seed at ``phi``; otherwise a seeded random packing of N spheres
     (smallest gap 0.01, packing seed 2). ``taper``: lubrication_taper (0 = the authors' jump
-    of the lubrication cutoff)."""
+    of the lubrication cutoff). ``pre`` > 0: start instead from that packing after ``pre``
+    strain units of overdamped steady shear at the same Hamaker constant (sheared.preshear),
+    made once and shared by both schemes, so that they start from one contact-rich state."""
     config = seed_run_config(sr, GAMMA0, periods, integrator, SAMPLES, phi, n)
     config["lubrication_taper"] = taper
+    if pre:
+        config["initial"] = {"packing": "file", "file": str(pre_sheared_seed(config, pre))}
+        config.pop("seed", None)
     return config
+
+
+def pre_sheared_seed(config: dict, strain: int) -> Path:
+    """The seed file of ``config``'s packing after ``strain`` units of overdamped steady shear
+    (kept in the runs folder, named by the steady run's config hash)."""
+    from sheared.packing import Packing, write_seed_file
+    from sheared.preshear import pre_shear_config
+    from sheared.provenance import config_sha256
+    from sheared.simulation import load_run_config, simulate
+
+    overdamped = {**config, "integrator": {"scheme": "implicit"}}
+    overdamped["initial"] = {**config["initial"], "pre_shear_strain": strain}
+    steady = load_run_config(pre_shear_config(load_run_config(overdamped)))
+    path = RUNS / f"preshear_{config_sha256(steady)[:12]}.dat"
+    if not path.exists():
+        import xarray as xr
+
+        RUNS.mkdir(parents=True, exist_ok=True)
+        run = path.with_suffix(".nc")
+        simulate(steady, run)
+        with xr.open_dataset(run) as ds:
+            packing = Packing(
+                positions=ds.final_position.values.copy(),
+                radii=ds.radius.values.copy(),
+                box_length=float(ds.attrs["box_length"]),
+            )
+        write_seed_file(packing, path)
+    return path
 
 
 def measure(ds, skip: int) -> dict:
@@ -118,7 +157,8 @@ def main() -> None:
     parser.add_argument(
         "--cases",
         default=DEFAULT_CASES,
-        help="phi:St:Sr[:N[:taper]],... (Sr may be inf; N = 500 the authors' seed)",
+        help="phi:St:Sr[:N[:taper[:pre]]],... (Sr may be inf; N = 500 the authors' seed; pre: "
+        "strain units of overdamped steady pre-shear of the start, shared by both schemes)",
     )
     parser.add_argument("--periods", type=int, default=20)
     parser.add_argument("--skip", type=int, default=2)
@@ -130,7 +170,8 @@ def main() -> None:
         "--timing-periods",
         type=int,
         default=1,
-        help="periods of the back-to-back cost measurement on the authors' phi = 0.40 seed",
+        help="periods of the back-to-back cost measurement on the authors' phi = 0.40 seed "
+        "(0: none)",
     )
     parser.add_argument("--stepper", default="heun")
     args = parser.parse_args()
@@ -138,22 +179,27 @@ def main() -> None:
     ladder = [int(v) for v in args.ladder.split(",")]
     # the cases' own CPU seconds were measured whenever their runs were made, on a machine
     # that may have been loaded differently: the cost comparison is this one, back to back
-    timing = back_to_back_cost(args.timing_periods, ladder, args.stepper)
+    timing = (
+        back_to_back_cost(args.timing_periods, ladder, args.stepper)
+        if args.timing_periods > 0
+        else None
+    )
     print(f"back-to-back cost: {timing}", flush=True)
     results = []
     for spec in args.cases.split(","):
         parts = spec.split(":")
-        phi_s, st_s, sr_s, n_s, taper_s = parts + ["500", "0"][len(parts) - 3 :]
-        phi, st, n, taper = float(phi_s), float(st_s), int(n_s), float(taper_s)
+        phi_s, st_s, sr_s, n_s, taper_s, pre_s = parts + ["500", "0", "0"][len(parts) - 3 :]
+        phi, st, n, taper, pre = float(phi_s), float(st_s), int(n_s), float(taper_s), int(pre_s)
         sr = "inf" if sr_s == "inf" else float(sr_s)
         tag = (
             f"phi{phi}_St{st}_Sr{sr_s}_P{args.periods}"
             + (f"_N{n}" if n != 500 else "")
             + (f"_taper{taper:g}" if taper else "")
+            + (f"_pre{pre}" if pre else "")
         )
 
-        def case_config(integrator, sr=sr, phi=phi, n=n, taper=taper):
-            return case_run_config(sr, phi, n, taper, args.periods, integrator)
+        def case_config(integrator, sr=sr, phi=phi, n=n, taper=taper, pre=pre):
+            return case_run_config(sr, phi, n, taper, args.periods, integrator, pre)
 
         config = case_config({**verlet(), "St": st})
         ds, cpu = run_or_reuse(RUNS, f"verlet_{tag}", config)
@@ -195,7 +241,8 @@ def main() -> None:
                 "St": st,
                 "Sr": sr_s,
                 "N": n,
-                "packing": "authors' seed" if n == 500 else "random, seed 2, min gap 0.01",
+                "packing": ("authors' seed" if n == 500 else "random, seed 2, min gap 0.01")
+                + (f", after {pre} strain units of overdamped steady shear" if pre else ""),
                 "lubrication_taper": taper,
                 "periods": args.periods,
                 "skip": args.skip,
