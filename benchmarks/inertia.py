@@ -44,7 +44,10 @@ from _common import (
 RUNS = RESULTS / "inertia"
 GAMMA0 = 0.05
 SAMPLES = 50
-DEFAULT_CASES = "0.4:0.005:inf,0.4:0.005:inf:100,0.4:0.005:inf:100:0.02,0.4:0.01:inf:100:0.02"
+DEFAULT_CASES = (
+    "0.4:0.005:inf,0.5:0.005:inf,0.4:0.005:10,0.4:0.01:inf,0.5:0.01:10,"
+    "0.4:0.005:inf:100,0.4:0.005:inf:100:0.02,0.4:0.005:10:100:0.02:3"
+)
 #: the issue's agreement targets (relative errors)
 TARGETS = {
     "eta_prime": 0.002,
@@ -163,9 +166,9 @@ def main() -> None:
     parser.add_argument("--periods", type=int, default=20)
     parser.add_argument("--skip", type=int, default=2)
     parser.add_argument(
-        "--ladder", default="50,100,200", help="steps per period (at least the samples, 50)"
+        "--ladder", default="50,100,200,400", help="steps per period (at least the samples, 50)"
     )
-    parser.add_argument("--compare", type=int, default=100)
+    parser.add_argument("--compare", type=int, default=400)
     parser.add_argument(
         "--timing-periods",
         type=int,

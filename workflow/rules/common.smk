@@ -118,6 +118,9 @@ BENCHMARKS = {
     "inertia": Benchmark(("json", "pdf", "png"), 180, 4000, ()),
     # issue #13 experiment 3: 200-period runs, overdamped and inertial, Sr = inf, 100, 10
     "inertia_onset": Benchmark(("json", "pdf", "png"), 240, 4000, ()),
+    # issue #13 experiment 4, definitions: f_a, beta, P(n) at three contact thresholds, from
+    # the run files inertia_onset.py leaves (a few minutes)
+    "contact_thresholds": Benchmark(("json", "pdf", "png"), 30, 4000, ("inertia_onset.json",)),
     # issue #13 experiment 4: pre-sheared against fresh starts, 100 periods each
     "pre_shear": Benchmark(("json",), 120, 4000, ()),
     # ~25 CPU minutes: brute force over 200-300 periods beside period skipping
