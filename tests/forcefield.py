@@ -47,6 +47,7 @@ class ForceField:
         self.params[kf.P_EPS2] = eps2
         self.params[kf.P_LARGE_OVERLAP] = 0.05
         self.params[kf.P_OVERLAP_LIMIT] = 1.0
+        self.params[kf.P_UNSTABLE_GAP] = -np.inf  # no Verlet step limit on the pairs
         self.flags = flags
         self.shift = shift
         self.u_shift = u_shift
@@ -59,7 +60,7 @@ class ForceField:
         self.n_pairs = build_pair_list(self.pos, self.box, shift, r_list, self.pair_i, self.pair_j)
         self.stretch = np.zeros((cap, 3))
         self.touching = np.zeros(cap, dtype=np.int8)
-        self.active = np.zeros(n, dtype=np.int8)
+        self.closest = np.full(n, np.inf)
         self.energy = np.zeros(kf.N_ENERGY)
 
     def evaluate(self, vel=None, spin=None, gdot=0.0, dt=1e-3, want_stress=True):
@@ -72,7 +73,7 @@ class ForceField:
         diag = kf.new_diagnostics()
         model = (self.radius, self.species, self.table, self.params, self.flags)
         pair_state = (self.pairs, np.array([self.n_pairs]), self.stretch, self.touching)
-        tally = (diag, self.active, self.energy, np.zeros(0))
+        tally = (diag, self.closest, self.energy, np.zeros(0))
         status, _ = kf.compute_forces(
             self.pos,
             vel,

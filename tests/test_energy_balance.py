@@ -24,7 +24,7 @@ from sheared.kernels.sampling import sample_state
 from sheared.kernels.stage import stage_power
 from sheared.packing import Packing, write_seed_file
 from sheared.runfile import energy_imbalance
-from sheared.simulation import simulate
+from sheared.simulation import SimulationError, simulate
 
 
 def drag_of(pos, vel, spin, radius, box, gdot):
@@ -294,21 +294,19 @@ def test_many_body_period_is_balanced(tmp_path, integrator, gamma0, limit):
         assert {"units", "long_name"} <= set(ds[name].attrs), name
 
 
-def test_unstable_verlet_step_fails_the_balance_not_the_overlap_check(tmp_path):
-    """dt = 6e-6 at St = 0.005 exceeds the squeeze-mode limit (~0.5 m_red / X_A(h_inner)): the
-    run completes with finite stresses and overlaps below 5% a_1, but a close pair rings and
-    the scheme creates energy: the dissipation exceeds the input many times over. The packing's
-    smallest gap is the lubrication cutoff, so that close pairs exist from the first step."""
-    ds = many_body(
-        tmp_path,
-        {"scheme": "verlet", "St": 0.005, "dt": 6e-6},
-        initial={"packing": "random", "min_gap": 1e-3},
-    )
-    assert np.isfinite(ds.stress.values).all() and float(ds.max_overlap.max()) < 0.05
-    dissipated = float(ds.energy_dissipated.sum("dissipation")[-1])
-    assert dissipated > 100 * float(ds.energy_input[-1])
-    assert ds.attrs["energy_imbalance"] > 0.5
-    assert float(ds.energy_imbalance[0]) < 0  # energy created, not lost
+def test_unstable_verlet_step_is_stopped_before_the_balance_has_to_catch_it(tmp_path):
+    """dt = 6e-6 at St = 0.005 exceeds the squeeze-mode limit 2 m_red / X_A(h_inner) = 4.4e-6:
+    close pairs would ring and the scheme would create energy (the dissipation many times the
+    input, with finite stresses and small overlaps, so no other check fires). The packing's
+    smallest gap is h_inner, so the step check stops the run at its first force evaluation,
+    naming the pair."""
+    with pytest.raises(SimulationError, match=r"particles \d+ and \d+ came within .*limit of 4\.4"):
+        many_body(
+            tmp_path,
+            {"scheme": "verlet", "St": 0.005, "dt": 6e-6},
+            initial={"packing": "random", "min_gap": 1e-3},
+        )
+    assert not (tmp_path / "many.nc").exists()
 
 
 def test_checkpoint_without_energy_state_is_refused(tmp_path):

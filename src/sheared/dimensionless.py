@@ -149,13 +149,16 @@ def contact_damping_ratio(radius: float, params: CodeParameters, density: float)
     return (x_a + 3.0 * math.pi * radius) / (2.0 * math.sqrt(m_red * params.k_n))
 
 
-def _squeeze_mode(radius: float, params: CodeParameters, gap: float) -> tuple[float, float]:
+def _squeeze_mode(
+    radius: float, params: CodeParameters, gap: float, lubrication: bool = True
+) -> tuple[float, float]:
     """(reduced mass, damping) of the squeeze mode of two spheres of ``radius`` at ``gap``
-    (resistance saturated below h_inner, none beyond h_outer), in code units."""
+    (resistance saturated below h_inner, none beyond h_outer or without ``lubrication``), in
+    code units."""
     from sheared.kernels.resistance import pair_resistances
 
     x_a = 0.0
-    if gap < params.h_outer:
+    if lubrication and gap < params.h_outer:
         x_a = pair_resistances(radius, radius, max(gap, params.h_inner), params.h_inner)[0]
     m_red = params.density * 4.0 / 3.0 * math.pi * radius**3 / 2.0
     return m_red, x_a + 3.0 * math.pi * radius
@@ -186,7 +189,9 @@ def _largest_spring_step(m_red: float, damping: float, stiffness: float) -> floa
     return low
 
 
-def largest_verlet_step(radius: float, params: CodeParameters) -> float:
+def largest_verlet_step(
+    radius: float, params: CodeParameters, lubrication: bool = True, contact: bool = True
+) -> float:
     """The largest Verlet dt (1/gdot_ref) that two spheres of ``radius`` (a_1) closing to
     contact tolerate. Two limits:
 
@@ -199,22 +204,33 @@ def largest_verlet_step(radius: float, params: CodeParameters) -> float:
     * contact: the linearised step of the touching squeeze mode (spring k_n, damping
       X_A(h_inner) + 3 pi a) has spectral radius <= 1.
     """
-    m_red, damping = _squeeze_mode(radius, params, params.h_inner)
+    m_red, damping = _squeeze_mode(radius, params, params.h_inner, lubrication)
+    if not contact:
+        return 2.0 * m_red / damping
     return min(2.0 * m_red / damping, _largest_spring_step(m_red, damping, params.k_n))
 
 
-def verlet_unstable_gap(radius: float, params: CodeParameters, dt: float) -> float:
+def verlet_unstable_gap(
+    radius: float,
+    params: CodeParameters,
+    dt: float,
+    lubrication: bool = True,
+    contact: bool = True,
+) -> float:
     """The surface gap (a_1) below which Verlet's step ``dt`` breaks a limit of
     :func:`largest_verlet_step` for two spheres of ``radius``: -inf when it holds at every gap
     and in contact, 0 when only the contact limit fails, h_outer when even the free drag
-    breaks it. The Verlet run stops with a clear error when a pair comes closer."""
+    breaks it. The Verlet run stops with a clear error when a pair comes closer.
+    ``lubrication`` / ``contact``: whether those interactions are on."""
 
     def holds(gap: float) -> bool:
-        m_red, damping = _squeeze_mode(radius, params, gap)
+        m_red, damping = _squeeze_mode(radius, params, gap, lubrication)
         return dt * damping <= 2.0 * m_red
 
     if holds(params.h_inner):
-        m_red, damping = _squeeze_mode(radius, params, params.h_inner)
+        if not contact:
+            return -math.inf
+        m_red, damping = _squeeze_mode(radius, params, params.h_inner, lubrication)
         return -math.inf if _spring_map_stable(dt, m_red, damping, params.k_n) else 0.0
     if not holds(params.h_outer):
         return params.h_outer

@@ -236,10 +236,14 @@ class Setup:
             )
         vector[kf.P_UNSTABLE_GAP] = -math.inf
         self.stokes = params.density
-        self.verlet_dt_limit = largest_verlet_step(float(self.radius.min()), params)
+        on = config["interactions"]
+        smallest = float(self.radius.min())
+        self.verlet_dt_limit = largest_verlet_step(
+            smallest, params, on["lubrication"], on["contact"]
+        )
         if config["integrator"]["scheme"] == VERLET:
             vector[kf.P_UNSTABLE_GAP] = verlet_unstable_gap(
-                float(self.radius.min()), params, config["integrator"]["dt"]
+                smallest, params, config["integrator"]["dt"], on["lubrication"], on["contact"]
             )
         self.params = vector
         if config["integrator"]["scheme"] == IMPLICIT_INERTIAL:
@@ -384,7 +388,7 @@ class Stepper:
             True,
         )
         if status != kf.STATUS_OK:
-            raise SimulationError(_failure_message(status, 0, 0.0, diag))
+            raise SimulationError(_failure_message(status, 0, 0.0, diag, su))
         st.energy[kf.E_RATE + kf.E_INERTIAL] = kv.inertial_power(
             st.pos,
             st.vel,
@@ -428,12 +432,7 @@ class Stepper:
         if status != kf.STATUS_OK:
             step = int(st.steps_done[0]) + int(self.fail_step[0])
             t_fail = t0 + (int(self.fail_step[0]) + 1) * sc.dt
-            message = _failure_message(status, step, t_fail, diag)
-            if status == kf.STATUS_UNSTABLE_STEP:
-                message += (
-                    f" of {su.verlet_dt_limit:.3g} at St = {su.stokes:g} (docs/integrators.md)"
-                )
-            raise SimulationError(message)
+            raise SimulationError(_failure_message(status, step, t_fail, diag, su))
         st.steps_done[0] += sc.steps_per_sample
         return sc.steps_per_sample, 0, sc.dt
 
@@ -522,7 +521,9 @@ def _check_implicit_stokes(radius: float, params: CodeParameters) -> None:
         )
 
 
-def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) -> str:
+def _failure_message(
+    status: int, step: int, t: float, diag: np.ndarray | None, setup: Setup | None = None
+) -> str:
     if status == kf.STATUS_OVERLAP:
         return (
             f"overlap {diag[kf.D_BAD_VALUE]:.4g} a_1 between particles {int(diag[kf.D_BAD_I])} "
@@ -535,7 +536,8 @@ def _failure_message(status: int, step: int, t: float, diag: np.ndarray | None) 
             f"h = {diag[kf.D_BAD_VALUE]:.4g} a_1 at step {step} (t = {t:.9g} / gdot_ref), where "
             "integrator.dt is beyond the verlet scheme's stability limit (the squeeze velocity "
             "the forces see reverses every step: the pair would stall instead of closing); "
-            "lower integrator.dt below the limit"
+            f"lower integrator.dt below the limit of {setup.verlet_dt_limit:.3g} at "
+            f"St = {setup.stokes:g} (docs/integrators.md)"
         )
     if status == kf.STATUS_NONFINITE:
         return f"non-finite force, position or velocity at step {step} (t = {t:.9g} / gdot_ref)"
