@@ -82,8 +82,8 @@ protocol_effects:               # "What sets Sr_c": inertia and pre-shear, from 
                                 #   results (data/simulations/README.md; "" = not measured)
   inertia: data/simulations/inertia_onset_long.json  # benchmarks/inertia_onset.py (final:
                                 #   data/simulations/inertia_long_N100.json)
-  pre_shear: data/simulations/pre_shear_partial.json  # benchmarks/pre_shear.py, or this
-                                #   partial hand-made copy
+  pre_shear: data/simulations/pre_shear_N100.json  # benchmarks/pre_shear.py --N 100 (the
+                                #   hand-made N = 500 partial copy: pre_shear_partial.json)
 
 figures:
   formats: [pdf, png]           # written for every figure

@@ -337,7 +337,7 @@ properties:
         description: >
           Result file of benchmarks/pre_shear.py, or the hand-made partial copy (fresh
           against pre-sheared starts per Sr; "" for none).
-        default: data/simulations/pre_shear_partial.json
+        default: data/simulations/pre_shear_N100.json
 
   figures:
     type: object
