@@ -80,8 +80,8 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
 
 protocol_effects:               # "What sets Sr_c": inertia and pre-shear, from committed benchmark
                                 #   results (data/simulations/README.md; "" = not measured)
-  inertia: data/simulations/inertia_onset_long.json  # benchmarks/inertia_onset.py (final:
-                                #   data/simulations/inertia_long_N100.json)
+  inertia: data/simulations/inertia_long_N100.json  # benchmarks/inertia_onset.py --N 100
+                                #   --periods 5000 (400 periods at N = 500: inertia_onset_long.json)
   pre_shear: data/simulations/pre_shear_N100.json  # benchmarks/pre_shear.py --N 100 (the
                                 #   hand-made N = 500 partial copy: pre_shear_partial.json)
 

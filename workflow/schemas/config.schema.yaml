@@ -330,7 +330,7 @@ properties:
         description: >
           Result file of benchmarks/inertia_onset.py (inertial against overdamped runs per
           Sr; "" for none).
-        default: data/simulations/inertia_onset_long.json
+        default: data/simulations/inertia_long_N100.json
       pre_shear:
         type: string
         pattern: "^[A-Za-z0-9_./-]*$"
