@@ -290,6 +290,22 @@ def test_run_config_errors_name_the_key():
         load_run_config({"initial": {"packing": "file"}})
 
 
+def attracting_pair(tmp_path, periods, integrator):
+    """Run config: two spheres 0.02 a_1 apart along the vorticity axis, in oscillation at
+    Sr = 0.002, which pulls them shut within a few periods (10 samples per period)."""
+    seed, packing = two_sphere_seed(tmp_path, 0.02)
+    return base_config(
+        seed,
+        packing,
+        protocol="oscillatory",
+        gamma0=0.05,
+        Sr=0.002,
+        length={"periods": periods},
+        sampling={"per_period": 10},
+        integrator=integrator,
+    )
+
+
 @pytest.mark.parametrize(
     "integrator",
     [
@@ -302,19 +318,8 @@ def test_closest_gap_per_period_is_the_smallest_gap_the_pair_reached(tmp_path, i
     """Two spheres along the vorticity axis, pulled shut by the attraction over a few periods:
     each period's closest_gap of both spheres is the smallest min_gap of that period's samples,
     active is closest_gap < 0, and the pair does close (so the record is not vacuous)."""
-    seed, packing = two_sphere_seed(tmp_path, 0.02)
     out = tmp_path / "pair.nc"
-    config = base_config(
-        seed,
-        packing,
-        protocol="oscillatory",
-        gamma0=0.05,
-        Sr=0.002,
-        length={"periods": 4},
-        sampling={"per_period": 10},
-        integrator=integrator,
-    )
-    simulate(config, out)
+    simulate(attracting_pair(tmp_path, 4, integrator), out)
     with xr.open_dataset(out) as ds:
         per_sample = ds.min_gap.values.reshape(4, 10).min(axis=1)
         closest = ds.closest_gap.values
@@ -332,17 +337,7 @@ def test_verlet_step_beyond_the_squeeze_limit_stops_the_run_naming_the_pair(tmp_
     5e-7 the same pair closes (the closest-gap test above)."""
     from sheared.dimensionless import largest_verlet_step, verlet_unstable_gap
 
-    seed, packing = two_sphere_seed(tmp_path, 0.02)
-    config = base_config(
-        seed,
-        packing,
-        protocol="oscillatory",
-        gamma0=0.05,
-        Sr=0.002,
-        length={"periods": 2},
-        sampling={"per_period": 10},
-        integrator={"scheme": "verlet", "St": 1e-3, "dt": 2e-6},
-    )
+    config = attracting_pair(tmp_path, 2, {"scheme": "verlet", "St": 1e-3, "dt": 2e-6})
     params = code_parameters(load_run_config(config))
     assert largest_verlet_step(1.0, params) == pytest.approx(8.816e-7, rel=1e-3)
     assert verlet_unstable_gap(1.0, params, 2e-6) == pytest.approx(0.002288, rel=1e-3)
