@@ -232,22 +232,18 @@ def _runs_dataset(rows: Sequence[Mapping[str, Any]], dim: str, what: str) -> xr.
         ds[f"{p}{field}"] = variable(
             np.array([r[field] for r in rows], dtype=float), dim, units=units, long_name=long_name
         )
-    ds[f"{p}diffusivity_ratio"] = variable(
-        np.array([r["diffusivity_ratio"] for r in rows], dtype=float),
-        dim,
-        units="1",
-        long_name="D / D^inf (the Sr = inf run of the same "
-        + ("scheme" if not p else "start")
-        + "; NaN: none, or D^inf not > 0)",
-    )
-    ds[f"{p}active_fraction_ratio"] = variable(
-        np.array([r["active_fraction_ratio"] for r in rows], dtype=float),
-        dim,
-        units="1",
-        long_name="f_a / f_a^inf (the Sr = inf run of the same "
-        + ("scheme" if not p else "start")
-        + "; NaN: none, or f_a^inf not > 0)",
-    )
+    reference = "scheme" if not p else "start"
+    for field, quantity, base in (
+        ("diffusivity_ratio", "D / D^inf", "D^inf"),
+        ("active_fraction_ratio", "f_a / f_a^inf", "f_a^inf"),
+    ):
+        ds[f"{p}{field}"] = variable(
+            np.array([r[field] for r in rows], dtype=float),
+            dim,
+            units="1",
+            long_name=f"{quantity} (the Sr = inf run of the same {reference}; NaN: none, or "
+            f"{base} not > 0)",
+        )
     if p:
         ds["pre_shear_run_strain"] = variable(
             np.array([r["pre_shear_strain"] for r in rows], dtype=float),
