@@ -236,12 +236,13 @@ class Setup:
             )
         vector[kf.P_UNSTABLE_GAP] = -math.inf
         self.stokes = params.density
-        on = config["interactions"]
-        smallest = float(self.radius.min())
-        self.verlet_dt_limit = largest_verlet_step(
-            smallest, params, on["lubrication"], on["contact"]
-        )
+        self.verlet_dt_limit = math.nan  # only a Verlet run has one (for its error message)
         if config["integrator"]["scheme"] == VERLET:
+            on = config["interactions"]
+            smallest = float(self.radius.min())
+            self.verlet_dt_limit = largest_verlet_step(
+                smallest, params, on["lubrication"], on["contact"]
+            )
             vector[kf.P_UNSTABLE_GAP] = verlet_unstable_gap(
                 smallest, params, config["integrator"]["dt"], on["lubrication"], on["contact"]
             )
