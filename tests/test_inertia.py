@@ -14,6 +14,7 @@ from test_simulation import base_config, initialised_stepper, lattice_seed, two_
 
 from sheared.config import ConfigError, ConfigWarning
 from sheared.kernels import forces as kf
+from sheared.packing import Packing, write_seed_file
 from sheared.simulation import simulate
 
 
@@ -36,6 +37,8 @@ def kicked_lattice(tmp_path, st, dt, per_strain):
     setup, state, stepper = initialised_stepper(config, packing)
     state.vel6[:, 1] += 0.1
     state.vel6[:, 3] += 0.1
+    # equal steps from the start, for backward Euler's closed form (no start-up ramp)
+    state.dt_next[0] = dt
     return setup, state, stepper
 
 
@@ -177,3 +180,53 @@ def test_stokes_number_beyond_the_range_is_refused(tmp_path):
     config = {**base, "integrator": {"scheme": "implicit_inertial", "St": 0.5}}
     with pytest.raises(ConfigError, match=r"integrator.St = 0.5 .*bounce"):
         simulate(config, tmp_path / "refused.nc")
+
+
+def startup_gaps(tmp_path, integrator, ramp=True, samples=10):
+    """Gaps of two spheres at gap 0.01 on the compressional axis of steady shear (no
+    attraction, no contact reached), over ``samples`` samples 0.001 strain apart; the run
+    starts at the affine velocities. ``ramp=False`` takes the first step at dt_max."""
+    box, gap0, angle = 12.0, 0.01, math.radians(135)
+    d = 2.0 + gap0
+    pos = np.array([[6.0, 6.0, 6.0], [6.0 + d * math.cos(angle), 6.0 + d * math.sin(angle), 6.0]])
+    packing = Packing(positions=pos, radii=np.ones(2), box_length=box)
+    seed = tmp_path / "startup.dat"
+    write_seed_file(packing, seed)
+    config = base_config(
+        seed,
+        packing,
+        protocol="steady",
+        mu_c=0.0,
+        lubrication_taper=0.02,
+        length={"strain": samples * 0.001},
+        sampling={"per_strain": 1000},
+        integrator=integrator,
+    )
+    _setup, state, stepper = initialised_stepper(config, packing)
+    if not ramp:
+        state.dt_next[0] = integrator["dt_max"]
+    gaps = []
+    for k in range(1, samples + 1):
+        stepper.advance(k, kf.new_diagnostics())
+        gaps.append(np.linalg.norm(state.pos[1] - state.pos[0]) - 2.0)
+    return np.array(gaps)
+
+
+def test_start_from_the_affine_velocities_is_resolved(tmp_path):
+    """The affine start is off the slow manifold: the squeeze velocity of a close pair relaxes
+    within m_red / X_A (~1e-5 here), far below the step. Starting at dt_max, the trapezoid moves
+    the pair by dt / 2 times that velocity jump, most of the gap change of the first samples;
+    the start-up ramp (inertia.STEP_GROWTH) follows a fine Verlet solution 60 times closer
+    (measured: 4.1e-6 against 2.5e-4)."""
+    st = 0.005
+    reference = startup_gaps(tmp_path, {"scheme": "verlet", "St": st, "dt": 1e-6})
+    inertial = {"scheme": "implicit_inertial", "St": st, "tolerance": 1.0, "dt_max": 5e-4}
+    ramped = startup_gaps(tmp_path, inertial)
+    unramped = startup_gaps(tmp_path, inertial, ramp=False)
+    closing = 0.01 - reference[-1]
+    assert closing > 0, reference
+    error_ramped = np.abs(ramped - reference).max()
+    error_unramped = np.abs(unramped - reference).max()
+    # the first step's trapezoid error: dt / 2 times the affine squeeze velocity (~1)
+    assert error_unramped > 0.5 * 0.5 * 5e-4 * 0.5, (error_unramped, closing)
+    assert error_ramped < 0.05 * error_unramped, (error_ramped, error_unramped)

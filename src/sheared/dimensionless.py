@@ -189,6 +189,17 @@ def _largest_spring_step(m_red: float, damping: float, stiffness: float) -> floa
     return low
 
 
+def squeeze_relaxation_time(
+    radius: float, params: CodeParameters, lubrication: bool = True
+) -> float:
+    """The fastest inertial time of two spheres of ``radius`` (a_1) at the closest lubricated
+    gap: m_red / (X_A(h_inner) + 3 pi a), in 1/gdot_ref. The relative velocity of such a pair,
+    started off the slow manifold (the affine start of a run), relaxes within it; the
+    implicit-inertia scheme's first step (kernels/inertia.STEP_GROWTH)."""
+    m_red, damping = _squeeze_mode(radius, params, params.h_inner, lubrication)
+    return m_red / damping
+
+
 def largest_verlet_step(
     radius: float, params: CodeParameters, lubrication: bool = True, contact: bool = True
 ) -> float:

@@ -29,6 +29,7 @@ from sheared.dimensionless import (
     contact_damping_ratio,
     largest_implicit_stokes,
     largest_verlet_step,
+    squeeze_relaxation_time,
     verlet_unstable_gap,
 )
 from sheared.envelope import EXTRAPOLATE, REJECT, EnvelopeController, SkipSettings
@@ -247,8 +248,16 @@ class Setup:
                 smallest, params, config["integrator"]["dt"], on["lubrication"], on["contact"]
             )
         self.params = vector
+        #: the first step of an inertial run (kernels/inertia.STEP_GROWTH), 1/gdot_ref
+        self.startup_dt = math.nan
         if config["integrator"]["scheme"] == IMPLICIT_INERTIAL:
             _check_implicit_stokes(float(self.radius.max()), params)
+            self.startup_dt = max(
+                squeeze_relaxation_time(
+                    float(self.radius.min()), params, config["interactions"]["lubrication"]
+                ),
+                config["integrator"]["dt_min"],
+            )
             if taper == 0.0:
                 warnings.warn(
                     "run config: integrator.scheme = implicit_inertial with "
@@ -370,6 +379,8 @@ class Stepper:
         st.vel6[:, 5] = -0.5 * gdot0
         st.dt_next[0] = self.schedule.dt
         if self.schedule.scheme == IMPLICIT_INERTIAL:
+            # from the affine start onto the slow manifold (kernels/inertia.STEP_GROWTH)
+            st.dt_next[0] = min(self.schedule.dt, su.startup_dt)
             # no powers carried into the first step yet (inertia.carried_rates)
             st.energy[kf.E_RATE : kf.E_RATE + kf.N_POWERS] = np.nan
         if self.schedule.scheme != VERLET:

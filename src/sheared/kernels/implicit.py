@@ -170,9 +170,13 @@ def advance_implicit(
             return status, dt
         _count_step(tally[kl.T_STATS], dt)
         t = t_new
-        dt_target = dt
+        # inertial runs leave their start-up transient on growing steps (inertia.STEP_GROWTH)
+        dt_target = kin.next_step_target(dt, allowed, dt_max) if inertial else dt
     # the next interval starts from the budget of the last first stage
-    return kf.STATUS_OK, max(min(allowed, dt_max), dt_min)
+    proposal = max(min(allowed, dt_max), dt_min)
+    if inertial:
+        proposal = max(min(proposal, dt_target), dt_min)
+    return kf.STATUS_OK, proposal
 
 
 @nb.njit(cache=True)
