@@ -230,3 +230,26 @@ def test_start_from_the_affine_velocities_is_resolved(tmp_path):
     # the first step's trapezoid error: dt / 2 times the affine squeeze velocity (~1)
     assert error_unramped > 0.5 * 0.5 * 5e-4 * 0.5, (error_unramped, closing)
     assert error_ramped < 0.05 * error_unramped, (error_ramped, error_unramped)
+
+
+def test_start_up_ramp_ends_on_dt_max_steps(tmp_path):
+    """The run's first step is the squeeze time; the step target grows 1.25-fold per step up
+    to dt_max, after which each 0.01-strain sample takes exactly one dt_max step (a ramp that
+    grew the step instead of the target would stall: the equal cut of what is left of a
+    sample rounds a 1.25-fold longer step back down)."""
+    seed, packing = lattice_seed(tmp_path)
+    config = base_config(
+        seed,
+        packing,
+        protocol="steady",
+        length={"strain": 0.2},
+        sampling={"per_strain": 100},
+        integrator={"scheme": "implicit_inertial", "St": 0.005, "dt_max": 0.01, "tolerance": 1},
+    )
+    setup, state, stepper = initialised_stepper(config, packing)
+    assert setup.startup_dt == pytest.approx(2.2e-6, rel=0.01)
+    assert state.dt_next[0] == setup.startup_dt
+    counts = [stepper.advance(k, kf.new_diagnostics())[0] for k in range(1, 21)]
+    # log(0.01 / 2.2e-6) / log(1.25) = 38 growing steps, spread over the first samples
+    assert 30 < sum(counts[:10]) - 10 < 50, counts
+    assert counts[10:] == [1] * 10, counts

@@ -69,6 +69,8 @@ from sheared.kernels.stage import (
 
 #: Most re-solves of a first stage with a shorter step before the step is taken anyway.
 MAX_ATTEMPTS = 30
+#: A first stage is accepted at up to this multiple of its displacement budget.
+BUDGET_SLACK = 1.5
 
 #: Workspace of the Heun step (``heun`` tuple, :func:`heun_workspace`).
 HEUN_FIELDS = (
@@ -150,10 +152,16 @@ def advance_implicit(
     dt_target = max(min(dt_proposal, dt_max), dt_min)
     allowed = dt_max
     inertial = kin.is_inertial(solver)
+    # an inertial interval that starts below dt_max (the run's start-up, or after a budget-
+    # limited interval) grows its step by inertia.STEP_GROWTH per step, up to dt_max or until
+    # the displacement budget cuts a step; from there on the step is chosen as in the
+    # overdamped scheme
+    ramp = inertial and dt_target < dt_max
     vel_old = solver[kl.SV_VEL_OLD]
     while t < t_end:
         if inertial:
             vel_old[:] = vel
+        resolves = tally[kl.T_STATS][I_RESOLVES]
         status, dt, last, allowed, m = fit_step(
             t, t_end, dt_target, pos, vel, model, shear, control, plist, solver, tally, heun
         )
@@ -170,12 +178,20 @@ def advance_implicit(
             return status, dt
         _count_step(tally[kl.T_STATS], dt)
         t = t_new
-        # inertial runs leave their start-up transient on growing steps (inertia.STEP_GROWTH)
-        dt_target = kin.next_step_target(dt, allowed, dt_max) if inertial else dt
+        if not ramp:
+            dt_target = dt
+        elif tally[kl.T_STATS][I_RESOLVES] > resolves:
+            ramp = False  # the displacement budget binds: from here on it sets the step
+            dt_target = dt
+        else:
+            # the target grows, not the step: the equal cut of what is left of the interval
+            # would otherwise round a 1.25-fold longer step back down to the same one
+            dt_target = min(kin.STEP_GROWTH * dt_target, dt_max)
+            ramp = dt_target < dt_max
     # the next interval starts from the budget of the last first stage
     proposal = max(min(allowed, dt_max), dt_min)
-    if inertial:
-        proposal = max(min(proposal, dt_target), dt_min)
+    if ramp:
+        proposal = max(min(proposal, dt_target), dt_min)  # the ramp goes on from there
     return kf.STATUS_OK, proposal
 
 
@@ -208,7 +224,7 @@ def fit_step(t, t_end, dt_target, pos, vel, model, shear, control, plist, solver
             solver, m, plist[kl.PL_PAIRS], vel, pos, params[kf.P_BOX], gdot,
             control[C_TOL], params[kf.P_H_INNER],
         )  # fmt: skip
-        if dt <= 1.5 * allowed:
+        if dt <= BUDGET_SLACK * allowed:
             break
         if dt <= dt_min * (1.0 + 1e-12):
             return STATUS_STEP_TOO_SMALL, dt, last, allowed, m

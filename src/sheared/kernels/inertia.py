@@ -38,12 +38,13 @@ from sheared.kernels import layout as kl
 
 #: Largest growth of the step from one step to the next in an inertial run. A run starts at
 #: the affine velocities, off the slow manifold: the velocities of close pairs relax within the
-#: squeeze time m_red / X_A(h_inner) (~1e-6 / gdot_ref at St = 0.005), far below a step. Backward
+#: squeeze time m_red / X_A(h_inner) (2.2e-6 / gdot_ref at St = 0.005), far below a step. Backward
 #: Euler damps that transient stably, but the trapezoid x_{n+1} = x_n + dt (V_n + V_{n+1}) / 2
 #: would move every pair by dt / 2 times the transient's velocity jump (~1e-3 a_1 at 400 steps
 #: per period, the size of the close gaps). The run therefore starts at the squeeze time
-#: (Setup.startup_dt) and the step grows by at most this factor per step: when the step reaches
-#: a mode's relaxation time, the mode has decayed over about two of them.
+#: (Setup.startup_dt) and the step grows by at most this factor per step
+#: (implicit.advance_implicit): when the step reaches a mode's relaxation time, the mode has
+#: decayed over about four of them.
 STEP_GROWTH = 1.25
 
 
@@ -52,13 +53,6 @@ def is_inertial(solver) -> bool:
     """Whether the solver carries masses (the implicit-inertia scheme)."""
     masses = solver[kl.SV_MASSES]
     return masses.shape[0] > 0 and masses[0, 0] > 0.0
-
-
-@nb.njit(cache=True)
-def next_step_target(dt, allowed, dt_max):
-    """The next step's target after a step ``dt`` with displacement budget ``allowed``: toward
-    the budget, at most :data:`STEP_GROWTH` times longer, at most ``dt_max``."""
-    return min(STEP_GROWTH * dt, max(allowed, dt), dt_max)
 
 
 @nb.njit(cache=True)
