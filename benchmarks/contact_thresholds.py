@@ -8,7 +8,10 @@ sqrt(eps2) = 3.16e-3 a_1). Per run and threshold: the long-time active fraction 
 (``activity.active_fraction(definition="gap")``, MSER cut and batch-means error) and the
 cluster sizes at the stroboscopic frames (``clusters(method="positions", gap_max=threshold)``).
 Per threshold, over the runs: beta, the log-log slope of <f_a^inf> against the finite Sr, and
-f_a / f_a^inf against the Sr = inf run; the P(n) exponent by discrete maximum likelihood on the
+f_a / f_a^inf against the Sr = inf run; the same for the fraction active at the stroboscopic
+frames only (``frame_sampled``: in a cluster at the frame, positions once per period as the
+authors write them; our f_a counts any step of the period, the authors' gap records come 7.85
+times per period, between the two); the P(n) exponent by discrete maximum likelihood on the
 pooled cluster sizes (NaN with the reason where the tail is too short).
 
 Usage: python benchmarks/contact_thresholds.py [--runs 'results/benchmarks/inertia_onset/*.nc']
@@ -64,31 +67,49 @@ def analyse_run(path: str) -> dict:
     return row
 
 
-def summarise(runs: list[dict]) -> dict:
-    labels = list(runs[0]["thresholds"])
+#: the two samplings of "active": any step of the period (closest_gap, our f_a) and the
+#: stroboscopic frame only (positions once per period, as the authors write them)
+SAMPLINGS = {"period": "f_a_inf", "frame": "clustered_fraction_mean"}
+
+
+def rate_dependence(runs: list[dict], label: str, key: str) -> dict:
+    """<f_a> by Sr of one threshold and sampling ``key``: the values, their ratio to the Sr =
+    inf run and beta, the log-log slope over the finite Sr (None below three positive)."""
     control = next((r for r in runs if math.isinf(r["Sr"])), None)
     finite = sorted((r for r in runs if math.isfinite(r["Sr"])), key=lambda r: r["Sr"])
+    entry: dict = {"values": {f"{r['Sr']:g}": r["thresholds"][label][key] for r in runs}}
+    if control is not None:
+        f_inf = control["thresholds"][label][key]
+        entry["over_control"] = {
+            f"{r['Sr']:g}": (r["thresholds"][label][key] / f_inf if f_inf > 0 else None)
+            for r in finite
+        }
+    sr = np.array([r["Sr"] for r in finite])
+    fa = np.array([r["thresholds"][label][key] for r in finite])
+    positive = fa > 0
+    if positive.sum() >= 3:
+        fit = power_law_fit(sr[positive], fa[positive], name=f"f_a ({label}, {key})")
+        entry["beta"] = float(fit["exponent"])
+        entry["beta_se"] = float(fit["exponent_se"])
+        entry["beta_n_points"] = int(fit["n_points"])
+    else:
+        entry["beta"] = None
+        entry["beta_note"] = f"{int(positive.sum())} finite-Sr runs with f_a > 0; need 3"
+    return entry
+
+
+def summarise(runs: list[dict]) -> dict:
+    labels = list(runs[0]["thresholds"])
     out = {}
     for label in labels:
         entry: dict = {"threshold": runs[0]["thresholds"][label]["threshold"]}
-        entry["f_a_inf"] = {f"{r['Sr']:g}": r["thresholds"][label]["f_a_inf"] for r in runs}
-        if control is not None:
-            f_inf = control["thresholds"][label]["f_a_inf"]
-            entry["f_a_over_f_a_control"] = {
-                f"{r['Sr']:g}": (r["thresholds"][label]["f_a_inf"] / f_inf if f_inf > 0 else None)
-                for r in finite
-            }
-        sr = np.array([r["Sr"] for r in finite])
-        fa = np.array([r["thresholds"][label]["f_a_inf"] for r in finite])
-        positive = fa > 0
-        if positive.sum() >= 3:
-            fit = power_law_fit(sr[positive], fa[positive], name=f"f_a ({label})")
-            entry["beta"] = float(fit["exponent"])
-            entry["beta_se"] = float(fit["exponent_se"])
-            entry["beta_n_points"] = int(fit["n_points"])
-        else:
-            entry["beta"] = None
-            entry["beta_note"] = f"{int(positive.sum())} finite-Sr runs with f_a > 0; need 3"
+        by_period = rate_dependence(runs, label, SAMPLINGS["period"])
+        entry["f_a_inf"] = by_period.pop("values")
+        if "over_control" in by_period:
+            entry["f_a_over_f_a_control"] = by_period.pop("over_control")
+        entry.update(by_period)
+        # active at the stroboscopic frame only: in a cluster (a neighbour within the threshold)
+        entry["frame_sampled"] = rate_dependence(runs, label, SAMPLINGS["frame"])
         sizes = np.concatenate(
             [np.asarray(r["thresholds"][label]["cluster_sizes"], dtype=int) for r in runs]
         )
