@@ -242,6 +242,7 @@ def test_start_up_ramp_ends_on_dt_max_steps(tmp_path):
         seed,
         packing,
         protocol="steady",
+        lubrication_taper=0.02,
         length={"strain": 0.2},
         sampling={"per_strain": 100},
         integrator={"scheme": "implicit_inertial", "St": 0.005, "dt_max": 0.01, "tolerance": 1},
