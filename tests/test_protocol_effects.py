@@ -350,3 +350,49 @@ def test_numbers_tex_carries_the_protocol_macros(tmp_path):
     ]
     assert len(mine) > 20
     assert not any("nan" in line.lower().replace("n/a", "") for line in mine)
+
+
+def test_late_standard_error_and_the_rate_dependence_phrase(tmp_path):
+    """The late f_a's batch-means error (second half, 10 blocks) and the ratio's error from
+    both runs; the phrase names the Sr where the ratio is more than 3 errors from 1."""
+    transient = [0.0] * 20
+
+    def series(low, high):  # second half: ten blocks of two, alternating low and high
+        return transient + [low, low, high, high] * 5
+
+    data = inertia_file(tmp_path)
+    data["runs"] = [
+        run("inertial", "inf", periods=40, active_fraction=series(0.4, 0.6),
+            active_fraction_late=0.5),
+        run("inertial", "100", periods=40, active_fraction=series(0.4, 0.6),
+            active_fraction_late=0.5),
+        run("inertial", "10", periods=40, active_fraction=series(0.79, 0.81),
+            active_fraction_late=0.8),
+    ]  # fmt: skip
+    ds = protocol_effects_product(write(tmp_path, "i.json", data), None)
+    # blocks 0.4, 0.6, ... : standard deviation 0.1 sqrt(10 / 9), over sqrt(10) blocks
+    assert ds["active_fraction_late_se"].values == pytest.approx([0.1 / 3, 0.1 / 3, 0.01 / 3])
+    assert math.isnan(ds["active_fraction_ratio_se"].values[0])  # the control itself
+    assert ds["active_fraction_ratio_se"].values[1] == pytest.approx(math.hypot(0.2 / 3, 0.2 / 3))
+    expected = 1.6 * math.hypot(0.01 / 3 / 0.8, 0.1 / 3 / 0.5)
+    assert ds["active_fraction_ratio_se"].values[2] == pytest.approx(expected)
+    m = macros(protocol_macros(extract_protocol_effects(ds)))
+    assert m["RunInertiaRateDependence"] == (
+        r"$f_a/f_a^\infty$ differs from 1 by more than 3 standard errors at $\mathrm{Sr}$ = 10"
+        r" and not at 100: the rate dependence sets in between $\mathrm{Sr}$ = 10 and 100"
+    )
+    # every Sr changed: the onset lies at the largest measured or above
+    data["runs"][1]["active_fraction"] = series(0.79, 0.81)
+    data["runs"][1]["active_fraction_late"] = 0.8
+    ds = protocol_effects_product(write(tmp_path, "i2.json", data), None)
+    m = macros(protocol_macros(extract_protocol_effects(ds)))
+    assert m["RunInertiaRateDependence"].endswith(
+        "at $\\mathrm{Sr}$ = 100, 10: the rate dependence reaches the largest Sr measured "
+        "(100), so its onset lies there or above"
+    )
+    # a file without per-period f_a has no error bars
+    for r in data["runs"]:
+        del r["active_fraction"]
+    ds = protocol_effects_product(write(tmp_path, "i3.json", data), None)
+    m = macros(protocol_macros(extract_protocol_effects(ds)))
+    assert m["RunInertiaRateDependence"].startswith("the runs carry no error bar")

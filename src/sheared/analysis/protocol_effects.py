@@ -47,6 +47,7 @@ import xarray as xr
 
 from sheared.analysis._common import AnalysisError, coordinate, finish, variable
 from sheared.analysis._products import scalar
+from sheared.analysis.stats import MIN_BLOCKS, batch_means
 
 #: N of the authors' seed (inertia files written before the benchmark recorded N)
 DEFAULT_N = 500
@@ -174,6 +175,7 @@ def _runs(
             raise AnalysisError(f"{where}: key 'periods' = {run['periods']!r} is not a count >= 1")
         for key in ("diffusivity_ratio", "active_fraction_ratio"):
             row[key] = _number(run[key], where, key, allow_none=True) if key in run else None
+        row["active_fraction_late_se"] = _late_standard_error(run.get("active_fraction"), where)
         row["pre_shear_strain"] = (
             _number(run["pre_shear_strain"], where, "pre_shear_strain")
             if "pre_shear_strain" in run
@@ -190,6 +192,24 @@ def _runs(
     return out
 
 
+def _late_standard_error(series: Any, where: str) -> float:
+    """Batch-means standard error of the mean of a per-period f_a series over its second half
+    (the benchmark's "late" window); NaN without a series or when that half is shorter than
+    stats.MIN_BLOCKS periods."""
+    if series is None:
+        return math.nan
+    try:
+        values = np.asarray(series, dtype=float)
+    except (TypeError, ValueError) as err:
+        raise AnalysisError(f"{where}: key 'active_fraction' is not a list of numbers") from err
+    if values.ndim != 1 or not np.all(np.isfinite(values)):
+        raise AnalysisError(f"{where}: key 'active_fraction' must be a list of finite numbers")
+    late = values[values.size // 2 :]
+    if late.size < MIN_BLOCKS:
+        return math.nan
+    return batch_means(late, what=f"{where}: active_fraction").se
+
+
 def _fill_ratios(rows: list[dict[str, Any]]) -> None:
     """Ratios a file does not give: over the Sr = inf run of the same name (NaN without one
     or where its value is not > 0)."""
@@ -203,6 +223,14 @@ def _fill_ratios(rows: list[dict[str, Any]]) -> None:
                 continue
             base = math.nan if control is None else control[field]
             row[ratio] = row[field] / base if base > 0 else math.nan
+        # the ratio's error from both runs' errors (independent runs)
+        row["active_fraction_ratio_se"] = math.nan
+        if control is not None and row is not control:
+            f, f_c = row["active_fraction_late"], control["active_fraction_late"]
+            se, se_c = row["active_fraction_late_se"], control["active_fraction_late_se"]
+            ratio = row["active_fraction_ratio"]
+            if f > 0 and f_c > 0 and math.isfinite(ratio):
+                row["active_fraction_ratio_se"] = ratio * math.hypot(se / f, se_c / f_c)
 
 
 def _runs_dataset(rows: Sequence[Mapping[str, Any]], dim: str, what: str) -> xr.Dataset:
@@ -244,6 +272,20 @@ def _runs_dataset(rows: Sequence[Mapping[str, Any]], dim: str, what: str) -> xr.
             long_name=f"{quantity} (the Sr = inf run of the same {reference}; NaN: none, or "
             f"{base} not > 0)",
         )
+    ds[f"{p}active_fraction_late_se"] = variable(
+        np.array([r["active_fraction_late_se"] for r in rows], dtype=float),
+        dim,
+        units="1",
+        long_name="batch-means standard error of the late f_a (NaN: no per-period f_a in the "
+        "file, or its second half is too short)",
+    )
+    ds[f"{p}active_fraction_ratio_se"] = variable(
+        np.array([r["active_fraction_ratio_se"] for r in rows], dtype=float),
+        dim,
+        units="1",
+        long_name="standard error of f_a / f_a^inf from both runs' errors (NaN: either unknown, "
+        "or the control run itself)",
+    )
     if p:
         ds["pre_shear_run_strain"] = variable(
             np.array([r["pre_shear_strain"] for r in rows], dtype=float),

@@ -460,6 +460,56 @@ def inertia_verdict(inf: ProtocolRun | None, over: ProtocolRun | None) -> str:
     return "with inertia, contacts come without attraction"
 
 
+#: a ratio differs from 1 when it is this many standard errors away
+SIGNIFICANCE = 3.0
+
+
+def rate_dependence_phrase(runs: Sequence[ProtocolRun]) -> str:
+    """At which finite Sr the inertial runs' f_a / f_a^inf differs from 1 by more than
+    :data:`SIGNIFICANCE` standard errors, in words (LaTeX)."""
+    rated = sorted(
+        (r for r in runs if r.name == "inertial" and math.isfinite(r.sr)),
+        key=lambda r: r.sr,
+        reverse=True,
+    )
+    known = [r for r in rated if r.active_fraction_ratio_se > 0]  # NaN compares False
+    ratio = r"$f_a/f_a^\infty$"
+    if not known:
+        return f"the runs carry no error bar on {ratio} (no per-period $f_a$ recorded)"
+    changed = [
+        r
+        for r in known
+        if abs(r.active_fraction_ratio - 1) > SIGNIFICANCE * r.active_fraction_ratio_se
+    ]
+    unchanged = [r for r in known if r not in changed]
+
+    def srs(group: Sequence[ProtocolRun]) -> str:
+        return ", ".join(f"{r.sr:g}" for r in group)
+
+    if not changed:
+        return (
+            f"{ratio} stays within {SIGNIFICANCE:g} standard errors of 1 at every Sr measured "
+            f"({srs(known)})"
+        )
+    words = (
+        f"{ratio} differs from 1 by more than {SIGNIFICANCE:g} standard errors at "
+        f"$\\mathrm{{Sr}}$ = {srs(changed)}"
+    )
+    if unchanged:
+        words += f" and not at {srs(unchanged)}"
+    top = changed[0]
+    position = known.index(top)
+    if position == 0:
+        return words + (
+            f": the rate dependence reaches the largest Sr measured ({top.sr:g}), so its onset "
+            "lies there or above"
+        )
+    return words + (
+        f": the rate dependence sets in between $\\mathrm{{Sr}}$ = {top.sr:g} and "
+        f"{known[position - 1].sr:g}"
+    )
+
+
 def pre_shear_verdict(fresh: ProtocolRun | None, pre: ProtocolRun | None) -> str:
     """What the Sr = inf runs show about a pre-sheared start, in words ("most": late f_a
     above one half)."""
@@ -597,6 +647,7 @@ def protocol_macros(p: ProtocolResults | None) -> list[str]:
         _macro("NumInertiaDRatioMin", _ratio(min(d_ratios)) if d_ratios else na),
         _macro("NumInertiaDRatioMax", _ratio(max(d_ratios)) if d_ratios else na),
         _macro("RunInertiaTable", inertia_table_tex(p.inertia)),
+        _macro("RunInertiaRateDependence", rate_dependence_phrase(p.inertia)),
     ]
     fresh = control(p.pre_shear, "fresh")
     pre = control(p.pre_shear, "pre-sheared")

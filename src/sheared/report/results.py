@@ -123,6 +123,8 @@ class ProtocolRun:
     diffusivity: float = math.nan
     diffusivity_ratio: float = math.nan
     active_fraction_ratio: float = math.nan
+    #: standard error of active_fraction_ratio (NaN: not known)
+    active_fraction_ratio_se: float = math.nan
     eta_double_prime: float = math.nan
     pre_shear_strain: float = math.nan
 
@@ -155,7 +157,9 @@ def extract_protocol_effects(ds: xr.Dataset) -> ProtocolResults:
         for k in range(ds.sizes[dim]):
 
             def value(name: str, k: int = k, prefix: str = prefix) -> float:
-                return float(ds[f"{prefix}{name}"].values[k])
+                key = f"{prefix}{name}"
+                # products written before a variable existed read it as not recorded
+                return float(ds[key].values[k]) if key in ds else math.nan
 
             runs.append(
                 ProtocolRun(
@@ -167,6 +171,7 @@ def extract_protocol_effects(ds: xr.Dataset) -> ProtocolResults:
                     diffusivity=value("diffusivity_late"),
                     diffusivity_ratio=value("diffusivity_ratio"),
                     active_fraction_ratio=value("active_fraction_ratio"),
+                    active_fraction_ratio_se=value("active_fraction_ratio_se"),
                     eta_double_prime=value("eta_double_prime_late"),
                     pre_shear_strain=float(ds["pre_shear_run_strain"].values[k])
                     if prefix
