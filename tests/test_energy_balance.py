@@ -6,13 +6,11 @@ and on short many-body runs, and show that the recorded check fails where the in
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 import xarray as xr
 from forcefield import ForceField
-from test_simulation import base_config, initialised_stepper
+from test_simulation import base_config, initialised_stepper, shear_plane_pair_seed
 
 from sheared.config import ConfigError
 from sheared.kernels import forces as kf
@@ -194,12 +192,8 @@ def test_overdamped_pair_power_input_equals_dissipation(tmp_path, a_j, across):
 
 def collision(tmp_path, integrator, mu_c=0.0):
     """Two spheres brought into contact by steady shear (no lubrication, no attraction)."""
-    box = 12.0
-    d, angle = 2.05, math.radians(160)  # j above-left of i: the compressional quadrant
-    pos = np.array([[6.0, 6.0, 6.0], [6.0 + d * math.cos(angle), 6.0 + d * math.sin(angle), 6.0]])
-    packing = Packing(positions=pos, radii=np.ones(2), box_length=box)
-    seed = tmp_path / "collision.dat"
-    write_seed_file(packing, seed)
+    # j above-left of i: the compressional quadrant
+    seed, packing = shear_plane_pair_seed(tmp_path, 2.05, 160, "collision.dat")
     config = base_config(
         seed,
         packing,

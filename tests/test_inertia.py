@@ -10,11 +10,16 @@ import numpy as np
 import pytest
 import xarray as xr
 from test_integrators import free_sphere_error, n100_config, observed_order
-from test_simulation import base_config, initialised_stepper, lattice_seed, two_sphere_seed
+from test_simulation import (
+    base_config,
+    initialised_stepper,
+    lattice_seed,
+    shear_plane_pair_seed,
+    two_sphere_seed,
+)
 
 from sheared.config import ConfigError, ConfigWarning
 from sheared.kernels import forces as kf
-from sheared.packing import Packing, write_seed_file
 from sheared.simulation import simulate
 
 
@@ -186,12 +191,7 @@ def startup_gaps(tmp_path, integrator, ramp=True, samples=10):
     """Gaps of two spheres at gap 0.01 on the compressional axis of steady shear (no
     attraction, no contact reached), over ``samples`` samples 0.001 strain apart; the run
     starts at the affine velocities. ``ramp=False`` takes the first step at dt_max."""
-    box, gap0, angle = 12.0, 0.01, math.radians(135)
-    d = 2.0 + gap0
-    pos = np.array([[6.0, 6.0, 6.0], [6.0 + d * math.cos(angle), 6.0 + d * math.sin(angle), 6.0]])
-    packing = Packing(positions=pos, radii=np.ones(2), box_length=box)
-    seed = tmp_path / "startup.dat"
-    write_seed_file(packing, seed)
+    seed, packing = shear_plane_pair_seed(tmp_path, 2.01, 135, "startup.dat")
     config = base_config(
         seed,
         packing,

@@ -144,6 +144,19 @@ def test_free_particles_follow_oscillatory_flow_up_to_inertial_lag(tmp_path):
         assert lag < 10 * st * 0.05 * packing.box_length
 
 
+def shear_plane_pair_seed(tmp_path, separation, angle_degrees, name="pair.dat"):
+    """Two unit spheres in the shear plane of a 12 a_1 box, centres ``separation`` apart, the
+    second at ``angle_degrees`` from the flow axis (90-180: the compressional quadrant)."""
+    angle = math.radians(angle_degrees)
+    offset = separation * np.array([math.cos(angle), math.sin(angle), 0.0])
+    centre = np.full(3, 6.0)
+    pos = np.array([centre, centre + offset])
+    packing = Packing(positions=pos, radii=np.ones(2), box_length=12.0)
+    path = tmp_path / name
+    write_seed_file(packing, path)
+    return path, packing
+
+
 def two_sphere_seed(tmp_path, gap0):
     box = 12.0
     pos = np.array([[6.0, 6.0, 4.0], [6.0, 6.0, 6.0 + gap0]])

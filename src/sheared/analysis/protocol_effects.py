@@ -272,20 +272,21 @@ def _runs_dataset(rows: Sequence[Mapping[str, Any]], dim: str, what: str) -> xr.
             long_name=f"{quantity} (the Sr = inf run of the same {reference}; NaN: none, or "
             f"{base} not > 0)",
         )
-    ds[f"{p}active_fraction_late_se"] = variable(
-        np.array([r["active_fraction_late_se"] for r in rows], dtype=float),
-        dim,
-        units="1",
-        long_name="batch-means standard error of the late f_a (NaN: no per-period f_a in the "
-        "file, or its second half is too short)",
-    )
-    ds[f"{p}active_fraction_ratio_se"] = variable(
-        np.array([r["active_fraction_ratio_se"] for r in rows], dtype=float),
-        dim,
-        units="1",
-        long_name="standard error of f_a / f_a^inf from both runs' errors (NaN: either unknown, "
-        "or the control run itself)",
-    )
+    for field, long_name in (
+        (
+            "active_fraction_late_se",
+            "batch-means standard error of the late f_a (NaN: no per-period f_a in the file, "
+            "or its second half is too short)",
+        ),
+        (
+            "active_fraction_ratio_se",
+            "standard error of f_a / f_a^inf from both runs' errors (NaN: either unknown, or "
+            "the control run itself)",
+        ),
+    ):
+        ds[f"{p}{field}"] = variable(
+            np.array([r[field] for r in rows], dtype=float), dim, units="1", long_name=long_name
+        )
     if p:
         ds["pre_shear_run_strain"] = variable(
             np.array([r["pre_shear_strain"] for r in rows], dtype=float),
