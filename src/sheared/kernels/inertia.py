@@ -40,8 +40,8 @@ from sheared.kernels import layout as kl
 #: the affine velocities, off the slow manifold: the velocities of close pairs relax within the
 #: squeeze time m_red / X_A(h_inner) (2.2e-6 / gdot_ref at St = 0.005), far below a step. Backward
 #: Euler damps that transient stably, but the trapezoid x_{n+1} = x_n + dt (V_n + V_{n+1}) / 2
-#: would move every pair by dt / 2 times the transient's velocity jump (~1e-3 a_1 at 400 steps
-#: per period, the size of the close gaps). The run therefore starts at the squeeze time
+#: would move every pair by dt / 2 times the transient's velocity jump (~4e-4 a_1 at 400 steps
+#: per period, as large as the close gaps). The run therefore starts at the squeeze time
 #: (Setup.startup_dt) and the step grows by at most this factor per step
 #: (implicit.advance_implicit): when the step reaches a mode's relaxation time, the mode has
 #: decayed over about four of them.
