@@ -229,3 +229,33 @@ def test_implicit_active_set_caps_a_sliding_contact_at_the_coulomb_limit(tmp_pat
     trial = -np.array([sx, sy, sz])  # zero initial stretch: the trial force is -k_t dt v_t
     np.testing.assert_allclose(ft / np.linalg.norm(ft), trial / np.linalg.norm(trial), rtol=1e-12)
     assert kl.SV_ACT == 1 and stepper.solver[kl.SV_ACT] is stepper.act
+
+
+def test_a_predicted_gap_drives_the_row_but_not_the_gap_record(tmp_path):
+    """The corrector's first-order gap estimate (gap_override) makes pair (1, 2) a contact row,
+    but the smallest-gap diagnostic and the closest-gap tally keep the gaps of the positions:
+    an estimate below zero where the positions stay open is no contact in the record."""
+    setup, state, stepper = three_sphere_state(tmp_path)
+    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
+    m_pairs = int(state.n_pairs[0])
+    k12 = next(k for k in range(m_pairs) if tuple(state.pairs[:, k]) == (1, 2))
+    override = np.full(setup.capacity, np.inf)
+    override[k12] = -1e-4
+    diag = kf.new_diagnostics()
+    state.closest[:] = np.inf
+    m = ka.collect_pairs(
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, override,
+        stepper.tally(diag),
+    )  # fmt: skip
+    row12 = next(p for p in range(m) if stepper.act_k[p] == k12)
+    assert stepper.act[row12, ka.A_KN] != 0.0  # the estimate is a contact for the solve
+    # pair (0, 1) overlaps by 0.004 (recorded); pair (1, 2) entered as an estimate only
+    assert diag[kf.D_MIN_GAP] == pytest.approx(-0.004, abs=1e-12)
+    assert state.closest[1] == pytest.approx(-0.004, abs=1e-12)
+    assert np.isinf(state.closest[2])
+    # at the positions (no estimate) the pair's gap of 0.03 is recorded
+    ka.collect_pairs(
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
+        np.full(setup.capacity, np.inf), stepper.tally(diag),
+    )  # fmt: skip
+    assert state.closest[2] == pytest.approx(0.03, abs=1e-12)

@@ -47,7 +47,9 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     """Geometry, resistances and explicit forces of every pair with gap < h_outer.
 
     ``gap_override[k]``, where finite, replaces the geometric gap of pair k (the corrector
-    stage passes first-order predicted gaps, see :func:`sheared.kernels.implicit.heun_step`).
+    stage passes first-order predicted gaps, see :func:`sheared.kernels.implicit.heun_step`);
+    such a gap drives the pair's row but does not enter the smallest-gap diagnostic or the
+    closest-gap tally, which record gaps of actual positions.
     Tangential stretches are projected onto the current tangent plane (and reset for new
     contacts). The stretch of a contact found open is cleared, its energy added to
     ``energy[E_FRICTION]``. For the energy balance (:func:`sheared.kernels.stage.stage_power`)
@@ -77,7 +79,8 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
     n_contacts = 0
     for k in range(n_pairs):
         i, j, dx, dy, dz, image, dist = listed_pair(pos, pairs, k, box, shift)
-        gap = gap_override[k] if math.isfinite(gap_override[k]) else dist - radius[i] - radius[j]
+        predicted = math.isfinite(gap_override[k])
+        gap = gap_override[k] if predicted else dist - radius[i] - radius[j]
         if gap >= reach:
             if use_friction and touching[k] != 0:
                 released += clear_stretch(stretch, k, k_t)
@@ -97,9 +100,12 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
         fnx = 0.0
         fny = 0.0
         fnz = 0.0
-        if gap < diag[kf.D_MIN_GAP]:
-            diag[kf.D_MIN_GAP] = gap
-        kf.note_closest(closest, i, j, gap)
+        # the record holds gaps of positions, not a corrector's first-order estimate of the
+        # end-of-step gap: that can dip below zero where the step's end stays open
+        if not predicted:
+            if gap < diag[kf.D_MIN_GAP]:
+                diag[kf.D_MIN_GAP] = gap
+            kf.note_closest(closest, i, j, gap)
         if gap < 0.0:
             n_contacts += 1
             fnx, fny, fnz = _contact_row(row, k, i, j, -gap, params, flags, stretch, touching, diag)
