@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 from scipy.integrate import solve_ivp
-from test_simulation import base_config, lattice_seed, two_sphere_seed
+from test_simulation import base_config, lattice_seed, shear_plane_pair_seed, two_sphere_seed
 
 from sheared.kernels import resistance as kr
 from sheared.packing import Packing, random_packing, write_seed_file
@@ -143,14 +143,8 @@ def test_implicit_and_reference_agree_on_first_period_viscosity(tmp_path):
 
 
 def compressional_pair(tmp_path):
-    box = 12.0
-    n = np.array([1.0, -1.0, 0.0]) / math.sqrt(2)
-    centre = np.full(3, 6.0)
-    pos = np.array([centre, centre + (2.0 - 1e-4) * n])
-    path = tmp_path / "pair.dat"
-    packing = Packing(positions=pos, radii=np.ones(2), box_length=box)
-    write_seed_file(packing, path)
-    return path, packing
+    """Two touching spheres (overlap 1e-4) on the compressional axis of the shear plane."""
+    return shear_plane_pair_seed(tmp_path, 2.0 - 1e-4, -45)
 
 
 def test_rotating_contact_pair_matches_reference(tmp_path):
