@@ -173,8 +173,18 @@ def main() -> None:
         "--timing-periods",
         type=int,
         default=1,
-        help="periods of the back-to-back cost measurement on the authors' phi = 0.40 seed "
-        "(0: none)",
+        help="periods of the back-to-back cost measurement (0: none)",
+    )
+    parser.add_argument(
+        "--timing-case",
+        default="0.4:0.005:inf",
+        help="the case (as in --cases) of the back-to-back cost measurement",
+    )
+    parser.add_argument(
+        "--preconditioners",
+        default="incomplete_cholesky,block_jacobi",
+        help="implicit_inertial preconditioners of the back-to-back cost measurement; the "
+        "cases use the first",
     )
     parser.add_argument("--stepper", default="heun")
     args = parser.parse_args()
@@ -182,18 +192,23 @@ def main() -> None:
     ladder = [int(v) for v in args.ladder.split(",")]
     # the cases' own CPU seconds were measured whenever their runs were made, on a machine
     # that may have been loaded differently: the cost comparison is this one, back to back
+    preconditioners = args.preconditioners.split(",")
     timing = (
-        back_to_back_cost(args.timing_periods, ladder, args.stepper)
+        back_to_back_cost(
+            args.timing_periods,
+            ladder,
+            args.stepper,
+            parse_case(args.timing_case),
+            preconditioners,
+        )
         if args.timing_periods > 0
         else None
     )
     print(f"back-to-back cost: {timing}", flush=True)
     results = []
     for spec in args.cases.split(","):
-        parts = spec.split(":")
-        phi_s, st_s, sr_s, n_s, taper_s, pre_s = parts + ["500", "0", "0"][len(parts) - 3 :]
-        phi, st, n, taper, pre = float(phi_s), float(st_s), int(n_s), float(taper_s), int(pre_s)
-        sr = "inf" if sr_s == "inf" else float(sr_s)
+        phi, st, sr, n, taper, pre = parse_case(spec)
+        sr_s = spec.split(":")[2]
         tag = (
             f"phi{phi}_St{st}_Sr{sr_s}_P{args.periods}"
             + (f"_N{n}" if n != 500 else "")
@@ -211,7 +226,11 @@ def main() -> None:
         print(f"{tag} verlet: {reference}", flush=True)
         rows = []
         for steps in ladder:
-            integrator = {**implicit_inertial(steps, args.stepper), "St": st}
+            integrator = {
+                **implicit_inertial(steps, args.stepper),
+                "St": st,
+                "preconditioner": preconditioners[0],
+            }
             config = case_config(integrator)
             ds, cpu = run_or_reuse(RUNS, f"implicit_{args.stepper}{steps}_{tag}", config)
             row = measure(ds, args.skip)
@@ -277,26 +296,47 @@ def main() -> None:
         plot(results)
 
 
-def back_to_back_cost(periods: int, ladder: list[int], stepper: str) -> dict:
+def parse_case(spec: str) -> tuple:
+    """(phi, St, Sr, N, taper, pre) of a case "phi:St:Sr[:N[:taper[:pre]]]"."""
+    parts = spec.split(":")
+    if not 3 <= len(parts) <= 6:
+        raise SystemExit(f"case {spec!r}: expected phi:St:Sr[:N[:taper[:pre]]]")
+    phi_s, st_s, sr_s, n_s, taper_s, pre_s = parts + ["500", "0", "0"][len(parts) - 3 :]
+    sr = "inf" if sr_s == "inf" else float(sr_s)
+    return float(phi_s), float(st_s), sr, int(n_s), float(taper_s), int(pre_s)
+
+
+def back_to_back_cost(
+    periods: int, ladder: list[int], stepper: str, case: tuple, preconditioners: list[str]
+) -> dict:
     """CPU seconds per period of Verlet (dt = 1e-6) and of implicit_inertial at each ladder
-    setting, run one after the other from the authors' phi = 0.40 seed (St = 0.005, Sr = inf),
-    with the load average before and after."""
+    setting and preconditioner, run one after the other from the start of ``case``
+    (parse_case), with the load average before and after."""
     import os
     import time
 
     from sheared.simulation import simulate
 
-    out = {"periods": periods, "load_before": os.getloadavg()}
+    phi, st, sr, n, taper, pre = case
+    out = {
+        "periods": periods,
+        "case": {"phi": phi, "St": st, "Sr": str(sr), "N": n, "lubrication_taper": taper,
+                 "pre_shear_strain": pre},
+        "load_before": os.getloadavg(),
+    }  # fmt: skip
     scratch = RUNS / "timing"
     scratch.mkdir(parents=True, exist_ok=True)
-    settings = {"verlet": {**verlet(), "St": 0.005}}
+    settings = {"verlet": {**verlet(), "St": st}}
     for steps in ladder:
-        settings[f"implicit_{stepper}{steps}"] = {
-            **implicit_inertial(steps, stepper),
-            "St": 0.005,
-        }
+        for pc in preconditioners:
+            suffix = "" if pc == preconditioners[0] else f"_{pc}"
+            settings[f"implicit_{stepper}{steps}{suffix}"] = {
+                **implicit_inertial(steps, stepper),
+                "St": st,
+                "preconditioner": pc,
+            }
     for name, integrator in settings.items():
-        config = case_run_config("inf", 0.4, 500, 0.0, periods, integrator)
+        config = case_run_config(sr, phi, n, taper, periods, integrator, pre)
         path = scratch / f"{name}.nc"
         path.unlink(missing_ok=True)
         start = time.process_time()
@@ -304,9 +344,9 @@ def back_to_back_cost(periods: int, ladder: list[int], stepper: str) -> dict:
         out[f"cpu_s_per_period_{name}"] = (time.process_time() - start) / periods
     out["load_after"] = os.getloadavg()
     reference = out["cpu_s_per_period_verlet"]
-    for steps in ladder:
-        key = f"implicit_{stepper}{steps}"
-        out[f"speedup_{key}"] = reference / out[f"cpu_s_per_period_{key}"]
+    for name in settings:
+        if name != "verlet":
+            out[f"speedup_{name}"] = reference / out[f"cpu_s_per_period_{name}"]
     return out
 
 

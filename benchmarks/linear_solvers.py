@@ -5,8 +5,9 @@ is assembled explicitly from the compiled operator (columns = responses to unit 
 for a pre-sheared phi = 0.40 state with contacts, then solved by
 * SciPy SuperLU (factorisation + solve),
 * SciPy conjugate gradients with a Jacobi preconditioner (cold start),
-* the compiled matrix-free CG with 6x6 block-Jacobi preconditioning used by the integrator,
-  cold and warm-started from the previous step's velocities,
+* the compiled matrix-free CG of the integrator with each of its preconditioners (6x6
+  block incomplete Cholesky, 6x6 block Jacobi), cold and warm-started from the previous
+  step's velocities, each solve including the build of its preconditioner,
 to the same relative residual. Run benchmarks/work_precision.py first (it writes the state).
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/linear_solvers.py [--dt 0.003]
@@ -27,8 +28,14 @@ from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
 from sheared.kernels import protocol as kp
 from sheared.kernels.active_set import collect_pairs, set_spring_terms
-from sheared.kernels.solver import apply_resistance, build_rhs, solve_velocities
+from sheared.kernels.solver import (
+    DROP_BELOW_DRAGS,
+    apply_resistance,
+    build_rhs,
+    solve_velocities,
+)
 from sheared.simulation import (
+    PRECONDITIONERS,
     Schedule,
     Setup,
     State,
@@ -142,10 +149,10 @@ def main() -> None:
 
     t_cg, x_cg = best_of(scipy_cg)
     work = np.zeros((4, *state.vel6.shape))
-    blocks = np.zeros((state.vel6.shape[0], 6, 6))
+    precond = kl.new_preconditioner(state.vel6.shape[0], stepper.act.shape[0], DROP_BELOW_DRAGS)
     warm_start = state.vel6.copy()
 
-    def ours(warm):
+    def ours(warm, kind):
         x = warm_start.copy() if warm else np.zeros_like(state.vel6)
         it, _ = solve_velocities(
             setup.radius,
@@ -156,17 +163,20 @@ def main() -> None:
             state.pairs,
             rhs,
             x,
-            blocks,
+            precond,
             args.tol,
             100000,
             work,
-            True,
+            kind + 1,
         )
         return x.ravel(), it
 
-    ours(True)
-    t_cold, (x_cold, it_cold) = best_of(lambda: ours(False))
-    t_warm, (x_warm, it_warm) = best_of(lambda: ours(True))
+    compiled = {}
+    for name, kind in PRECONDITIONERS.items():
+        ours(True, kind)
+        t_cold, (x_cold, it_cold) = best_of(lambda kind=kind: ours(False, kind))
+        t_warm, (x_warm, it_warm) = best_of(lambda kind=kind: ours(True, kind))
+        compiled[name] = (t_cold, x_cold, it_cold, t_warm, x_warm, it_warm)
 
     def err(x):
         return float(np.linalg.norm(x - exact) / np.linalg.norm(exact))
@@ -186,12 +196,19 @@ def main() -> None:
         "scipy_cg_jacobi_ms": 1e3 * t_cg,
         "scipy_cg_iterations": iters[-1],
         "scipy_cg_error": err(x_cg),
-        "compiled_block_cg_cold_ms": 1e3 * t_cold,
-        "compiled_cold_iterations": int(it_cold),
-        "compiled_cold_error": err(x_cold),
-        "compiled_block_cg_warm_ms": 1e3 * t_warm,
-        "compiled_warm_iterations": int(it_warm),
-        "compiled_warm_error": err(x_warm),
+        # ours, per preconditioner; each solve includes building its preconditioner
+        **{
+            f"compiled_{name}_{key}": value
+            for name, (t_cold, x_cold, it_cold, t_warm, x_warm, it_warm) in compiled.items()
+            for key, value in (
+                ("cold_ms", 1e3 * t_cold),
+                ("cold_iterations", int(it_cold)),
+                ("cold_error", err(x_cold)),
+                ("warm_ms", 1e3 * t_warm),
+                ("warm_iterations", int(it_warm)),
+                ("warm_error", err(x_warm)),
+            )
+        },
         "note": "pypardiso / CHOLMOD wheels not measured here (not installed)",
     }
     print(result)

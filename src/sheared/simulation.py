@@ -41,6 +41,7 @@ from sheared.kernels import inertia as kin
 from sheared.kernels import layout as kl
 from sheared.kernels import protocol as kp
 from sheared.kernels import resistance as kr
+from sheared.kernels import solver as ksv
 from sheared.kernels import stage as ks
 from sheared.kernels import verlet as kv
 from sheared.kernels.neighbours import build_pair_list, rebuild_pairs
@@ -52,6 +53,11 @@ from sheared.schedule import Schedule
 
 #: integrator.scheme values (run.schema.yaml)
 IMPLICIT, IMPLICIT_INERTIAL, VERLET = "implicit", "implicit_inertial", "verlet"
+#: run-config names of the implicit solver's preconditioners (kernels/solver.py)
+PRECONDITIONERS = {
+    "incomplete_cholesky": ksv.PC_INCOMPLETE_CHOLESKY,
+    "block_jacobi": ksv.PC_BLOCK_JACOBI,
+}
 
 
 def load_run_config(source: Mapping[str, Any] | str | os.PathLike[str]) -> dict[str, Any]:
@@ -294,6 +300,7 @@ class Setup:
         control[ks.C_DT_MIN] = integrator["dt_min"]
         control[ks.C_CG_TOL] = integrator["cg_tolerance"]
         control[ks.C_CG_MAXITER] = 20 * packing.n_particles
+        control[ks.C_PRECONDITIONER] = PRECONDITIONERS[integrator["preconditioner"]]
         if integrator["stepper"] == "trapezoidal":
             control[ks.C_FP_TOL] = integrator["fp_tolerance"]
             control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]
@@ -348,7 +355,7 @@ class Stepper:
             self.solver = (
                 self.act_k,
                 self.act,
-                np.zeros((n, 6, 6)),
+                kl.new_preconditioner(n, cap, ksv.DROP_BELOW_DRAGS),
                 np.zeros((4, n, 6)),
                 np.zeros((n, 6)),
                 np.zeros((n, 3)),  # net van der Waals force per sphere (energy balance)

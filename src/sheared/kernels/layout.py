@@ -8,6 +8,8 @@ Python driver (simulation.py) builds them once per run from the arrays of its ``
 
 from __future__ import annotations
 
+import numpy as np
+
 # the names of the accumulators' entries, defined with the run file's coordinates
 from sheared.labels import COMPONENTS, CONTRIBUTIONS, STORES
 
@@ -70,7 +72,7 @@ INERTIA_FIELDS = ("mass", "moment", "inv_mass", "inv_moment")
 I_MASS, I_MOMENT, I_INV_MASS, I_INV_MOMENT = range(len(INERTIA_FIELDS))
 
 #: Workspace of the implicit solver (``solver`` tuple): active-pair index (capacity,) and
-#: table (capacity, active_set.N_ACOL), preconditioner blocks (N, 6, 6), CG vectors (4, N, 6)
+#: table (capacity, active_set.N_ACOL), the preconditioner (PRECOND_FIELDS), CG vectors (4, N, 6)
 #: (the residual b - A V of the last solve is work[0]), right-hand side (N, 6), net van der
 #: Waals force per sphere (N, 3), the contact and cross-face rows (capacity + 1,) of the
 #: energy balance, then the inertia of the implicit-inertia scheme (inertia.py): the
@@ -78,13 +80,13 @@ I_MASS, I_MOMENT, I_INV_MASS, I_INV_MOMENT = range(len(INERTIA_FIELDS))
 #: being solved (N, 2; the solver's diagonal M/dt) and the velocities at the start of the step
 #: (N, 6; the M u_n / dt of the right-hand side).
 SOLVER_FIELDS = (
-    "act_k", "act", "blocks", "work", "rhs", "attraction", "special",
+    "act_k", "act", "precond", "work", "rhs", "attraction", "special",
     "masses", "mass_dt", "vel_old",
 )  # fmt: skip
 (
     SV_ACT_K,
     SV_ACT,
-    SV_BLOCKS,
+    SV_PRECOND,
     SV_WORK,
     SV_RHS,
     SV_ATTRACTION,
@@ -93,3 +95,23 @@ SOLVER_FIELDS = (
     SV_MASS_DT,
     SV_VEL_OLD,
 ) = range(len(SOLVER_FIELDS))
+
+#: The preconditioner of the implicit solve (``precond`` tuple, solver.factor_preconditioner):
+#: 6x6 pivot blocks (N, 6, 6), the off-diagonal blocks of the active pairs (capacity, 6, 6),
+#: their rows (capacity,) int64, each sphere's first pair (N + 1,) int64, the kind built
+#: (1,) int64 and the weakest pair kept in the incomplete factor, in Stokes drags (1,).
+PRECOND_FIELDS = ("diag", "off", "col", "start", "built", "drop_below")
+PC_DIAG, PC_OFF, PC_COL, PC_START, PC_BUILT, PC_DROP_BELOW = range(len(PRECOND_FIELDS))
+
+
+def new_preconditioner(n: int, capacity: int, drop_below: float) -> tuple:
+    """Zeroed preconditioner arrays for ``n`` spheres and ``capacity`` pairs that keep the
+    pairs of at least ``drop_below`` Stokes drags in the incomplete factor."""
+    return (
+        np.zeros((n, 6, 6)),
+        np.zeros((capacity, 6, 6)),
+        np.zeros(capacity, dtype=np.int64),
+        np.zeros(n + 1, dtype=np.int64),
+        np.zeros(1, dtype=np.int64),
+        np.full(1, float(drop_below)),
+    )

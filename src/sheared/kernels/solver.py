@@ -4,9 +4,11 @@ M/dt is the inertial scheme's diagonal (``mass_dt`` (N, 2): m_i/dt and I_i/dt, t
 moment of inertia over the step, inertia.py); zero for the overdamped scheme.
 
 The matrix is symmetric positive definite (drag is diagonal and positive, the pair terms are
-positive semi-definite), so the solve is conjugate gradients with a 6x6 block-Jacobi
-preconditioner, warm-started from the last velocities, matrix-free over the active pairs
-(active_set.py), fully compiled. ``V`` and ``b`` are (N, 6) arrays: (u, w) per sphere.
+positive semi-definite), so the solve is conjugate gradients, warm-started from the last
+velocities, matrix-free over the active pairs (active_set.py), fully compiled. The
+preconditioner is a block incomplete Cholesky factor over the pair pattern (6x6 blocks, one
+per sphere; the run config's integrator.preconditioner), or the 6x6 block-Jacobi one.
+``V`` and ``b`` are (N, 6) arrays: (u, w) per sphere.
 """
 
 from __future__ import annotations
@@ -177,17 +179,48 @@ def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
         law.add_pair_force(b, i, j, fx, fy, fz)
 
 
+#: ``control`` values of the preconditioner (stage.C_PRECONDITIONER)
+PC_BLOCK_JACOBI = 0
+PC_INCOMPLETE_CHOLESKY = 1
+#: Pairs whose normal resistance X_A + dt k_n is below this many Stokes drags 6 pi a of the
+#: smaller sphere stay out of the incomplete factor (their share of the pivots is kept). Near
+#: pairs and contacts carry the ill-conditioning; the many distant ones cost a factor's
+#: worth of work per iteration and buy almost nothing (N = 500 contact state: 165 CG
+#: iterations per step with the pairs above 20 drags, 161 with all, 404 for block Jacobi;
+#: per step 17 ms against 26 ms with all pairs: benchmarks/linear_solvers.py).
+DROP_BELOW_DRAGS = 30.0
+
+
 @nb.njit(cache=True)
-def block_preconditioner(radius, mass_dt, act_k, act, m, pairs, blocks):
-    """Cholesky factors of the 6x6 diagonal blocks of the matrix, one per sphere."""
+def assemble_blocks(radius, mass_dt, act_k, act, m, pairs, precond):
+    """The matrix in 6x6 blocks: diagonal blocks A_ii and, per active pair i < j, A_ji.
+
+    ``precond`` (layout.PRECOND_FIELDS): diag (N, 6, 6) receives A_ii; the pairs kept in the
+    pattern (normal resistance at least ``drop_below`` Stokes drags, :func:`_kept`) are sorted
+    by their first sphere i, off[q] = A_ji and col[q] = j for q in start[i]:start[i + 1].
+    A_ij = A_ji^T (the matrix is symmetric), so the lower triangle is the whole matrix.
+    """
+    diag, off, col, start, _, drop_below = precond
     n = radius.shape[0]
-    blocks[:] = 0.0
+    weakest = drop_below[0]
+    diag[:] = 0.0
     for i in range(n):
         a = radius[i]
         for c in range(3):
-            blocks[i, c, c] = law.translational_drag(a) + mass_dt[i, 0]
-            blocks[i, c + 3, c + 3] = law.rotational_drag(a) + mass_dt[i, 1]
+            diag[i, c, c] = law.translational_drag(a) + mass_dt[i, 0]
+            diag[i, c + 3, c + 3] = law.rotational_drag(a) + mass_dt[i, 1]
+    # counting sort of the active pairs by i (act_k is ascending, so this keeps j ascending)
+    start[:] = 0
+    for p in range(m):
+        i = pairs[0, act_k[p]]
+        j = pairs[1, act_k[p]]
+        if _kept(act[p], radius[i], radius[j], weakest):
+            start[i + 1] += 1
+    for i in range(n):
+        start[i + 1] += start[i]
+    fill = start[:n].copy()
     e = np.zeros(6)
+    dropped = np.empty((6, 6))
     for p in range(m):
         k = act_k[p]
         i = pairs[0, k]
@@ -195,80 +228,222 @@ def block_preconditioner(radius, mass_dt, act_k, act, m, pairs, blocks):
         a_i = radius[i]
         a_j = radius[j]
         row = act[p]
-        for col in range(6):
+        if _kept(row, a_i, a_j, weakest):
+            blk = off[fill[i]]
+            col[fill[i]] = j
+            fill[i] += 1
+        else:
+            blk = dropped
+        for c in range(6):
             e[:] = 0.0
-            e[col] = 1.0
-            # unit velocity of sphere i: column col of the (i, i) block
-            fx, fy, fz, tix, tiy, tiz, _, _, _ = pair_response(
+            e[c] = 1.0
+            # unit velocity of sphere i: column c of the (i, i) and (j, i) blocks
+            fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz = pair_response(
                 row, a_i, a_j, e[0], e[1], e[2], e[3], e[4], e[5], 0.0, 0.0, 0.0
             )
-            blocks[i, 0, col] -= fx
-            blocks[i, 1, col] -= fy
-            blocks[i, 2, col] -= fz
-            blocks[i, 3, col] -= tix
-            blocks[i, 4, col] -= tiy
-            blocks[i, 5, col] -= tiz
-            # unit velocity of sphere j: column col of the (j, j) block
+            diag[i, 0, c] -= fx
+            diag[i, 1, c] -= fy
+            diag[i, 2, c] -= fz
+            diag[i, 3, c] -= tix
+            diag[i, 4, c] -= tiy
+            diag[i, 5, c] -= tiz
+            blk[0, c] = fx
+            blk[1, c] = fy
+            blk[2, c] = fz
+            blk[3, c] = -tjx
+            blk[4, c] = -tjy
+            blk[5, c] = -tjz
+            # unit velocity of sphere j: column c of the (j, j) block
             fx, fy, fz, _, _, _, tjx, tjy, tjz = pair_response(
                 row, a_i, a_j, -e[0], -e[1], -e[2], 0.0, 0.0, 0.0, e[3], e[4], e[5]
             )
-            blocks[j, 0, col] += fx
-            blocks[j, 1, col] += fy
-            blocks[j, 2, col] += fz
-            blocks[j, 3, col] -= tjx
-            blocks[j, 4, col] -= tjy
-            blocks[j, 5, col] -= tjz
-    return _factor_blocks(blocks)
+            diag[j, 0, c] += fx
+            diag[j, 1, c] += fy
+            diag[j, 2, c] += fz
+            diag[j, 3, c] -= tjx
+            diag[j, 4, c] -= tjy
+            diag[j, 5, c] -= tjz
+
+
+@nb.njit(cache=True, inline="always")
+def _kept(row, a_i, a_j, weakest):
+    """Whether an active pair's off-diagonal block enters the incomplete factor."""
+    return row[A_RES] + row[A_KN_DT] >= weakest * law.translational_drag(min(a_i, a_j))
 
 
 @nb.njit(cache=True)
-def _factor_blocks(blocks):
-    """In-place Cholesky factorisation of each 6x6 block; False if one is not positive."""
-    for i in range(blocks.shape[0]):
-        b = blocks[i]
-        for c in range(6):
-            s = b[c, c]
-            for q in range(c):
-                s -= b[c, q] * b[c, q]
-            if s <= 0.0:
-                return False
-            d = math.sqrt(s)
-            b[c, c] = d
-            for r in range(c + 1, 6):
-                s = 0.5 * (b[r, c] + b[c, r])
-                for q in range(c):
-                    s -= b[r, q] * b[c, q]
-                b[r, c] = s / d
+def factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, kind):
+    """Build the preconditioner of the matrix over the active pairs.
+
+    ``kind`` PC_INCOMPLETE_CHOLESKY: the block incomplete Cholesky factor L (A ~ L L^T, no
+    fill beyond the pair pattern, spheres in index order), which keeps the long-range
+    coupling of the lubrication network that the block-Jacobi preconditioner drops. A pivot
+    block that is not positive definite (incomplete factorisations of matrices that are not
+    M-matrices can break down) falls back to block Jacobi for this factorisation.
+    PC_BLOCK_JACOBI: Cholesky factors of the 6x6 diagonal blocks only.
+    Returns the kind built (stored in ``precond``'s kind), or -1 if even a diagonal block
+    is not positive definite.
+    """
+    diag, off, col, start, built, _ = precond
+    assemble_blocks(radius, mass_dt, act_k, act, m, pairs, precond)
+    if kind == PC_INCOMPLETE_CHOLESKY:
+        saved = diag.copy()
+        if incomplete_cholesky(diag, off, col, start):
+            built[0] = PC_INCOMPLETE_CHOLESKY
+            return PC_INCOMPLETE_CHOLESKY
+        diag[:] = saved
+    for i in range(diag.shape[0]):
+        if not _cholesky6(diag[i]):
+            built[0] = -1
+            return -1
+    built[0] = PC_BLOCK_JACOBI
+    return PC_BLOCK_JACOBI
+
+
+@nb.njit(cache=True)
+def incomplete_cholesky(diag, off, col, start):
+    """Right-looking block IC(0) in place: diag[k] <- L_kk, off[q] <- L_jk (j = col[q]);
+    the pattern as :func:`assemble_blocks` leaves it.
+
+    Updates that would fill a block outside the pair pattern are dropped.
+    Returns False at a pivot block that is not positive definite."""
+    n = diag.shape[0]
+    for k in range(n):
+        lkk = diag[k]
+        if not _cholesky6(lkk):
+            return False
+        for q in range(start[k], start[k + 1]):
+            _solve_right_lt(lkk, off[q])  # L_ik = W_ik L_kk^-T
+        for q in range(start[k], start[k + 1]):
+            i = col[q]
+            lik = off[q]
+            _subtract_abt(diag[i], lik, lik)
+            for r in range(q + 1, start[k + 1]):
+                j = col[r]
+                # W_ji -= L_jk L_ik^T where (i, j) is a pair of the pattern
+                lo, hi = (i, j) if i < j else (j, i)
+                for s in range(start[lo], start[lo + 1]):
+                    if col[s] == hi:
+                        if i < j:
+                            _subtract_abt(off[s], off[r], lik)
+                        else:
+                            _subtract_abt(off[s], lik, off[r])
+                        break
     return True
 
 
 @nb.njit(cache=True, inline="always")
-def _precondition(blocks, r, z):
+def _subtract_abt(c, a, b):
+    """c -= a b^T for 6x6 blocks."""
+    for r in range(6):
+        for s in range(6):
+            acc = 0.0
+            for t in range(6):
+                acc += a[r, t] * b[s, t]
+            c[r, s] -= acc
+
+
+@nb.njit(cache=True, inline="always")
+def _solve_right_lt(lkk, w):
+    """w <- w L^-T for a lower-triangular factor L: each row x of w solves L x^T = w_row^T."""
+    for r in range(6):
+        for c in range(6):
+            s = w[r, c]
+            for q in range(c):
+                s -= lkk[c, q] * w[r, q]
+            w[r, c] = s / lkk[c, c]
+
+
+@nb.njit(cache=True)
+def _cholesky6(b):
+    """In-place lower Cholesky factor of one symmetric 6x6 block (read symmetrised: the
+    rounding of its two triangles may differ); False if it is not positive definite."""
+    for c in range(6):
+        s = b[c, c]
+        for q in range(c):
+            s -= b[c, q] * b[c, q]
+        if s <= 0.0:
+            return False
+        d = math.sqrt(s)
+        b[c, c] = d
+        for r in range(c + 1, 6):
+            s = 0.5 * (b[r, c] + b[c, r])
+            for q in range(c):
+                s -= b[r, q] * b[c, q]
+            b[r, c] = s / d
+    return True
+
+
+@nb.njit(cache=True, inline="always")
+def _lower_solve(lkk, v, out):
+    """out = L^-1 v (forward substitution, one 6x6 block)."""
+    for c in range(6):
+        s = v[c]
+        for q in range(c):
+            s -= lkk[c, q] * out[q]
+        out[c] = s / lkk[c, c]
+
+
+@nb.njit(cache=True, inline="always")
+def _upper_solve(lkk, v, out):
+    """out = L^-T v (back substitution, one 6x6 block); out may alias v."""
+    for c in range(5, -1, -1):
+        s = v[c]
+        for q in range(c + 1, 6):
+            s -= lkk[q, c] * out[q]
+        out[c] = s / lkk[c, c]
+
+
+@nb.njit(cache=True, inline="always")
+def _precondition(precond, r, z):
+    """z = (L L^T)^-1 r with the factor of :func:`factor_preconditioner`."""
+    diag, off, col, start, built, _ = precond
     n = r.shape[0]
     tmp = np.empty(6)
+    if built[0] != PC_INCOMPLETE_CHOLESKY:
+        for i in range(n):
+            _lower_solve(diag[i], r[i], tmp)
+            _upper_solve(diag[i], tmp, z[i])
+        return
+    z[:] = r
+    # forward: L y = r, each solved block pushed to the later spheres it couples to
     for i in range(n):
-        b = blocks[i]
+        _lower_solve(diag[i], z[i], tmp)
         for c in range(6):
-            s = r[i, c]
-            for q in range(c):
-                s -= b[c, q] * tmp[q]
-            tmp[c] = s / b[c, c]
-        for c in range(5, -1, -1):
-            s = tmp[c]
-            for q in range(c + 1, 6):
-                s -= b[q, c] * z[i, q]
-            z[i, c] = s / b[c, c]
+            z[i, c] = tmp[c]
+        for q in range(start[i], start[i + 1]):
+            j = col[q]
+            blk = off[q]
+            for rr in range(6):
+                acc = 0.0
+                for c in range(6):
+                    acc += blk[rr, c] * tmp[c]
+                z[j, rr] -= acc
+    # backward: L^T z = y, each block pulling from the later spheres already solved
+    for i in range(n - 1, -1, -1):
+        for c in range(6):
+            tmp[c] = z[i, c]
+        for q in range(start[i], start[i + 1]):
+            j = col[q]
+            blk = off[q]
+            for c in range(6):
+                acc = 0.0
+                for rr in range(6):
+                    acc += blk[rr, c] * z[j, rr]
+                tmp[c] -= acc
+        _upper_solve(diag[i], tmp, z[i])
 
 
 @nb.njit(cache=True)
 def solve_velocities(
-    radius, mass_dt, act_k, act, m, pairs, b, x, blocks, tol, maxiter, work, refactor
+    radius, mass_dt, act_k, act, m, pairs, b, x, precond, tol, maxiter, work, refactor
 ):
     """Preconditioned CG for (M/dt + R_S + R_L + dt K_C) x = b, warm-started from ``x``.
 
-    With ``refactor`` False the block preconditioner of the previous call is reused: any
-    symmetric positive definite preconditioner keeps CG exact, and within one step the
-    matrix changes too little for a fresh factorisation to pay off. ``work`` (4, N, 6) holds
+    ``refactor``: 0 reuses the preconditioner of the previous call (any symmetric positive
+    definite preconditioner keeps CG exact, and within one step the matrix changes too
+    little for a fresh factorisation to pay off); otherwise the kind to build
+    (PC_BLOCK_JACOBI + 1 or PC_INCOMPLETE_CHOLESKY + 1). ``work`` (4, N, 6) holds
     the CG vectors; on return work[0] is the residual b - A x.
     Returns (iterations, relative residual); iterations = -1 if not converged.
     """
@@ -276,7 +451,9 @@ def solve_velocities(
     z = work[1]
     p = work[2]
     q = work[3]
-    if refactor and not block_preconditioner(radius, mass_dt, act_k, act, m, pairs, blocks):
+    if refactor > 0 and (
+        factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, refactor - 1) < 0
+    ):
         return -1, np.inf
     n = b.shape[0]
     apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
@@ -292,7 +469,7 @@ def solve_velocities(
         r[:] = 0.0
         return 0, 0.0
     b_norm = math.sqrt(b2)
-    _precondition(blocks, r, z)
+    _precondition(precond, r, z)
     rz = 0.0
     for i in range(n):
         for c in range(6):
@@ -316,7 +493,7 @@ def solve_velocities(
                 r[i, c] -= alpha * q[i, c]
                 r2 += r[i, c] * r[i, c]
         res = math.sqrt(r2) / b_norm
-        _precondition(blocks, r, z)
+        _precondition(precond, r, z)
         rz_new = 0.0
         for i in range(n):
             for c in range(6):

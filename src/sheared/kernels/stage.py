@@ -27,8 +27,19 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 # Indices of the integrator control vector. C_FP_*: the trapezoidal stepper's corrector
 # iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
 # (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth.
-C_TOL, C_DT_MAX, C_DT_MIN, C_CG_TOL, C_CG_MAXITER, C_FP_TOL, C_FP_MAXITER, C_FP_DEPTH = range(8)
-N_CONTROL = 8
+# C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI.
+(
+    C_TOL,
+    C_DT_MAX,
+    C_DT_MIN,
+    C_CG_TOL,
+    C_CG_MAXITER,
+    C_FP_TOL,
+    C_FP_MAXITER,
+    C_FP_DEPTH,
+    C_PRECONDITIONER,
+) = range(9)
+N_CONTROL = 9
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
@@ -67,7 +78,7 @@ def solve_stage(
     radius, _, _, params, flags = model  # layout.MODEL_FIELDS
     pairs = plist[kl.PL_PAIRS]
     stretch = plist[kl.PL_STRETCH]
-    act_k, act, blocks, work, rhs, _, _, masses, mass_dt, vel_old = solver  # layout.SOLVER_FIELDS
+    act_k, act, precond, work, rhs, _, _, masses, mass_dt, vel_old = solver  # layout.SOLVER_FIELDS
     stats = tally[kl.T_STATS]
     inertial = set_mass_terms(masses, dt, mass_dt)
     box = params[kf.P_BOX]
@@ -91,11 +102,11 @@ def solve_stage(
             pairs,
             rhs,
             vel,
-            blocks,
+            precond,
             control[C_CG_TOL],
             int(control[C_CG_MAXITER]),
             work,
-            refactor and sweep == 0,
+            int(control[C_PRECONDITIONER]) + 1 if refactor and sweep == 0 else 0,
         )
         if iters < 0:
             return STATUS_CG_FAILED, m

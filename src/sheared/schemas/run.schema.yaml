@@ -180,6 +180,16 @@ properties:
           Relative residual at which the conjugate-gradient solve stops (chosen by
           benchmarks/work_precision.py).
         default: 1.0e-5
+      preconditioner:
+        type: string
+        enum: [incomplete_cholesky, block_jacobi]
+        description: >
+          Preconditioner of the conjugate-gradient solve, refactored once per step:
+          incomplete_cholesky = block incomplete Cholesky over the pair pattern (6x6 blocks;
+          falls back to block_jacobi for a step where it breaks down); block_jacobi = the 6x6
+          diagonal blocks only. Both solve to cg_tolerance; they differ in cost
+          (benchmarks/linear_solvers.py, docs/integrators.md).
+        default: incomplete_cholesky
       stepper:
         type: string
         enum: [heun, trapezoidal]
