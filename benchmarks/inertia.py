@@ -62,14 +62,14 @@ def verlet() -> dict:
     return {"scheme": "verlet", "dt": 1e-6}
 
 
-def implicit_inertial(steps_per_period: int, stepper: str) -> dict:
+def implicit_inertial(steps_per_period: int, stepper: str, cg_tolerance: float = 1e-8) -> dict:
     # tolerance 1 leaves dt_max in charge: a fixed number of equal steps per period
     return {
         "scheme": "implicit_inertial",
         "stepper": stepper,
         "tolerance": 1.0,
         "dt_max": 1.0001 * 2 * math.pi * GAMMA0 / steps_per_period,
-        "cg_tolerance": 1e-8,
+        "cg_tolerance": cg_tolerance,
     }
 
 
@@ -187,6 +187,9 @@ def main() -> None:
         "cases use the first",
     )
     parser.add_argument("--stepper", default="heun")
+    parser.add_argument(
+        "--cg-tolerance", type=float, default=1e-8, help="implicit_inertial's cg_tolerance"
+    )
     args = parser.parse_args()
     warm_up()
     ladder = [int(v) for v in args.ladder.split(",")]
@@ -200,6 +203,7 @@ def main() -> None:
             args.stepper,
             parse_case(args.timing_case),
             preconditioners,
+            args.cg_tolerance,
         )
         if args.timing_periods > 0
         else None
@@ -227,7 +231,7 @@ def main() -> None:
         rows = []
         for steps in ladder:
             integrator = {
-                **implicit_inertial(steps, args.stepper),
+                **implicit_inertial(steps, args.stepper, args.cg_tolerance),
                 "St": st,
                 "preconditioner": preconditioners[0],
             }
@@ -286,6 +290,8 @@ def main() -> None:
                 "gamma0": GAMMA0,
                 "samples_per_period": SAMPLES,
                 "stepper": args.stepper,
+                "cg_tolerance": args.cg_tolerance,
+                "preconditioner": preconditioners[0],
                 "targets": TARGETS,
                 "cases": results,
                 "cases_requested": args.cases,
@@ -307,7 +313,12 @@ def parse_case(spec: str) -> tuple:
 
 
 def back_to_back_cost(
-    periods: int, ladder: list[int], stepper: str, case: tuple, preconditioners: list[str]
+    periods: int,
+    ladder: list[int],
+    stepper: str,
+    case: tuple,
+    preconditioners: list[str],
+    cg_tolerance: float,
 ) -> dict:
     """CPU seconds per period of Verlet (dt = 1e-6) and of implicit_inertial at each ladder
     setting and preconditioner, run one after the other from the start of ``case``
@@ -331,7 +342,7 @@ def back_to_back_cost(
         for pc in preconditioners:
             suffix = "" if pc == preconditioners[0] else f"_{pc}"
             settings[f"implicit_{stepper}{steps}{suffix}"] = {
-                **implicit_inertial(steps, stepper),
+                **implicit_inertial(steps, stepper, cg_tolerance),
                 "St": st,
                 "preconditioner": pc,
             }

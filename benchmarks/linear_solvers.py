@@ -10,7 +10,7 @@ for a pre-sheared phi = 0.40 state with contacts, then solved by
   step's velocities, each solve including the build of its preconditioner,
 to the same relative residual. Run benchmarks/work_precision.py first (it writes the state).
 
-Usage: NUMBA_NUM_THREADS=1 python benchmarks/linear_solvers.py [--dt 0.003]
+Usage: NUMBA_NUM_THREADS=1 python benchmarks/linear_solvers.py [--dt 0.003] [--seed-file F]
 Writes results/benchmarks/linear_solvers.json.
 """
 
@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
@@ -59,9 +60,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dt", type=float, default=2 * np.pi * 0.05 / 200)
     parser.add_argument("--tol", type=float, default=1e-6)
+    parser.add_argument(
+        "--seed-file",
+        type=Path,
+        help="start from this seed file (the authors' format) instead of work_precision's",
+    )
     args = parser.parse_args()
     start = RESULTS / "work_precision_start.dat"
-    if not start.exists():
+    if args.seed_file is not None:
+        start = args.seed_file
+    elif not start.exists():
         start = SEED_FILE_PHI40
     run = load_run_config(
         {
@@ -182,6 +190,7 @@ def main() -> None:
         return float(np.linalg.norm(x - exact) / np.linalg.norm(exact))
 
     result = {
+        "start": str(start),
         "unknowns": n6,
         "nonzeros": int(matrix.nnz),
         "active_pairs": int(m),

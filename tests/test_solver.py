@@ -70,7 +70,7 @@ def factor_matrix(precond, n):
     diag, off, col, start, _, _ = precond
     lower = np.zeros((6 * n, 6 * n))
     for i in range(n):
-        lower[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = np.tril(diag[i])
+        lower[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = np.linalg.inv(diag[i])  # holds L_ii^-1
         for q in range(start[i], start[i + 1]):
             j = col[q]
             lower[6 * j : 6 * j + 6, 6 * i : 6 * i + 6] = off[q]

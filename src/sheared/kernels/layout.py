@@ -97,7 +97,8 @@ SOLVER_FIELDS = (
 ) = range(len(SOLVER_FIELDS))
 
 #: The preconditioner of the implicit solve (``precond`` tuple, solver.factor_preconditioner):
-#: 6x6 pivot blocks (N, 6, 6), the off-diagonal blocks of the active pairs (capacity, 6, 6),
+#: 6x6 pivot blocks (N, 6, 6; once factored, the inverses of their Cholesky factors), the
+#: off-diagonal blocks of the active pairs (capacity, 6, 6),
 #: their rows (capacity,) int64, each sphere's first pair (N + 1,) int64, the kind built
 #: (1,) int64 and the weakest pair kept in the incomplete factor, in Stokes drags (1,).
 PRECOND_FIELDS = ("diag", "off", "col", "start", "built", "drop_below")

@@ -282,22 +282,43 @@ def factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, kind):
     M-matrices can break down) falls back to block Jacobi for this factorisation.
     PC_BLOCK_JACOBI: Cholesky factors of the 6x6 diagonal blocks only.
     Returns the kind built (stored in ``precond``'s kind), or -1 if even a diagonal block
-    is not positive definite.
+    is not positive definite. On return ``diag`` holds the inverses L_ii^-1 of the pivot
+    factors (lower triangular; upper triangle zero): the solves then multiply, and do not
+    divide, in every CG iteration.
     """
     diag, off, col, start, built, _ = precond
     assemble_blocks(radius, mass_dt, act_k, act, m, pairs, precond)
+    built[0] = -1
     if kind == PC_INCOMPLETE_CHOLESKY:
         saved = diag.copy()
         if incomplete_cholesky(diag, off, col, start):
             built[0] = PC_INCOMPLETE_CHOLESKY
-            return PC_INCOMPLETE_CHOLESKY
-        diag[:] = saved
+        else:
+            diag[:] = saved
+    if built[0] < 0:
+        for i in range(diag.shape[0]):
+            if not _cholesky6(diag[i]):
+                return -1
+        built[0] = PC_BLOCK_JACOBI
+    scratch = np.empty((6, 6))
     for i in range(diag.shape[0]):
-        if not _cholesky6(diag[i]):
-            built[0] = -1
-            return -1
-    built[0] = PC_BLOCK_JACOBI
-    return PC_BLOCK_JACOBI
+        _invert_lower6(diag[i], scratch)
+    return built[0]
+
+
+@nb.njit(cache=True)
+def _invert_lower6(b, x):
+    """b <- b^-1 for the lower triangle of a 6x6 block (its upper triangle is ignored and
+    zeroed); ``x`` is a 6x6 scratch."""
+    x[:] = 0.0
+    for c in range(6):
+        x[c, c] = 1.0 / b[c, c]
+        for r in range(c + 1, 6):
+            s = 0.0
+            for q in range(c, r):
+                s += b[r, q] * x[q, c]
+            x[r, c] = -s / b[r, r]
+    b[:] = x
 
 
 @nb.njit(cache=True)
@@ -375,23 +396,23 @@ def _cholesky6(b):
 
 
 @nb.njit(cache=True, inline="always")
-def _lower_solve(lkk, v, out):
-    """out = L^-1 v (forward substitution, one 6x6 block)."""
+def _lower_solve(inv, v, out):
+    """out = L^-1 v for one 6x6 block, from ``inv`` = L^-1 (lower triangular)."""
     for c in range(6):
-        s = v[c]
-        for q in range(c):
-            s -= lkk[c, q] * out[q]
-        out[c] = s / lkk[c, c]
+        s = 0.0
+        for q in range(c + 1):
+            s += inv[c, q] * v[q]
+        out[c] = s
 
 
 @nb.njit(cache=True, inline="always")
-def _upper_solve(lkk, v, out):
-    """out = L^-T v (back substitution, one 6x6 block); out may alias v."""
-    for c in range(5, -1, -1):
-        s = v[c]
-        for q in range(c + 1, 6):
-            s -= lkk[q, c] * out[q]
-        out[c] = s / lkk[c, c]
+def _upper_solve(inv, v, out):
+    """out = L^-T v for one 6x6 block, from ``inv`` = L^-1; ``out`` must not alias ``v``."""
+    for c in range(6):
+        s = 0.0
+        for q in range(c, 6):
+            s += inv[q, c] * v[q]
+        out[c] = s
 
 
 @nb.njit(cache=True, inline="always")
