@@ -190,12 +190,19 @@ def main() -> None:
     parser.add_argument(
         "--cg-tolerance", type=float, default=1e-8, help="implicit_inertial's cg_tolerance"
     )
+    parser.add_argument(
+        "--predict-slides",
+        choices=("on", "off"),
+        default="on",
+        help="implicit_inertial's predict_slides in the cases (off: runs named *_nopredict)",
+    )
     args = parser.parse_args()
     warm_up()
     ladder = [int(v) for v in args.ladder.split(",")]
     # the cases' own CPU seconds were measured whenever their runs were made, on a machine
     # that may have been loaded differently: the cost comparison is this one, back to back
     preconditioners = args.preconditioners.split(",")
+    variant = "" if args.predict_slides == "on" else "_nopredict"
     timing = (
         back_to_back_cost(
             args.timing_periods,
@@ -234,9 +241,11 @@ def main() -> None:
                 **implicit_inertial(steps, args.stepper, args.cg_tolerance),
                 "St": st,
                 "preconditioner": preconditioners[0],
+                "predict_slides": args.predict_slides == "on",
             }
             config = case_config(integrator)
-            ds, cpu = run_or_reuse(RUNS, f"implicit_{args.stepper}{steps}_{tag}", config)
+            name = f"implicit_{args.stepper}{steps}{variant}_{tag}"
+            ds, cpu = run_or_reuse(RUNS, name, config)
             row = measure(ds, args.skip)
             row["steps_per_period"] = steps
             row["cpu_s_per_period"] = cpu / args.periods
@@ -292,6 +301,7 @@ def main() -> None:
                 "stepper": args.stepper,
                 "cg_tolerance": args.cg_tolerance,
                 "preconditioner": preconditioners[0],
+                "predict_slides": args.predict_slides,
                 "targets": TARGETS,
                 "cases": results,
                 "cases_requested": args.cases,

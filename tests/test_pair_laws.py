@@ -218,7 +218,7 @@ def test_implicit_active_set_caps_a_sliding_contact_at_the_coulomb_limit(tmp_pat
     vel6[0, 5] = 50.0  # a fast spin of sphere 0: a large tangential slip
     changes = ka.contact_check(
         stepper.act, stepper.act_k, m, state.pairs, setup.radius, vel6, state.stretch, dt,
-        setup.params, True,
+        setup.params, True, False,
     )  # fmt: skip
     assert changes == 1
     assert row[ka.A_KT_DT] == ka.CONTACT_SLIDING
@@ -229,6 +229,44 @@ def test_implicit_active_set_caps_a_sliding_contact_at_the_coulomb_limit(tmp_pat
     trial = -np.array([sx, sy, sz])  # zero initial stretch: the trial force is -k_t dt v_t
     np.testing.assert_allclose(ft / np.linalg.norm(ft), trial / np.linalg.norm(trial), rtol=1e-12)
     assert kl.SV_ACT == 1 and stepper.solver[kl.SV_ACT] is stepper.act
+
+
+def test_a_predicted_slide_is_the_checked_one_and_sticks_again_when_not_borne_out(tmp_path):
+    """predict_slides at a warm start with a fast spin makes the same Coulomb row as the check
+    after a sticking solve would; the first check after it returns the contact to sticking
+    (its stick spring and explicit stretch force restored) when the solved velocities are
+    within the limit, and a later check (may_stick False) leaves it sliding."""
+    setup, state, stepper = three_sphere_state(tmp_path)
+    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
+    m = ka.collect_pairs(
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
+        np.full(setup.capacity, np.inf), stepper.tally(kf.new_diagnostics()),
+    )  # fmt: skip
+    dt = 1e-3
+    k_t = setup.params[kf.P_KT]
+    p = next(q for q in range(m) if stepper.act[q, ka.A_KN] != 0.0)
+    row = stepper.act[p]
+    state.stretch[stepper.act_k[p]] = [0.0, 1e-7, 0.0]  # a small stretch, within the limit
+    ka.set_spring_terms(stepper.act, stepper.act_k, m, dt, k_t, True, state.stretch)
+    stick = row.copy()
+    spinning = np.zeros((3, 6))
+    spinning[0, 5] = 50.0
+    args = (stepper.act, stepper.act_k, m, state.pairs, setup.radius)
+    checked = ka.contact_check(*args, spinning, state.stretch, dt, setup.params, True, False)
+    assert checked == 1
+    slid = row.copy()
+    ka.set_spring_terms(stepper.act, stepper.act_k, m, dt, k_t, True, state.stretch)
+    np.testing.assert_array_equal(row, stick)
+    assert ka.predict_slides(*args, spinning, state.stretch, dt, setup.params) == 1
+    np.testing.assert_array_equal(row, slid)
+    at_rest = np.zeros((3, 6))
+    kept = ka.contact_check(*args, at_rest, state.stretch, dt, setup.params, True, False)
+    assert kept == 0 and row[ka.A_KT_DT] == ka.CONTACT_SLIDING
+    back = ka.contact_check(*args, at_rest, state.stretch, dt, setup.params, True, True)
+    assert back == 1
+    np.testing.assert_array_equal(row, stick)
+    # nothing to predict at rest: the contact starts sticking
+    assert ka.predict_slides(*args, at_rest, state.stretch, dt, setup.params) == 0
 
 
 def test_a_predicted_gap_drives_the_row_but_not_the_gap_record(tmp_path):

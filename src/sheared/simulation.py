@@ -301,6 +301,7 @@ class Setup:
         control[ks.C_CG_TOL] = integrator["cg_tolerance"]
         control[ks.C_CG_MAXITER] = 20 * packing.n_particles
         control[ks.C_PRECONDITIONER] = PRECONDITIONERS[integrator["preconditioner"]]
+        control[ks.C_PREDICT_SLIDES] = float(integrator["predict_slides"])
         if integrator["stepper"] == "trapezoidal":
             control[ks.C_FP_TOL] = integrator["fp_tolerance"]
             control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]

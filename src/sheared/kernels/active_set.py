@@ -256,8 +256,57 @@ def row_slip(row, a_i, a_j, vel, i, j):
     return un, sx, sy, sz
 
 
+@nb.njit(cache=True, inline="always")
+def _trial_friction(row, k, i, j, radius, vel, stretch, dt, k_t, mu_c):
+    """The end-of-step overlap and the trial (sticking) tangential force of a contact row at
+    velocities ``vel``, with its Coulomb limit mu_c F_n.
+    Returns (overlap_end, ftx, fty, ftz, |F_t|, limit)."""
+    un, sx, sy, sz = row_slip(row, radius[i], radius[j], vel, i, j)
+    overlap_end = -row[A_GAP] + dt * un
+    fn = law.normal_spring(row[A_KN], overlap_end)
+    ftx = -k_t * (stretch[k, 0] + dt * sx)
+    fty = -k_t * (stretch[k, 1] + dt * sy)
+    ftz = -k_t * (stretch[k, 2] + dt * sz)
+    ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
+    return overlap_end, ftx, fty, ftz, ft, mu_c * fn
+
+
+@nb.njit(cache=True, inline="always")
+def _start_sliding(row, ftx, fty, ftz, ft, limit):
+    row[A_FT], row[A_FT + 1], row[A_FT + 2] = law.coulomb_cap(ftx, fty, ftz, ft, limit)
+    row[A_KT_DT] = CONTACT_SLIDING
+
+
 @nb.njit(cache=True)
-def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction):
+def predict_slides(act, act_k, m, pairs, radius, vel, stretch, dt, params):
+    """Start as sliding every sticking contact whose trial force at the warm-start velocities
+    ``vel`` (the last solution) exceeds its Coulomb limit, with the Coulomb force along that
+    trial. A contact that slides goes on sliding from one stage to the next, so this saves
+    the solve that would otherwise find it sliding again (20 of 24 contacts in every stage of
+    a pre-sheared N = 500 state at Sr = 10). :func:`contact_check` with ``may_stick`` then
+    returns a predicted slide to sticking where the solved velocities do not bear it out.
+    Returns the number of contacts started sliding."""
+    k_t = params[kf.P_KT]
+    mu_c = params[kf.P_MU_C]
+    started = 0
+    for p in range(m):
+        row = act[p]
+        if not is_contact(row) or row[A_KT_DT] <= 0.0:
+            continue
+        k = act_k[p]
+        overlap_end, ftx, fty, ftz, ft, limit = _trial_friction(
+            row, k, pairs[0, k], pairs[1, k], radius, vel, stretch, dt, k_t, mu_c
+        )
+        if overlap_end >= 0.0 and ft > limit * (1.0 + 1e-12):
+            _start_sliding(row, ftx, fty, ftz, ft, limit)
+            started += 1
+    return started
+
+
+@nb.njit(cache=True)
+def contact_check(
+    act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction, may_stick
+):
     """Active-set update of the contacts after a solve. Returns the number of changes.
 
     * A contact whose overlap would be gone by the end of the step (overlap + dt du.n < 0) is
@@ -267,6 +316,10 @@ def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_fr
     * A sticking contact whose trial tangential force exceeds mu_c |F_n| slides: its
       tangential spring is replaced by the Coulomb force along the trial direction
       (state CONTACT_SLIDING).
+    * With ``may_stick`` (the first check after :func:`predict_slides`), a sliding contact
+      whose trial force at the solved velocities is within its limit sticks again. Only the
+      first check may do so: from then on the changes only open or slide contacts, so the
+      iteration ends.
     """
     k_t = params[kf.P_KT]
     mu_c = params[kf.P_MU_C]
@@ -278,8 +331,9 @@ def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_fr
         k = act_k[p]
         i = pairs[0, k]
         j = pairs[1, k]
-        un, sx, sy, sz = row_slip(row, radius[i], radius[j], vel, i, j)
-        overlap_end = -row[A_GAP] + dt * un
+        overlap_end, ftx, fty, ftz, ft, limit = _trial_friction(
+            row, k, i, j, radius, vel, stretch, dt, k_t, mu_c
+        )
         if overlap_end < 0.0:
             overlap = -row[A_GAP]
             kn = row[A_KN]
@@ -293,17 +347,20 @@ def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_fr
             row[A_FT + 2] = 0.0
             changes += 1
             continue
-        if not use_friction or mu_c <= 0.0 or row[A_KT_DT] <= 0.0:
+        if not use_friction or mu_c <= 0.0:
             continue
-        fn = law.normal_spring(row[A_KN], overlap_end)
-        ftx = -k_t * (stretch[k, 0] + dt * sx)
-        fty = -k_t * (stretch[k, 1] + dt * sy)
-        ftz = -k_t * (stretch[k, 2] + dt * sz)
-        ft = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
-        limit = mu_c * fn
+        if row[A_KT_DT] == CONTACT_SLIDING:
+            if may_stick and ft <= limit:
+                row[A_KT_DT] = k_t * dt
+                row[A_FT] = -k_t * stretch[k, 0]
+                row[A_FT + 1] = -k_t * stretch[k, 1]
+                row[A_FT + 2] = -k_t * stretch[k, 2]
+                changes += 1
+            continue
+        if row[A_KT_DT] <= 0.0:
+            continue
         if ft > limit * (1.0 + 1e-12):
-            row[A_FT], row[A_FT + 1], row[A_FT + 2] = law.coulomb_cap(ftx, fty, ftz, ft, limit)
-            row[A_KT_DT] = CONTACT_SLIDING
+            _start_sliding(row, ftx, fty, ftz, ft, limit)
             changes += 1
     return changes
 

@@ -27,7 +27,8 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 # Indices of the integrator control vector. C_FP_*: the trapezoidal stepper's corrector
 # iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
 # (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth.
-# C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI.
+# C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI. C_PREDICT_SLIDES:
+# 1 to start each stage's active set with the contacts that slide at the warm start.
 (
     C_TOL,
     C_DT_MAX,
@@ -38,8 +39,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
     C_FP_MAXITER,
     C_FP_DEPTH,
     C_PRECONDITIONER,
-) = range(9)
-N_CONTROL = 9
+    C_PREDICT_SLIDES,
+) = range(10)
+N_CONTROL = 10
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
@@ -89,6 +91,9 @@ def solve_stage(
     if tally[kl.T_DIAG][kf.D_BAD_I] >= 0:
         return kf.STATUS_OVERLAP, m
     ka.set_spring_terms(act, act_k, m, dt, params[kf.P_KT], use_friction, stretch)
+    predicted = use_friction and dt > 0.0 and control[C_PREDICT_SLIDES] != 0.0
+    if predicted:
+        ka.predict_slides(act, act_k, m, pairs, radius, vel, stretch, dt, params)
     for sweep in range(MAX_SWEEPS):
         build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, rhs)
         if inertial:
@@ -114,8 +119,9 @@ def solve_stage(
         if residual > stats[I_MAX_RESIDUAL]:
             stats[I_MAX_RESIDUAL] = residual
         changes = ka.contact_check(
-            act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction
-        )
+            act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction,
+            predicted and sweep == 0,
+        )  # fmt: skip
         stats[I_SLIDES] += changes
         if changes == 0:
             break

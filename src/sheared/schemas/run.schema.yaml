@@ -190,6 +190,16 @@ properties:
           diagonal blocks only. Both solve to cg_tolerance; they differ in cost
           (benchmarks/linear_solvers.py, docs/integrators.md).
         default: incomplete_cholesky
+      predict_slides:
+        type: boolean
+        description: >
+          Start each stage's contact active set with the contacts whose trial tangential force
+          at the warm-start velocities exceeds the Coulomb limit as sliding (a first check may
+          return them to sticking), instead of every contact sticking. Saves the second
+          solve of most stages with sliding contacts; the Coulomb force of such a contact is
+          then taken along its trial force at the warm start, not at a sticking solve
+          (docs/integrators.md).
+        default: true
       stepper:
         type: string
         enum: [heun, trapezoidal]
