@@ -25,6 +25,8 @@ run_defaults: {}                # model and numerics shared by every run of the 
 #   scheme                      implicit (overdamped, the default) or verlet (explicit reference)
 #   stepper                     implicit: heun (default) or trapezoidal (time-symmetric, no creep)
 #   tolerance, cg_tolerance     implicit: displacement budget per step; CG relative residual
+#   preconditioner              implicit: incomplete_cholesky (default) or block_jacobi
+#   predict_slides              implicit: experimental, start each solve with its slides (false)
 #   dt_max                      implicit: largest step (1/gdot_ref = strain at the peak rate)
 #   dt, St                      verlet: fixed step (1/gdot_ref) and Stokes number
 # samples_per_period            stress samples per oscillation period

@@ -193,8 +193,8 @@ def main() -> None:
     parser.add_argument(
         "--predict-slides",
         choices=("on", "off"),
-        default="on",
-        help="implicit_inertial's predict_slides in the cases (off: runs named *_nopredict)",
+        default="off",
+        help="implicit_inertial's predict_slides in the cases (on: runs named *_predict)",
     )
     args = parser.parse_args()
     warm_up()
@@ -202,7 +202,7 @@ def main() -> None:
     # the cases' own CPU seconds were measured whenever their runs were made, on a machine
     # that may have been loaded differently: the cost comparison is this one, back to back
     preconditioners = args.preconditioners.split(",")
-    variant = "" if args.predict_slides == "on" else "_nopredict"
+    variant = "_predict" if args.predict_slides == "on" else ""
     timing = (
         back_to_back_cost(
             args.timing_periods,

@@ -55,6 +55,8 @@ properties:
           stepper: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/stepper"}
           tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/tolerance"}
           cg_tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/cg_tolerance"}
+          preconditioner: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/preconditioner"}
+          predict_slides: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/predict_slides"}
           dt_max: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt_max"}
           dt: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt"}
           St: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/St"}

@@ -193,13 +193,14 @@ properties:
       predict_slides:
         type: boolean
         description: >
-          Start each stage's contact active set with the contacts whose trial tangential force
-          at the warm-start velocities exceeds the Coulomb limit as sliding (a first check may
-          return them to sticking), instead of every contact sticking. Saves the second
-          solve of most stages with sliding contacts; the Coulomb force of such a contact is
-          then taken along its trial force at the warm start, not at a sticking solve
+          Experimental, off by default: start each stage's contact active set with the
+          contacts whose trial tangential force at the warm-start velocities exceeds the
+          Coulomb limit as sliding (a first check may return them to sticking). It saves the
+          second solve of most stages with sliding contacts (1.2 times less CPU), but the
+          Coulomb force then points along the trial force at the warm start, and that costs
+          accuracy: eta' 0.65% and MSD +109% against Verlet, instead of 0.09% and +17%
           (docs/integrators.md).
-        default: true
+        default: false
       stepper:
         type: string
         enum: [heun, trapezoidal]
