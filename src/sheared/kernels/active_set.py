@@ -304,9 +304,7 @@ def predict_slides(act, act_k, m, pairs, radius, vel, stretch, dt, params):
 
 
 @nb.njit(cache=True)
-def contact_check(
-    act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction, may_stick
-):
+def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_friction, may_stick):
     """Active-set update of the contacts after a solve. Returns the number of changes.
 
     * A contact whose overlap would be gone by the end of the step (overlap + dt du.n < 0) is
