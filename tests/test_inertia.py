@@ -5,6 +5,7 @@ range."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -185,6 +186,20 @@ def test_stokes_number_beyond_the_range_is_refused(tmp_path):
     config = {**base, "integrator": {"scheme": "implicit_inertial", "St": 0.5}}
     with pytest.raises(ConfigError, match=r"integrator.St = 0.5 .*bounce"):
         simulate(config, tmp_path / "refused.nc")
+
+
+def test_a_cg_tolerance_looser_than_the_measured_one_warns(tmp_path):
+    """implicit_inertial was measured against Verlet at cg_tolerance <= 1e-6: the schema's
+    default (1e-5, chosen for the overdamped scheme) warns, 1e-6 does not."""
+    seed, packing = two_sphere_seed(tmp_path, 0.15)
+    base = base_config(seed, packing, length={"strain": 0.01}, lubrication_taper=0.02)
+    base["integrator"] = {"scheme": "implicit_inertial", "St": 0.005}
+    with pytest.warns(ConfigWarning, match=r"cg_tolerance = 1e-05.*set cg_tolerance: 1e-06"):
+        simulate(base, tmp_path / "default.nc")
+    base["integrator"]["cg_tolerance"] = 1e-6
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ConfigWarning)
+        simulate(base, tmp_path / "measured.nc")
 
 
 def startup_gaps(tmp_path, integrator, ramp=True, samples=10):

@@ -53,6 +53,9 @@ from sheared.schedule import Schedule
 
 #: integrator.scheme values (run.schema.yaml)
 IMPLICIT, IMPLICIT_INERTIAL, VERLET = "implicit", "implicit_inertial", "verlet"
+#: the loosest CG tolerance at which implicit_inertial was measured against Verlet
+#: (benchmarks/inertia.py: the same errors as at 1e-8, in every case)
+INERTIAL_CG_TOLERANCE = 1e-6
 #: run-config names of the implicit solver's preconditioners (kernels/solver.py)
 PRECONDITIONERS = {
     "incomplete_cholesky": ksv.PC_INCOMPLETE_CHOLESKY,
@@ -271,6 +274,16 @@ class Setup:
                     "inertial velocities by a step-size-dependent amount, which raises the "
                     "stroboscopic MSD 1.7-3 fold at 50-100 steps per period against Verlet; "
                     "set lubrication_taper: 0.02 (docs/integrators.md)",
+                    ConfigWarning,
+                    stacklevel=2,
+                )
+            if config["integrator"]["cg_tolerance"] > INERTIAL_CG_TOLERANCE:
+                warnings.warn(
+                    f"run config: integrator.scheme = implicit_inertial with cg_tolerance = "
+                    f"{config['integrator']['cg_tolerance']:g}: the scheme's agreement with "
+                    f"the Verlet reference was measured at cg_tolerance <= "
+                    f"{INERTIAL_CG_TOLERANCE:g} (docs/integrators.md); set cg_tolerance: "
+                    f"{INERTIAL_CG_TOLERANCE:g}",
                     ConfigWarning,
                     stacklevel=2,
                 )
