@@ -139,6 +139,16 @@ def three_sphere_state(tmp_path):
     return setup, state, stepper
 
 
+def collect_at_start(setup, state, stepper, diag=None):
+    """The active rows at the state's positions at t = 0 (no gap override); their number."""
+    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
+    tally = stepper.tally(kf.new_diagnostics() if diag is None else diag)
+    return ka.collect_pairs(
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
+        np.full(setup.capacity, np.inf), tally,
+    )  # fmt: skip
+
+
 def test_implicit_sampling_and_force_kernel_give_the_same_stresslets(tmp_path):
     """For the same state and velocities, the implicit scheme's stress sampling (active-set
     rows, explicit springs) and the explicit force kernel give the same lubrication, contact
@@ -203,11 +213,7 @@ def test_implicit_active_set_caps_a_sliding_contact_at_the_coulomb_limit(tmp_pat
     """A sticking contact whose trial tangential force exceeds mu_c F_n slides, with exactly
     the Coulomb force mu_c k_n (overlap at the end of the step) along the trial force."""
     setup, state, stepper = three_sphere_state(tmp_path)
-    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
-    m = ka.collect_pairs(
-        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
-        np.full(setup.capacity, np.inf), stepper.tally(kf.new_diagnostics()),
-    )  # fmt: skip
+    m = collect_at_start(setup, state, stepper)
     dt = 1e-3
     ka.set_spring_terms(
         stepper.act, stepper.act_k, m, dt, setup.params[kf.P_KT], True, state.stretch
@@ -237,11 +243,7 @@ def test_a_predicted_slide_is_the_checked_one_and_sticks_again_when_not_borne_ou
     (its stick spring and explicit stretch force restored) when the solved velocities are
     within the limit, and a later check (may_stick False) leaves it sliding."""
     setup, state, stepper = three_sphere_state(tmp_path)
-    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
-    m = ka.collect_pairs(
-        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
-        np.full(setup.capacity, np.inf), stepper.tally(kf.new_diagnostics()),
-    )  # fmt: skip
+    m = collect_at_start(setup, state, stepper)
     dt = 1e-3
     k_t = setup.params[kf.P_KT]
     p = next(q for q in range(m) if stepper.act[q, ka.A_KN] != 0.0)

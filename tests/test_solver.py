@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_pair_laws import collect_at_start
 from test_simulation import base_config, initialised_stepper
 
 from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
-from sheared.kernels import protocol as kp
 from sheared.kernels import solver as ksv
 from sheared.packing import Packing, write_seed_file
 
@@ -34,11 +34,7 @@ def active_system(tmp_path, positions, radii, box=14.0):
         integrator={"scheme": "implicit"}, limits={"max_overlap": 0.5},
     )  # fmt: skip
     setup, state, stepper = initialised_stepper(config, packing)
-    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
-    m = ka.collect_pairs(
-        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,
-        np.full(setup.capacity, np.inf), stepper.tally(kf.new_diagnostics()),
-    )  # fmt: skip
+    m = collect_at_start(setup, state, stepper)
     params = setup.params
     ka.set_spring_terms(
         stepper.act, stepper.act_k, m, DT, params[kf.P_KT], True, stepper.plist[kl.PL_STRETCH]
