@@ -184,10 +184,12 @@ PC_BLOCK_JACOBI = 0
 PC_INCOMPLETE_CHOLESKY = 1
 #: Pairs whose normal resistance X_A + dt k_n is below this many Stokes drags 6 pi a of the
 #: smaller sphere stay out of the incomplete factor (their share of the pivots is kept). Near
-#: pairs and contacts carry the ill-conditioning; the many distant ones cost a factor's
-#: worth of work per iteration and buy almost nothing (N = 500 contact state: 165 CG
-#: iterations per step with the pairs above 20 drags, 161 with all, 404 for block Jacobi;
-#: per step 17 ms against 26 ms with all pairs: benchmarks/linear_solvers.py).
+#: pairs and contacts carry the ill-conditioning; the many distant ones cost work in every
+#: iteration and buy almost nothing. Chosen by a one-off scan on the pre-sheared N = 500
+#: contact state at 400 steps per period (not a shipped benchmark): 161 CG iterations per
+#: step with every pair kept, 165 / 167 / 169 / 245 with the pairs above 20 / 35 / 50 / 200
+#: drags, 404 for block Jacobi; the step's CPU was lowest between 20 and 50 (16-17 ms, against
+#: 26 ms with every pair and 33 ms for block Jacobi, before the pivots were stored inverted).
 DROP_BELOW_DRAGS = 30.0
 
 
