@@ -216,6 +216,16 @@ def closing_speed(row, vel, i, j):
     )
 
 
+@nb.njit(cache=True, inline="always")
+def _stick(row, k, k_t, dt, stretch):
+    """A sticking contact's friction terms: the implicit spring k_t dt on the slip of the
+    step and the explicit force -k_t xi of its stretch."""
+    row[A_KT_DT] = k_t * dt
+    row[A_FT] = -k_t * stretch[k, 0]
+    row[A_FT + 1] = -k_t * stretch[k, 1]
+    row[A_FT + 2] = -k_t * stretch[k, 2]
+
+
 @nb.njit(cache=True)
 def set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch):
     """Implicit spring stiffnesses for step dt: every contact closed, every one sticking."""
@@ -230,10 +240,7 @@ def set_spring_terms(act, act_k, m, dt, k_t, use_friction, stretch):
         row[A_KN_DT] = row[A_KN] * dt
         if use_friction and row[A_KN] != 0.0:
             k = act_k[p]
-            row[A_KT_DT] = k_t * dt
-            row[A_FT] = -k_t * stretch[k, 0]
-            row[A_FT + 1] = -k_t * stretch[k, 1]
-            row[A_FT + 2] = -k_t * stretch[k, 2]
+            _stick(row, k, k_t, dt, stretch)
         else:
             row[A_KT_DT] = 0.0
 
@@ -349,10 +356,7 @@ def contact_check(act, act_k, m, pairs, radius, vel, stretch, dt, params, use_fr
             continue
         if row[A_KT_DT] == CONTACT_SLIDING:
             if may_stick and ft <= limit:
-                row[A_KT_DT] = k_t * dt
-                row[A_FT] = -k_t * stretch[k, 0]
-                row[A_FT + 1] = -k_t * stretch[k, 1]
-                row[A_FT + 2] = -k_t * stretch[k, 2]
+                _stick(row, k, k_t, dt, stretch)
                 changes += 1
             continue
         if row[A_KT_DT] <= 0.0:

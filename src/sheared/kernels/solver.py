@@ -292,11 +292,11 @@ def factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, kind):
     assemble_blocks(radius, mass_dt, act_k, act, m, pairs, precond)
     built[0] = -1
     if kind == PC_INCOMPLETE_CHOLESKY:
-        saved = diag.copy()
         if incomplete_cholesky(diag, off, col, start):
             built[0] = PC_INCOMPLETE_CHOLESKY
         else:
-            diag[:] = saved
+            # a breakdown is rare: assemble again rather than keep a copy of every pivot
+            assemble_blocks(radius, mass_dt, act_k, act, m, pairs, precond)
     if built[0] < 0:
         for i in range(diag.shape[0]):
             if not _cholesky6(diag[i]):
