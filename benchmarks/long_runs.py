@@ -39,6 +39,7 @@ from _common import (
 )
 
 from sheared.analysis.activity import contact_onset
+from sheared.envelope import periodic_increment
 from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
@@ -87,6 +88,43 @@ def run_case(sr, periods: int, skipping: dict | None, phi: float = 0.4) -> dict:
         "simulated_periods": int((~skipped).sum()),
         "rejected": int(ds.attrs.get("skip_n_rejected", 0)),
         "min_gap": float(np.nanmin(ds.min_gap.values)),
+        "initial_positions": ds.positions.values[0],
+    }
+
+
+def batch_mean(series: np.ndarray, batches: int = 10) -> tuple[float, float]:
+    """Mean of the finite values and its standard error from ``batches`` batch means."""
+    x = series[np.isfinite(series)]
+    if x.size < 2 * batches:
+        return float(np.mean(x)) if x.size else math.nan, math.nan
+    means = [np.mean(b) for b in np.array_split(x, batches)]
+    return float(np.mean(x)), float(np.std(means, ddof=1) / math.sqrt(batches))
+
+
+def msd_final(run: dict) -> tuple[float, float]:
+    """Stroboscopic MSD from the first to the last frame (a_1^2; the last period is always
+    simulated) and its standard error over the particles."""
+    d = periodic_increment(run["final_positions"], run["initial_positions"], run["box"])
+    sq = np.sum(d * d, axis=1)
+    return float(np.mean(sq)), float(np.std(sq, ddof=1) / math.sqrt(sq.size))
+
+
+def statistics(brute: dict, fast: dict) -> dict:
+    """f_a over the simulated periods from the brute-force onset on, and the final MSD, of
+    both runs, with their difference in units of its standard error."""
+    start = 0 if math.isnan(brute["onset"]) else int(brute["onset"]) - 1
+    sim = ~fast["skipped"]
+    fa_b, se_b = batch_mean(np.where(sim, brute["f_a"], np.nan)[start:])
+    fa_f, se_f = batch_mean(fast["f_a"][start:])
+    msd_b, mse_b = msd_final(brute)
+    msd_f, mse_f = msd_final(fast)
+    return {
+        "f_a_mean_brute": fa_b,
+        "f_a_mean_fast": fa_f,
+        "f_a_diff_in_se": (fa_f - fa_b) / math.hypot(se_b, se_f) if se_b + se_f > 0 else math.nan,
+        "msd_final_brute_a1sq": msd_b,
+        "msd_final_fast_a1sq": msd_f,
+        "msd_diff_in_se": (msd_f - msd_b) / math.hypot(mse_b, mse_f) if mse_b + mse_f else math.nan,
     }
 
 
@@ -171,6 +209,7 @@ def main() -> None:
             "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
             "cg_iterations_per_simulated_period_fast": fast["cg_per_simulated_period"],
             **compare(brute, fast),
+            **statistics(brute, fast),
             "onset_brute": brute["onset"],
             "onset_fast": fast["onset"],
             "first_contact_brute": brute["first_contact"],

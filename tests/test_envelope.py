@@ -18,6 +18,7 @@ from sheared.envelope import (
     curvature_skip,
     far_skip,
     gap_skip,
+    near_skip,
     pair_gaps,
     periodic_increment,
 )
@@ -47,6 +48,14 @@ def test_gap_skip_known_answers():
     assert gap_skip(closing[1:], h_min[1:], 0.1, 0.001, 50) == 1
     assert gap_skip(np.array([-1.0, 0.0]), np.array([0.1, 0.1]), 0.1, 0.001, 50) == 50
     assert gap_skip(np.array([2e-4]), np.array([0.1]), 0.1, 0.001, 500) == 50
+
+
+def test_near_skip_known_answers():
+    # 0.1 * 2e-5 / 1e-7 = 20; opening pairs never limit; an unmeasured closing allows nothing
+    assert near_skip(np.array([1e-7, -1.0]), 2e-5, 0.1, 64) == 20
+    assert near_skip(np.array([-1e-7, -np.inf]), 2e-5, 0.1, 64) == 64
+    assert near_skip(np.array([1e-9, np.nan]), 2e-5, 0.1, 64) == 0
+    assert near_skip(np.zeros(0), 2e-5, 0.1, 64) == 64
 
 
 def test_far_skip_and_periodic_increment():
@@ -209,8 +218,79 @@ def test_closing_pair_limits_the_jumps_and_stops_them_near_contact():
         gap = pair_gaps(x, radius, [0], [1], box, 0.0)[0][0]
         if gap < 0.0:
             break
-    assert gaps and min(gaps) >= 0.002 * 0.9  # no jump lands below the guard
+    assert gaps and min(gaps) >= 0.002 * 0.9  # near the guard, K c <= 0.1 h allows K < 2
     assert gap < 0.0, "the pair should have been brought to contact by simulated periods"
+
+
+def near_pair_run(closing, n_periods, drift=1e-7, gap0=2.6e-5, kernel_gap=False):
+    """A pair at gap ``gap0`` (a_1) closing by ``closing`` per period beside drifting far
+    spheres, driven like the simulation; returns the controller, the pair's gap before and
+    after every jump (with the smallest gap of the period it jumped from) and the final gap.
+    With ``kernel_gap`` the pair is not tracked (it is far at the stroboscopic instants) and
+    only the kernels' smallest gap, passed to track_sample, shows the approach."""
+    box = 40.0
+    pos = np.array([[5.0, 5.0, 5.0], [7.0 + gap0, 5.0, 5.0], [25.0, 25.0, 25.0], [25.0, 5.0, 25.0]])
+    radius = np.ones(len(pos))
+    settings = SkipSettings(enabled=True, tolerance=1e-5, max_skip=64, settle_periods=2)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    x, n, jumps = pos.copy(), 0, []
+
+    def gap(y):
+        return pair_gaps(y, radius, np.array([0]), np.array([1]), box, 0.0)[0][0]
+
+    if kernel_gap:  # the pair is out of track_range at the stroboscopic instants
+        x[1, 0] += 1.0
+    while n < n_periods:
+        ctl.start_period(x)
+        x = x.copy()
+        x[1, 0] -= closing
+        x[2:, 1] += drift
+        n += 1
+        h_kernel = gap(x) - 1.0 if kernel_gap else math.inf
+        ctl.track_sample(x, 0.0, int(min(gap(x), h_kernel) < 0.0), h_kernel)
+        action = ctl.end_of_period(n, x, n_periods - n)
+        assert action != REJECT
+        if action == EXTRAPOLATE:
+            before = gap(x) - (1.0 if kernel_gap else 0.0)
+            ctl.take_snapshot({"x": x})
+            x = ctl.extrapolated_positions(x)
+            jumps.append((before, gap(x) - (1.0 if kernel_gap else 0.0), ctl.pending))
+            n += ctl.pending
+        if gap(x) - (1.0 if kernel_gap else 0.0) < 0.0:
+            break
+    return ctl, jumps, gap(x) - (1.0 if kernel_gap else 0.0)
+
+
+def test_a_reversible_near_approach_is_skipped():
+    # the authors' phi = 0.50 seed: one pair at 2.6e-5 a_1 in every period, far below
+    # contact_guard, does not move; everything else drifts slowly
+    ctl, jumps, final = near_pair_run(0.0, 2000)
+    assert ctl.n_extrapolated > 0.9 * 2000
+    assert max(k for _, _, k in jumps) == 64
+    assert final == pytest.approx(2.6e-5, abs=1e-12)
+
+
+def test_a_near_pair_closing_on_contact_is_brought_there_by_simulated_periods():
+    closing = 2e-7  # a_1 per period: contact after 130 periods
+    ctl, jumps, final = near_pair_run(closing, 2000)
+    assert jumps, "the pair is far enough from contact at first to allow jumps"
+    for before, after, _k in jumps:
+        # no h_inner floor below the guard: a jump closes by at most 0.1 of the gap
+        assert before - after <= 0.1 * before + 1e-15
+    assert final < 0.0, "contact reached"
+    assert ctl.n_rejected == 0
+    # below 0.1 h / c = 2 periods of room (h < 4e-6) only simulated periods remain
+    assert min(after for _, after, _ in jumps) > 0.9 * 2 * closing / 0.1
+
+
+def test_a_near_approach_seen_only_by_the_kernels_limits_the_jumps_too():
+    closing = 2e-7
+    ctl, jumps, final = near_pair_run(closing, 2000, kernel_gap=True)
+    for before, after, _k in jumps:
+        assert before - after <= 0.1 * before + 1e-15
+    assert final < 0.0
+    # the far spheres alone would jump 64 periods at a time from the start
+    assert ctl.n_jumps > 0 and min(k for _, _, k in jumps[-3:]) < 64
 
 
 def test_controller_state_round_trips():

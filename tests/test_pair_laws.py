@@ -273,14 +273,15 @@ def test_a_predicted_slide_is_the_checked_one_and_sticks_again_when_not_borne_ou
 
 def test_a_predicted_gap_drives_the_row_but_not_the_gap_record(tmp_path):
     """The corrector's first-order gap estimate (gap_override) makes pair (1, 2) a contact row,
-    but the smallest-gap diagnostic and the closest-gap tally keep the gaps of the positions:
-    an estimate below zero where the positions stay open is no contact in the record."""
+    but the smallest-gap diagnostic, the closest-gap tally, the largest overlap and the count
+    of large overlaps keep the gaps of the positions: an estimate below zero where the
+    positions stay open is no contact in the record."""
     setup, state, stepper = three_sphere_state(tmp_path)
     shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
     m_pairs = int(state.n_pairs[0])
     k12 = next(k for k in range(m_pairs) if tuple(state.pairs[:, k]) == (1, 2))
     override = np.full(setup.capacity, np.inf)
-    override[k12] = -1e-4
+    override[k12] = -0.06  # beyond limits.large_overlap (0.05), within limits.max_overlap
     diag = kf.new_diagnostics()
     state.closest[:] = np.inf
     m = ka.collect_pairs(
@@ -293,6 +294,8 @@ def test_a_predicted_gap_drives_the_row_but_not_the_gap_record(tmp_path):
     assert diag[kf.D_MIN_GAP] == pytest.approx(-0.004, abs=1e-12)
     assert state.closest[1] == pytest.approx(-0.004, abs=1e-12)
     assert np.isinf(state.closest[2])
+    assert diag[kf.D_MAX_OVERLAP] == pytest.approx(0.004, abs=1e-12)
+    assert diag[kf.D_N_LARGE_OVERLAP] == 0
     # at the positions (no estimate) the pair's gap of 0.03 is recorded
     ka.collect_pairs(
         state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver,

@@ -22,17 +22,25 @@ Error control (all lengths in a_1, counts in periods):
   estimate K (K + 1) / 2 max|Delta_{p+K+1} - Delta_p| / (K + 1) must stay within
   ``tolerance``, and the period must be contact-free, else the jump is *rejected*: the state is
   restored to the end of period p and the periods are simulated in full (so a contact that the
-  jump would have skipped is found by brute force, at the period brute force finds it). A check
-  period that is contact-free but comes closer than ``contact_guard`` keeps the jump and
-  stops further ones.
+  jump would have skipped is found by brute force, at the period brute force finds it).
 * **Gaps.** Every pair whose stroboscopic gap is below ``track_range`` is tracked at every
   sample of the simulated period; its smallest gap over the period, h_min, and its predicted
   closing per period c (from Delta, along the pair's stroboscopic line of centres) cap K so that
   K c <= ``gap_fraction`` max(h_min, h_inner) (:func:`gap_skip`). Pairs beyond the tracked
   range: 2 K max|Delta| <= ``gap_fraction`` ``track_range`` (:func:`far_skip`).
-* **Fallback.** No jump from a period with a contact (a tracked gap below ``contact_guard``,
-  or any contact the kernels counted), and none before ``settle_periods`` consecutive quiet
-  simulated periods.
+* **Near contact.** A pair whose gap came below ``contact_guard`` in the simulated period
+  (tracked at the samples, or the kernels' smallest gap over every step) is near contact. For
+  it the h_inner floor of the gap limit does not apply: K c_near <= ``gap_fraction`` h_near,
+  with h_near its smallest gap and c_near the largest of its stroboscopic closing and the
+  change of its smallest gap from the previous simulated period (per period). The jump's
+  position error is held to ``gap_fraction`` h_near as well (the tolerance of the curvature
+  limit and of the a posteriori check). A near pair seen for the first time has no measured
+  closing yet and allows no jump (:func:`near_skip`). This lets a state with a reversible
+  close approach, such as the authors' phi = 0.50 seed (closest approach 2.6e-5 a_1 in every
+  period), be skipped, while a pair that closes on contact is simulated.
+* **Fallback.** No jump from a period with a contact (a negative tracked gap, or any contact
+  the kernels counted), and none before ``settle_periods`` consecutive contact-free simulated
+  periods.
 
 The Lees-Edwards phase is unchanged by a jump (whole periods); the driver rebuilds the pair
 list from the extrapolated positions (simulation.py). The run file marks extrapolated periods
@@ -107,6 +115,23 @@ def gap_skip(
     return int(max(0, min(max_skip, math.floor(float(np.min(room / closing[sel]))))))
 
 
+def near_skip(closing: np.ndarray, h_near: float, fraction: float, max_skip: int) -> int:
+    """Largest K <= max_skip with K max(closing) <= fraction h_near, for the pairs near contact.
+
+    ``closing``: each near pair's measured closing per period (a_1; NaN when not measured, which
+    allows no jump); ``h_near``: their smallest gap (a_1). Opening pairs (closing <= 0) do not
+    limit K."""
+    closing = np.asarray(closing, dtype=float)
+    if closing.size == 0:
+        return int(max_skip)
+    if np.any(np.isnan(closing)):
+        return 0
+    c = float(np.max(closing))
+    if c <= 0.0:
+        return int(max_skip)
+    return int(max(0, min(max_skip, math.floor(fraction * h_near / c))))
+
+
 def far_skip(delta: np.ndarray, margin: float, max_skip: int) -> int:
     """Largest K <= max_skip with 2 K max|Delta_i| <= margin: no untracked pair can close by
     more than ``margin`` (a_1) over the jump."""
@@ -144,7 +169,8 @@ class EnvelopeController:
     snapshot, period ``self.base``, and simulate from there).
     """
 
-    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "near_seen")
+    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "prev_period")
+    FLOATS = ("kernel_min", "kernel_min_prev")
     COUNTERS = ("n_jumps", "n_extrapolated", "n_rejected")
 
     def __init__(self, settings: SkipSettings, radius: np.ndarray, box: float, h_inner: float):
@@ -160,6 +186,13 @@ class EnvelopeController:
         self.track_j = np.zeros(0, dtype=np.int64)
         self.track_n = np.zeros((0, 3))  # stroboscopic line of centres of each tracked pair
         self.h_min = np.zeros(0)
+        # each tracked pair's smallest gap in the last simulated period (period prev_period),
+        # keyed by pair, for the closing of pairs near contact
+        self.prev_keys = np.zeros(0, dtype=np.int64)
+        self.prev_h_min = np.zeros(0)
+        self.prev_period = -1  # -1: no usable previous period
+        self.kernel_min = math.inf  # the kernels' smallest gap over the current period
+        self.kernel_min_prev = math.inf  # ... and over period prev_period
         self.energy_start = np.zeros(0)  # the driver's energy integrals at the period start
         self.pending = 0  # periods of the jump awaiting its check (0: none)
         self.base = 0  # the period the pending jump started from
@@ -167,7 +200,6 @@ class EnvelopeController:
         self.k_cap = settings.max_skip  # growth limit of the next jump
         self.has_prev = 0  # delta_prev holds the previous period's increment
         self.contact_seen = 0  # a contact was counted in the current period
-        self.near_seen = 0  # a gap came below contact_guard in the current period
         self.n_jumps = 0
         self.n_extrapolated = 0
         self.n_rejected = 0
@@ -182,7 +214,7 @@ class EnvelopeController:
         self.x_start[...] = pos
         self.energy_start = np.zeros(0) if energy is None else np.array(energy, copy=True)
         self.contact_seen = 0
-        self.near_seen = 0
+        self.kernel_min = math.inf
         r_track = 2.0 * float(self.radius.max()) + self.settings.track_range
         cap = max(64, 60 * pos.shape[0])
         pi = np.zeros(cap, dtype=np.int64)
@@ -204,11 +236,10 @@ class EnvelopeController:
         """Update each tracked pair's smallest gap with the sample at Lees-Edwards ``shift``.
 
         ``contact``: the kernels counted a contact since the last sample; ``min_gap``: their
-        smallest gap over the steps since the last sample (a_1), checked against the guard."""
+        smallest gap over the steps since the last sample (a_1)."""
         if contact:
             self.contact_seen = 1
-        if min_gap < self.settings.contact_guard:
-            self.near_seen = 1
+        self.kernel_min = min(self.kernel_min, float(min_gap))
         if self.track_i.size:
             gaps, _ = pair_gaps(pos, self.radius, self.track_i, self.track_j, self.box, shift)
             np.minimum(self.h_min, gaps, out=self.h_min)
@@ -220,8 +251,21 @@ class EnvelopeController:
         delta = periodic_increment(pos, self.x_start, self.box)
         h_low = float(self.h_min.min()) if self.h_min.size else math.inf
         contact = bool(self.contact_seen) or h_low < 0.0
-        quiet = not contact and not self.near_seen and h_low >= s.contact_guard
-        self.last = {"period": period, "h_min": h_low, "quiet": float(quiet)}
+        near_pairs = self.h_min < s.contact_guard
+        kernel_near = self.kernel_min < s.contact_guard
+        h_near = min(
+            h_low if np.any(near_pairs) else math.inf,
+            self.kernel_min if kernel_near else math.inf,
+        )
+        # near contact, the jump's position error must also be small against the gap
+        tolerance = min(s.tolerance, s.gap_fraction * h_near) if h_near < math.inf else s.tolerance
+        history = self._near_history(period, near_pairs, kernel_near)
+        self.last = {
+            "period": period,
+            "h_min": h_low,
+            "h_near": h_near,
+            "quiet": float(not contact),
+        }
         curvature = math.inf
         if self.pending:
             k = self.pending
@@ -229,22 +273,23 @@ class EnvelopeController:
             error = 0.5 * k * (k + 1) * curvature
             self.last |= {"checked_k": k, "error": error}
             # A contact in the check period may have begun inside the jump: simulate the jumped
-            # periods instead, so that brute force finds the contact. A gap merely below the
-            # guard keeps the jump but stops further ones (below).
-            if contact or error > s.tolerance:
+            # periods instead, so that brute force finds the contact.
+            if contact or error > tolerance:
                 self.n_rejected += 1
                 self.pending = 0
                 self.quiet_run = 0
                 self.has_prev = 0
+                self.prev_period = -1
                 # the next jump no longer than what the observed curvature allows
-                self.k_cap = max(s.min_skip, min(k // 2, curvature_skip(curvature, s.tolerance, k)))
+                self.k_cap = max(s.min_skip, min(k // 2, curvature_skip(curvature, tolerance, k)))
                 return REJECT
             self.n_extrapolated += k
             self.pending = 0
             self.k_cap = max(s.min_skip, int(s.growth * k))
         elif self.has_prev:
             curvature = float(np.max(np.linalg.norm(delta - self.delta_prev, axis=1)))
-        if not quiet:
+        self._remember_gaps(period)
+        if contact:
             self.quiet_run = 0
             self.has_prev = 0
             return SIMULATE
@@ -254,9 +299,15 @@ class EnvelopeController:
         if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
             return SIMULATE
         closing = -np.einsum("pc,pc->p", delta[self.track_j] - delta[self.track_i], self.track_n)
+        near_closing = history
+        if np.any(near_pairs):
+            near_closing = np.concatenate(
+                [np.maximum(closing[near_pairs], history[:-1]), history[-1:]]
+            )
         limits = {
-            "curvature": curvature_skip(curvature, s.tolerance, s.max_skip),
+            "curvature": curvature_skip(curvature, tolerance, s.max_skip),
             "gap": gap_skip(closing, self.h_min, s.gap_fraction, self.h_inner, s.max_skip),
+            "near": near_skip(near_closing, h_near, s.gap_fraction, s.max_skip),
             "far": far_skip(delta, s.gap_fraction * s.track_range, s.max_skip),
             "growth": self.k_cap,
             # the run's last period is always simulated (it checks the last jump)
@@ -272,6 +323,35 @@ class EnvelopeController:
         self.delta_pred[...] = delta
         self.n_jumps += 1
         return EXTRAPOLATE
+
+    def _pair_keys(self) -> np.ndarray:
+        n = self.radius.shape[0]
+        return np.minimum(self.track_i, self.track_j) * n + np.maximum(self.track_i, self.track_j)
+
+    def _near_history(self, period: int, near_pairs: np.ndarray, kernel_near: bool) -> np.ndarray:
+        """Closing per period since the last simulated period (a_1, NaN where not measured) of
+        each tracked near pair's smallest gap, then of the kernels' smallest gap (the last
+        entry; -inf when that is not near contact, so that it never limits)."""
+        span = period - self.prev_period if self.prev_period >= 0 else 0
+        keys = self._pair_keys()[near_pairs]
+        out = np.full(keys.size + 1, math.nan)
+        if span > 0 and self.prev_keys.size and keys.size:
+            at = np.clip(np.searchsorted(self.prev_keys, keys), 0, self.prev_keys.size - 1)
+            found = self.prev_keys[at] == keys
+            out[:-1][found] = (self.prev_h_min[at[found]] - self.h_min[near_pairs][found]) / span
+        if not kernel_near:
+            out[-1] = -math.inf
+        elif span > 0 and math.isfinite(self.kernel_min_prev):
+            out[-1] = (self.kernel_min_prev - self.kernel_min) / span
+        return out
+
+    def _remember_gaps(self, period: int) -> None:
+        keys = self._pair_keys()
+        order = np.argsort(keys, kind="stable")
+        self.prev_keys = keys[order]
+        self.prev_h_min = self.h_min[order].copy()
+        self.prev_period = int(period)
+        self.kernel_min_prev = self.kernel_min
 
     def extrapolated_positions(self, pos: np.ndarray) -> np.ndarray:
         """x + K Delta wrapped into [0, L) (K = the pending jump)."""
@@ -298,7 +378,11 @@ class EnvelopeController:
             for name in ("x_start", "delta_prev", "delta_pred", "track_i", "track_j")
         }
         out |= {"track_n": self.track_n, "h_min": self.h_min, "energy_start": self.energy_start}
-        out |= {name: np.array(getattr(self, name)) for name in self.SCALARS + self.COUNTERS}
+        out |= {"prev_keys": self.prev_keys, "prev_h_min": self.prev_h_min}
+        out |= {
+            name: np.array(getattr(self, name))
+            for name in self.SCALARS + self.FLOATS + self.COUNTERS
+        }
         out |= {f"snap_{name}": value for name, value in self.snapshot.items()}
         return out
 
@@ -311,8 +395,13 @@ class EnvelopeController:
         self.track_n = np.array(arrays["track_n"], dtype=float).reshape(-1, 3)
         self.h_min = np.array(arrays["h_min"], dtype=float)
         self.energy_start = np.array(arrays["energy_start"], dtype=float)
+        # a checkpoint written before the near-contact history resumes without one
+        self.prev_keys = np.array(arrays.get("prev_keys", []), dtype=np.int64)
+        self.prev_h_min = np.array(arrays.get("prev_h_min", []), dtype=float)
         for name in self.SCALARS + self.COUNTERS:
-            setattr(self, name, int(arrays[name]))
+            setattr(self, name, int(arrays.get(name, -1 if name == "prev_period" else 0)))
+        for name in self.FLOATS:
+            setattr(self, name, float(arrays.get(name, math.inf)))
         self.snapshot = {
             key[len("snap_") :]: np.array(value)
             for key, value in arrays.items()

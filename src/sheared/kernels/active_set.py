@@ -108,7 +108,9 @@ def collect_pairs(pos, model, plist, shift, u_shift, solver, gap_override, tally
             kf.note_closest(closest, i, j, gap)
         if gap < 0.0:
             n_contacts += 1
-            fnx, fny, fnz = _contact_row(row, k, i, j, -gap, params, flags, stretch, touching, diag)
+            fnx, fny, fnz = _contact_row(
+                row, k, i, j, -gap, params, flags, stretch, touching, diag, not predicted
+            )
             touching[k] = 1
         else:
             if use_friction and touching[k] != 0:
@@ -156,12 +158,14 @@ def _reset_row(row, nx, ny, nz, gap, offset):
 
 
 @nb.njit(cache=True, inline="always")
-def _contact_row(row, k, i, j, overlap, params, flags, stretch, touching, diag):
+def _contact_row(row, k, i, j, overlap, params, flags, stretch, touching, diag, of_positions):
     """Diagnostics and explicit spring forces of a touching pair's row; returns the normal
     spring force on i (the tangential one goes to A_FT). New contacts start unstretched; the
     stretch of an old one is projected onto the current tangent plane. (Arrays, not the state
-    tuples, per pair: taking an array out of a tuple costs a reference count.)"""
-    kf.record_overlap(diag, i, j, overlap, params)
+    tuples, per pair: taking an array out of a tuple costs a reference count.)
+    ``of_positions``: the overlap is of positions, not a corrector's estimate
+    (:func:`sheared.kernels.forces.record_overlap`)."""
+    kf.record_overlap(diag, i, j, overlap, params, of_positions)
     fnx = 0.0
     fny = 0.0
     fnz = 0.0

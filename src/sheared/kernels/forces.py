@@ -126,13 +126,18 @@ def add_stress(stress, c, fx, fy, fz, rx, ry, rz, symmetric):
 
 
 @nb.njit(cache=True, inline="always")
-def record_overlap(diag, i, j, overlap, params):
+def record_overlap(diag, i, j, overlap, params, of_positions=True):
     """Overlap diagnostics of a touching pair (i, j); the first pair beyond the limit
-    ``P_OVERLAP_LIMIT`` of a sample is recorded. Returns True if this one is beyond it."""
-    if overlap > diag[D_MAX_OVERLAP]:
-        diag[D_MAX_OVERLAP] = overlap
-    if overlap > params[P_LARGE_OVERLAP]:
-        diag[D_N_LARGE_OVERLAP] += 1
+    ``P_OVERLAP_LIMIT`` of a sample is recorded. Returns True if this one is beyond it.
+
+    ``of_positions`` False: the overlap is a corrector's first-order estimate of the
+    end-of-step overlap. It is checked against the limit but does not enter the recorded
+    largest overlap or the count of large ones, which describe positions."""
+    if of_positions:
+        if overlap > diag[D_MAX_OVERLAP]:
+            diag[D_MAX_OVERLAP] = overlap
+        if overlap > params[P_LARGE_OVERLAP]:
+            diag[D_N_LARGE_OVERLAP] += 1
     if overlap > params[P_OVERLAP_LIMIT]:
         if diag[D_BAD_I] < 0:
             diag[D_BAD_I] = i

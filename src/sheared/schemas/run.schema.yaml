@@ -290,11 +290,11 @@ properties:
             minimum: 0.0
             maximum: 0.5
             description: >
-              No jump after a period in which any gap came below this (a_1) or any contact
-              existed. Half the authors' h_inner: the closest pair of the phi = 0.40 seed sits
-              at 0.0022 a_1 and at Sr = 100 closes below 0.002 after about 2000 periods, so a
-              guard of 0.002 stopped every jump from there (benchmarks/long_runs.py); the
-              gap_fraction limit is what slows the jumps of an approaching pair.
+              Gaps below this (a_1) at any sample or step of a simulated period are near
+              contact: a jump may close such a pair by at most gap_fraction of its own gap (no
+              h_inner floor), from its measured closing per period, and its position error is
+              held to the same fraction of the gap; a pair first seen near contact allows no
+              jump. Half the authors' h_inner. A contact (a negative gap) allows no jump at all.
             default: 0.0005
           track_range:
             type: number
