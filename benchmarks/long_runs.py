@@ -12,7 +12,9 @@ trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubri
   Sr = inf the spurious-contact horizon (the first contact, or none within the run);
 * brute-force cost over ``--long`` periods is extrapolated linearly from its measured CPU per
   period over the span (stated in the result as ``cpu_s_brute_basis``);
-* at Sr = 100, the fast method over the span at several tolerances: cost against error (figure).
+* at Sr = 100, the fast method over the span at several tolerances: cost against error (figure);
+* for reference, ``--paper-span`` periods at workflow/configs/paper.yaml's numerics (Heun,
+  0.16% strain per step, CG 1e-7), the brute force the issue measured at 0.64 s per period.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/long_runs.py [--quick] [--phi 0.4]
   [--cases Sr:span:long,...] [--name long_runs]
@@ -44,6 +46,7 @@ from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
 PER_PERIOD = 50
+PAPER_PER_PERIOD = 200
 
 
 def trapezoidal_integrator(skipping: dict | None) -> dict:
@@ -57,6 +60,23 @@ def trapezoidal_integrator(skipping: dict | None) -> dict:
     )
     integrator["period_skipping"] = {"enabled": False} if skipping is None else skipping
     return integrator
+
+
+def paper_integrator() -> dict:
+    """workflow/configs/paper.yaml's numerics (Heun, 0.16% strain per step, CG 1e-7, 200
+    samples per period): today's brute force at the paper settings, timed for reference."""
+    integrator, _ = package_defaults("implicit")
+    integrator.update(tolerance=0.5, dt_max=0.0016, cg_tolerance=1e-7)
+    integrator["period_skipping"] = {"enabled": False}
+    return integrator
+
+
+def paper_cpu_per_period(sr, periods: int, phi: float) -> float:
+    """CPU s per period of ``periods`` periods at the paper settings (same seed and physics)."""
+    config = seed_run_config(sr, GAMMA0, periods, paper_integrator(), PAPER_PER_PERIOD, phi)
+    config["lubrication_taper"] = 0.02
+    cpu, _ = timed_run(config)
+    return cpu / periods
 
 
 def run_case(sr, periods: int, skipping: dict | None, phi: float = 0.4) -> dict:
@@ -170,6 +190,9 @@ def main() -> None:
     )
     parser.add_argument("--name", default="long_runs", help="result file name")
     parser.add_argument(
+        "--paper-span", type=int, default=10, help="periods timed at the paper settings (0: none)"
+    )
+    parser.add_argument(
         "--figure-only", action="store_true", help="redraw the figure from long_runs.json"
     )
     args = parser.parse_args()
@@ -194,6 +217,7 @@ def main() -> None:
     for sr, span, long in specs:
         brute = run_case(sr, span, None, args.phi)
         fast = run_case(sr, span, skipping, args.phi)
+        paper = paper_cpu_per_period(sr, args.paper_span, args.phi) if args.paper_span else None
         case = {
             "Sr": sr,
             "phi": args.phi,
@@ -204,6 +228,9 @@ def main() -> None:
             "speedup": brute["cpu_s"] / fast["cpu_s"],
             "cpu_s_per_period_brute": brute["cpu_s"] / span,
             "cpu_s_per_period_fast": fast["cpu_s"] / span,
+            "cpu_s_per_period_paper_settings": paper,
+            "paper_settings_periods_timed": args.paper_span,
+            "speedup_vs_paper_settings": None if paper is None else paper * span / fast["cpu_s"],
             "simulated_periods_fast": fast["simulated_periods"],
             "rejected_jumps_fast": fast["rejected"],
             "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
@@ -226,6 +253,9 @@ def main() -> None:
                 "cpu_s_brute_extrapolated": brute["cpu_s"] / span * long,
                 "cpu_s_brute_basis": f"linear in periods from the {span}-period brute-force run",
                 "speedup_vs_extrapolated_brute": brute["cpu_s"] / span * long / run["cpu_s"],
+                "speedup_vs_extrapolated_paper_settings": (
+                    None if paper is None else paper * long / run["cpu_s"]
+                ),
                 "simulated_periods": run["simulated_periods"],
                 "rejected_jumps": run["rejected"],
                 "first_contact": run["first_contact"],
@@ -271,6 +301,7 @@ def main() -> None:
             "integrator": trapezoidal_integrator(skipping),
             "lubrication_taper": 0.02,
             "goal_cpu_s_per_period": 0.06,
+            "paper_settings": {"integrator": paper_integrator(), "samples_per_period": 200},
         },
         "cases": cases,
         "wall_s": time.time() - wall0,
