@@ -47,6 +47,23 @@ def test_stops_after_the_onset_and_matches_a_plain_run(tmp_path):
     assert data["runs"][0]["gamma_tot_onset"] == pytest.approx(0.2 * run.onset_period)
 
 
+def test_period_skipping_finds_the_brute_force_onset():
+    # Sr = 0.3: the first contact near period 75; about a fifth of the periods before it are
+    # extrapolated, and jumps carry the chunked run past chunk ends
+    runs = {}
+    for skip in (False, True):
+        config = onset_config(
+            phi=0.4, n_particles=30, gamma0=0.05, sr=0.3, max_periods=200, seed=1,
+            period_skipping=skip,
+        )  # fmt: skip
+        runs[skip] = run_until_contact(config, extra_periods=1, chunk_periods=5)
+    brute, fast = runs[False], runs[True]
+    assert brute.periods_extrapolated == 0 and brute.onset_period is not None
+    assert fast.periods_extrapolated > 5
+    assert abs(fast.onset_period - brute.onset_period) <= 0.1 * brute.onset_period
+    assert fast.onset_period + 1 <= fast.periods_simulated
+
+
 def test_a_run_without_contact_is_censored():
     run = run_until_contact(small(math.inf, 4), extra_periods=1, chunk_periods=3)
     assert run.censored and run.onset_period is None

@@ -67,6 +67,7 @@ def onset_config(
     samples_per_period: int | None = None,
     taper: float = CREEP_FREE_TAPER,
     mu_c: float = 0.5,
+    period_skipping: bool = False,
 ) -> dict[str, Any]:
     """Run config of one onset run (oscillatory, creep-free numerics).
 
@@ -75,6 +76,8 @@ def onset_config(
     ``samples_per_period`` (steps per period) defaults to 50 at gamma0 <= 0.05 and to
     50 gamma0 / 0.05 above, so that every amplitude takes the same strain per step: at
     gamma0 = 0.2 and 50 steps the first contacts made the CG solve fail (CG 1e-9).
+    ``period_skipping``: envelope following of the contact-free periods (sheared.envelope,
+    its default error control); brute force once a contact exists.
     """
     if samples_per_period is None:
         samples_per_period = max(CREEP_FREE_SAMPLES, round(CREEP_FREE_SAMPLES * gamma0 / 0.05))
@@ -90,7 +93,10 @@ def onset_config(
         "progress": False,
         "lubrication_taper": taper,
         "length": {"periods": int(max_periods)},
-        "integrator": creep_free_integrator(gamma0, samples_per_period),
+        "integrator": {
+            **creep_free_integrator(gamma0, samples_per_period),
+            "period_skipping": {"enabled": bool(period_skipping)},
+        },
         "sampling": {"per_period": samples_per_period},
         # the driver checkpoints at chunk ends itself
         "checkpoint": {"every_seconds": 0, "every_samples": 0},
@@ -114,7 +120,10 @@ class OnsetRun:
     seed_file: str
     seed: int
     max_periods: int
+    #: periods done (simulated or, with period skipping, extrapolated)
     periods_simulated: int
+    #: of those, periods that period skipping extrapolated (0 without it)
+    periods_extrapolated: int
     #: first period with an attraction-era contact (after a contact-free one); None: censored
     onset_period: int | None
     censored: bool
@@ -145,25 +154,36 @@ class OnsetRun:
         return out
 
 
-def _summarise(active: np.ndarray, positions: np.ndarray, box: float) -> dict[str, Any]:
+def _summarise(
+    active: np.ndarray, positions: np.ndarray, box: float, extrapolated: np.ndarray | None = None
+) -> dict[str, Any]:
     """Onset, f_a and MSDs from per-period active flags (period, particle) and stroboscopic
-    positions (frame, particle, xyz) of the periods done."""
+    positions (frame, particle, xyz) of the periods done. ``extrapolated`` (period): periods
+    that period skipping extrapolated; they are neither contact-free nor in contact, and
+    their frames (NaN) are left out of the per-period MSDs."""
     from sheared.analysis.activity import contact_onset
     from sheared.analysis.geometry import unwrap
 
     fraction = active.astype(bool).mean(axis=1)
+    if extrapolated is not None:
+        fraction[np.asarray(extrapolated, dtype=bool)] = np.nan
     free, onset, _ = contact_onset(fraction)
     path, steps = unwrap(positions, box)
     per_period = np.mean(np.sum(steps**2, axis=2), axis=1)
-    total = float(np.mean(np.sum((path[-1] - path[0]) ** 2, axis=1)))
+    known = np.flatnonzero(np.isfinite(path[:, 0, 0]))
+    total = float(np.mean(np.sum((path[known[-1]] - path[0]) ** 2, axis=1)))
     upto = int(onset) if math.isfinite(onset) else per_period.size
+    measured = per_period[np.isfinite(per_period)]
+    before = per_period[:upto][np.isfinite(per_period[:upto])]
+    last = fraction[np.isfinite(fraction)]
     return {
         "onset": None if math.isnan(onset) else int(onset),
         "free": None if math.isnan(free) else int(free),
-        "f_a_last": float(fraction[-1]) if fraction.size else math.nan,
+        "f_a_last": float(last[-1]) if last.size else math.nan,
         "msd_total": total,
-        "msd_median": float(np.median(per_period)) if per_period.size else math.nan,
-        "msd_before": float(np.mean(per_period[:upto])) if upto else math.nan,
+        "msd_median": float(np.median(measured)) if measured.size else math.nan,
+        "msd_before": float(np.mean(before)) if before.size else math.nan,
+        "simulated": int(np.isfinite(fraction).sum()),
     }
 
 
@@ -209,9 +229,9 @@ def run_until_contact(
                 # bound on the onset if none was seen), and the failure, recorded
                 failure = f"after period {done}: {err}"
                 break
-            done += chunk
-            active, positions = _read_progress(written, done)
-            summary = _summarise(active, positions, box)
+            # a jump of period skipping may carry the run past the chunk's end
+            done, (active, positions, extrapolated) = _read_progress(written, per_period)
+            summary = _summarise(active, positions, box, extrapolated)
             if summary["onset"] is not None and done >= summary["onset"] + extra_periods:
                 break
     if not summary:
@@ -228,6 +248,7 @@ def run_until_contact(
         # a failed run without an onset is censored at the periods it completed
         max_periods=done if failure and onset is None else max_periods,
         periods_simulated=done,
+        periods_extrapolated=done - summary["simulated"],
         onset_period=onset,
         censored=onset is None,
         first_free_period=summary["free"],
@@ -251,21 +272,27 @@ def run_until_contact(
     )
 
 
-def _read_progress(path: Path, periods: int) -> tuple[np.ndarray, np.ndarray]:
-    """(active flags of the ``periods`` done, their stroboscopic frames 0..periods) from a
-    checkpoint (.npz) or, after the last chunk, the finished run file."""
+def _read_progress(
+    path: Path, per_period: int
+) -> tuple[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """(periods done, (their active flags, stroboscopic frames 0..done, extrapolated flags))
+    from a checkpoint (.npz) or, after the last chunk, the finished run file."""
     if path.suffix == ".npz":
         with np.load(path) as data:
-            return (
-                np.array(data["rec_active"][:periods]),
-                np.array(data["rec_positions"][: periods + 1]),
+            done = int(data["meta_sample"]) // per_period
+            return done, (
+                np.array(data["rec_active"][:done]),
+                np.array(data["rec_positions"][: done + 1]),
+                np.array(data["rec_extrapolated"][:done]),
             )
     import xarray as xr
 
     with xr.open_dataset(path) as ds:
-        return (
-            np.asarray(ds["active"].values)[:periods],
-            np.asarray(ds["positions"].values)[: periods + 1],
+        done = int(ds.sizes["period"])
+        return done, (
+            np.asarray(ds["active"].values)[:done],
+            np.asarray(ds["positions"].values)[: done + 1],
+            np.asarray(ds["period_extrapolated"].values)[:done],
         )
 
 
