@@ -31,8 +31,8 @@ Results are written after every run, and a run already in the file with the same
 not run again (delete the file to start afresh).
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/run_length.py [--groups ladder small amplitude]
-  [--quick]
-Writes results/benchmarks/run_length.json.
+  [--quick] [--period-skipping] [--name run_length]
+Writes results/benchmarks/<name>.json.
 """
 
 from __future__ import annotations
@@ -139,6 +139,9 @@ def plan(args: argparse.Namespace) -> list[tuple[str, dict]]:
                         onset_config(**small, gamma0=g, sr=sr, max_periods=args.probe_periods),
                     )
                 )
+    if args.period_skipping:
+        for _, config in runs:
+            config["integrator"]["period_skipping"] = {"enabled": True}
     return runs
 
 
@@ -178,7 +181,7 @@ def export(source, target: str, groups: list[str]) -> None:
         raise SystemExit(f"{source}: no runs of groups {groups}")
     payload = {
         "description": data["description"],
-        "copied_from": f"results/benchmarks/{NAME}.json (benchmarks/{NAME}.py), groups {groups}",
+        "copied_from": f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), groups {groups}",
         "machine": data["machine"],
         "started": data["started"],
         "settings": data["settings"],
@@ -220,6 +223,12 @@ def main() -> None:
     parser.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
     parser.add_argument("--quick", action="store_true", help="small group, Sr = 0.3 only")
     parser.add_argument(
+        "--period-skipping",
+        action="store_true",
+        help="envelope following of contact-free periods (integrator.period_skipping)",
+    )
+    parser.add_argument("--name", default=NAME, help="result file name")
+    parser.add_argument(
         "--export",
         metavar="JSON",
         help="run nothing: copy the runs of --groups from the result file to JSON (the "
@@ -227,11 +236,11 @@ def main() -> None:
     )
     args = parser.parse_args()
     if args.export:
-        export(RESULTS / f"{NAME}.json", args.export, args.groups)
+        export(RESULTS / f"{args.name}.json", args.export, args.groups)
         return
     if args.quick:
         args.groups, args.sr, args.control_periods = ["small"], [0.3], 20
-    path = RESULTS / f"{NAME}.json"
+    path = RESULTS / f"{args.name}.json"
     previous = load_previous(path)
     settings = {
         **{k: v for k, v in vars(args).items() if k != "quick"},
