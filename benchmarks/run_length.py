@@ -181,7 +181,9 @@ def export(source, target: str, groups: list[str]) -> None:
         raise SystemExit(f"{source}: no runs of groups {groups}")
     payload = {
         "description": data["description"],
-        "copied_from": f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), groups {groups}",
+        "copied_from": (
+            f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), groups {groups}"
+        ),
         "machine": data["machine"],
         "started": data["started"],
         "settings": data["settings"],
