@@ -90,6 +90,9 @@ def test_ladder_of_the_config_section():
     # equal caps in periods at both amplitudes: equal periods and equal gamma_tot both fit
     assert runs["g0.2_Sr1"]["max_periods"] == runs["g0.05_Sr1"]["max_periods"] == 600
     assert runs["g0.2_Srinf"] == {**runs["g0.2_Srinf"], "Sr": "inf", "max_periods": 100}
+    assert not any(spec["period_skipping"] for spec in runs.values())
+    skipping = ladder_runs({**section, "period_skipping": True})
+    assert all(spec["period_skipping"] for spec in skipping.values())
 
 
 def test_bad_input():

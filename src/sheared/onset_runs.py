@@ -345,6 +345,11 @@ def register(sub: Any) -> None:
     p.add_argument("--Sr", required=True, help="Sr (oscillatory convention) or inf")
     p.add_argument("--max-periods", type=int, required=True, help="cap (periods)")
     p.add_argument("--extra", type=int, default=3, help="periods run after the onset")
+    p.add_argument(
+        "--period-skipping",
+        action="store_true",
+        help="envelope following of contact-free periods (integrator.period_skipping)",
+    )
     p.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
     p.add_argument("-o", "--output", type=Path, required=True, help="JSON record to write")
     p.set_defaults(func=_cmd_onset_run)
@@ -360,6 +365,7 @@ def _cmd_onset_run(args: Any) -> int:
         max_periods=args.max_periods,
         seed_file=args.seed_file or None,
         seed=args.seed,
+        period_skipping=args.period_skipping,
     )
     run = run_until_contact(config, extra_periods=args.extra, chunk_periods=args.chunk)
     write_onset_record(run, config, args.output)
@@ -373,9 +379,9 @@ def _cmd_onset_run(args: Any) -> int:
 
 def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """The onset runs of the workflow config's ``run_length`` section: run id -> the options of
-    ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods). The ladder is ``Sr`` at
-    every amplitude of ``gamma0`` (the first, the reference, gets all of ``Sr``; the others
-    ``amplitude_Sr``), plus one Sr = inf control per amplitude of ``control_periods``. Every
+    ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods, period_skipping). The
+    ladder is ``Sr`` at every amplitude of ``gamma0`` (the first, the reference, gets all of
+    ``Sr``; the others ``amplitude_Sr``), plus one Sr = inf control per amplitude of ``control_periods``. Every
     amplitude has the same cap in periods, max(min_periods, cap_periods_per_Sr x Sr), so that
     onsets at equal periods and at equal accumulated strain are both inside it."""
     runs: dict[str, dict[str, Any]] = {}
@@ -395,5 +401,6 @@ def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         "N": section["N"],
         "seed": section["seed"],
         "seed_file": section.get("seed_file", ""),
+        "period_skipping": bool(section.get("period_skipping", False)),
     }
     return {k: {**common, **v} for k, v in runs.items()}

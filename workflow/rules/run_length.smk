@@ -39,6 +39,7 @@ rule onset_run:
         spec=lambda wildcards: RUN_LENGTH_RUNS[wildcards.onset],
         extra=config["run_length"]["extra_periods"],
         seed_file=f"--seed-file {shlex.quote(RUN_LENGTH_SEED)}" if RUN_LENGTH_SEED else "",
+        skipping="--period-skipping" if config["run_length"]["period_skipping"] else "",
     log:
         f"{RESULTS}/logs/onset_run/{{onset}}.log",
     benchmark:
@@ -54,6 +55,7 @@ rule onset_run:
         "NUMBA_NUM_THREADS=1 sheared onset-run --phi {params.spec[phi]} -N {params.spec[N]}"
         " --seed {params.spec[seed]} --gamma0 {params.spec[gamma0]} --Sr {params.spec[Sr]}"
         " --max-periods {params.spec[max_periods]} --extra {params.extra} {params.seed_file}"
+        " {params.skipping}"
         " -o {output:q}"
         " > {log:q} 2>&1"
 

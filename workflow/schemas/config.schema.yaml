@@ -295,6 +295,13 @@ properties:
         maximum: 1000
         description: Periods run after the first contact.
         default: 3
+      period_skipping:
+        type: boolean
+        description: >
+          Envelope following of the contact-free periods (integrator.period_skipping, its
+          default error control; docs/integrators.md): the onsets as brute force finds them
+          (benchmarks/long_runs.py), at a fraction of the cost of the long censored runs.
+        default: false
       compare:
         type: string
         pattern: "^[A-Za-z0-9_./-]*$"
