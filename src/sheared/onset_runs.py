@@ -381,9 +381,10 @@ def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """The onset runs of the workflow config's ``run_length`` section: run id -> the options of
     ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods, period_skipping). The
     ladder is ``Sr`` at every amplitude of ``gamma0`` (the first, the reference, gets all of
-    ``Sr``; the others ``amplitude_Sr``), plus one Sr = inf control per amplitude of ``control_periods``. Every
-    amplitude has the same cap in periods, max(min_periods, cap_periods_per_Sr x Sr), so that
-    onsets at equal periods and at equal accumulated strain are both inside it."""
+    ``Sr``; the others ``amplitude_Sr``), plus one Sr = inf control per amplitude of
+    ``control_periods``. Every amplitude has the same cap in periods, max(min_periods,
+    cap_periods_per_Sr x Sr), so that onsets at equal periods and at equal accumulated strain
+    are both inside it."""
     runs: dict[str, dict[str, Any]] = {}
     gammas = list(section["gamma0"])
     for i, g in enumerate(gammas):
