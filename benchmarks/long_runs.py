@@ -13,6 +13,9 @@ trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubri
 * brute-force cost over ``--long`` periods is extrapolated linearly from its measured CPU per
   period over the span (stated in the result as ``cpu_s_brute_basis``);
 * at Sr = 100, the fast method over the span at several tolerances: cost against error (figure);
+* ``--active Sr:lead``: the cost where contacts exist (no period can be skipped): from the
+  state after ``lead`` periods (past the onset), ``--active-window`` periods of brute force,
+  of the fast method and of the paper settings;
 * for reference, ``--paper-span`` periods at workflow/configs/paper.yaml's numerics (Heun,
   0.16% strain per step, CG 1e-7), the brute force the issue measured at 0.64 s per period.
 
@@ -28,10 +31,12 @@ import json
 import math
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 from _common import (
     RESULTS,
+    SEED_FILES,
     package_defaults,
     save_plot,
     seed_run_config,
@@ -71,19 +76,64 @@ def paper_integrator() -> dict:
     return integrator
 
 
-def paper_cpu_per_period(sr, periods: int, phi: float) -> float:
+def paper_cpu_per_period(sr, periods: int, phi: float, seed_file: str | None = None) -> float:
     """CPU s per period of ``periods`` periods at the paper settings (same seed and physics)."""
     config = seed_run_config(sr, GAMMA0, periods, paper_integrator(), PAPER_PER_PERIOD, phi)
     config["lubrication_taper"] = 0.02
+    if seed_file:
+        config["initial"] = {"packing": "file", "file": seed_file}
     cpu, _ = timed_run(config)
     return cpu / periods
 
 
-def run_case(sr, periods: int, skipping: dict | None, phi: float = 0.4) -> dict:
-    """One run from the authors' seed at ``phi``; its CPU time and per-period series."""
+def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict:
+    """Cost where contacts exist and periods cannot be skipped: the fast method runs ``lead``
+    periods from the authors' seed (past the onset at this Sr), and from its last stroboscopic
+    state (written as a seed file; contact stretches start afresh) brute force, the fast
+    method and the paper settings each run ``window`` periods, timed."""
+    import tempfile
+
+    from sheared.packing import Packing, read_seed_file, write_seed_file
+
+    lead_run = run_case(sr, lead, skipping, phi)
+    seed = read_seed_file(SEED_FILES[phi])
+    with tempfile.TemporaryDirectory() as tmp:
+        state = Path(tmp) / "active_state.dat"
+        positions = lead_run["final_positions"] % lead_run["box"]
+        write_seed_file(Packing(positions, seed.radii, lead_run["box"]), state)
+        brute = run_case(sr, window, None, phi, str(state))
+        fast = run_case(sr, window, skipping, phi, str(state))
+        paper = paper_cpu_per_period(sr, window, phi, str(state))
+    return {
+        "Sr": sr,
+        "phi": phi,
+        "lead_periods": lead,
+        "lead_onset": lead_run["onset"],
+        "lead_cpu_s": lead_run["cpu_s"],
+        "lead_simulated_periods": lead_run["simulated_periods"],
+        "window_periods": window,
+        "f_a_window_mean": float(np.nanmean(brute["f_a"])),
+        "contacts_per_sample_window": brute["contacts_per_sample"],
+        "cpu_s_per_period_brute": brute["cpu_s"] / window,
+        "cpu_s_per_period_fast": fast["cpu_s"] / window,
+        "cpu_s_per_period_paper_settings": paper,
+        "simulated_periods_fast": fast["simulated_periods"],
+        "speedup_fast_vs_brute": brute["cpu_s"] / fast["cpu_s"],
+        "speedup_fast_vs_paper_settings": paper * window / fast["cpu_s"],
+        "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
+    }
+
+
+def run_case(
+    sr, periods: int, skipping: dict | None, phi: float = 0.4, seed_file: str | None = None
+) -> dict:
+    """One run from the authors' seed at ``phi`` (or from ``seed_file``); its CPU time and
+    per-period series."""
     integrator = trapezoidal_integrator(skipping)
     config = seed_run_config(sr, GAMMA0, periods, integrator, PER_PERIOD, phi)
     config["lubrication_taper"] = 0.02
+    if seed_file:
+        config["initial"] = {"packing": "file", "file": seed_file}
     cpu, ds = timed_run(config)
     sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods
     phase = ds.attrs["omega"] * ds.time.values
@@ -109,6 +159,9 @@ def run_case(sr, periods: int, skipping: dict | None, phi: float = 0.4) -> dict:
         "rejected": int(ds.attrs.get("skip_n_rejected", 0)),
         "min_gap": float(np.nanmin(ds.min_gap.values)),
         "initial_positions": ds.positions.values[0],
+        "contacts_per_sample": float(
+            np.mean(ds.n_contacts.values[~np.repeat(skipped, PER_PERIOD)])
+        ),
     }
 
 
@@ -193,6 +246,13 @@ def main() -> None:
         "--paper-span", type=int, default=10, help="periods timed at the paper settings (0: none)"
     )
     parser.add_argument(
+        "--active",
+        default="",
+        help="Sr:lead,... active-state costs: lead periods past the onset, then --active-window "
+        "periods of each method from there (e.g. 1:260,10:2600)",
+    )
+    parser.add_argument("--active-window", type=int, default=10, help="periods timed per method")
+    parser.add_argument(
         "--figure-only", action="store_true", help="redraw the figure from long_runs.json"
     )
     args = parser.parse_args()
@@ -211,7 +271,7 @@ def main() -> None:
         specs.append((1.0, args.span_active, 0))
     else:
         specs = []
-        for spec in args.cases.split(","):
+        for spec in filter(None, args.cases.split(",")):
             sr_s, span_s, long_s = spec.split(":")
             specs.append(("inf" if sr_s == "inf" else float(sr_s), int(span_s), int(long_s)))
     for sr, span, long in specs:
@@ -292,6 +352,12 @@ def main() -> None:
             case["tolerance_sweep"] = sorted(sweep, key=lambda x: x["tolerance"])
         cases.append(case)
         print({k: v for k, v in case.items() if not isinstance(v, (dict, list))}, flush=True)
+    active = []
+    for spec in filter(None, args.active.split(",")):
+        sr_s, lead_s = spec.split(":")
+        sr = "inf" if sr_s == "inf" else float(sr_s)
+        active.append(active_state(sr, int(lead_s), args.active_window, args.phi, skipping))
+        print(active[-1], flush=True)
     payload = {
         "description": __doc__.splitlines()[0],
         "settings": {
@@ -304,11 +370,13 @@ def main() -> None:
             "paper_settings": {"integrator": paper_integrator(), "samples_per_period": 200},
         },
         "cases": cases,
+        "active_states": active,
         "wall_s": time.time() - wall0,
         "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
     }
     write_result(args.name, payload)
-    figure(cases, args.name)
+    if cases:
+        figure(cases, args.name)
 
 
 def figure(cases: list[dict], name: str = "long_runs") -> None:
