@@ -31,8 +31,9 @@ Error control (all lengths in a_1, counts in periods):
 * **Near contact.** A pair whose gap came below ``contact_guard`` in the simulated period
   (tracked at the samples, or the kernels' smallest gap over every step) is near contact. For
   it the h_inner floor of the gap limit does not apply: K c_near <= ``gap_fraction`` h_near,
-  with h_near its smallest gap and c_near the largest of its stroboscopic closing and the
-  change of its smallest gap from the previous simulated period (per period). The jump's
+  with h_near its smallest gap and c_near the change of that smallest gap since the previous
+  simulated period, per period (its stroboscopic closing describes the pair at another phase
+  of the period; it still enters the gap limit above). The jump's
   position error is held to ``gap_fraction`` h_near as well (the tolerance of the curvature
   limit and of the a posteriori check). A near pair seen for the first time has no measured
   closing yet and allows no jump (:func:`near_skip`). This lets a state with a reversible
@@ -299,11 +300,9 @@ class EnvelopeController:
         if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
             return SIMULATE
         closing = -np.einsum("pc,pc->p", delta[self.track_j] - delta[self.track_i], self.track_n)
+        # near contact the measured change of the smallest gap is the closing that matters;
+        # the stroboscopic closing describes the pair at another phase of the period
         near_closing = history
-        if np.any(near_pairs):
-            near_closing = np.concatenate(
-                [np.maximum(closing[near_pairs], history[:-1]), history[-1:]]
-            )
         limits = {
             "curvature": curvature_skip(curvature, tolerance, s.max_skip),
             "gap": gap_skip(closing, self.h_min, s.gap_fraction, self.h_inner, s.max_skip),
