@@ -41,6 +41,7 @@ import argparse
 import json
 import math
 import time
+from pathlib import Path
 
 from _common import RESULTS, SEED_FILES, machine, warm_up
 
@@ -170,25 +171,41 @@ def save(path, runs: list[dict], settings: dict, started: str) -> None:
         tmp.write_text(json.dumps(payload, indent=2) + "\n")
 
 
-def export(source, target: str, groups: list[str]) -> None:
-    """Copy the runs of ``groups`` (with the machine, settings and the source's name) to
-    ``target``, atomically: the committed copy Fig. 6 reads (data/simulations/README.md)."""
-    from pathlib import Path
-
-    data = json.loads(Path(source).read_text())
-    runs = [r for r in data["runs"] if r["group"] in groups]
-    if not runs:
-        raise SystemExit(f"{source}: no runs of groups {groups}")
+def export(sources: list, target: str, groups: list[str]) -> None:
+    """Copy the runs of ``groups`` from the result files ``sources`` (with each one's machine,
+    settings and name) to ``target``, atomically: the committed copy Fig. 6 reads
+    (data/simulations/README.md). A run (config sha256) found in several sources is taken
+    from the last."""
+    runs: dict[str, dict] = {}
+    provenance = []
+    for source in sources:
+        data = json.loads(Path(source).read_text())
+        picked = [r for r in data["runs"] if r["group"] in groups]
+        if not picked:
+            raise SystemExit(f"{source}: no runs of groups {groups}")
+        runs |= {r["config_sha256"]: r for r in picked}
+        provenance.append(
+            {
+                "copied_from": (
+                    f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), "
+                    f"groups {groups}"
+                ),
+                "machine": data["machine"],
+                "started": data["started"],
+                "settings": data["settings"],
+                "runs": len(picked),
+            }
+        )
+    first = json.loads(Path(sources[0]).read_text())
     payload = {
-        "description": data["description"],
-        "copied_from": (
-            f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), groups {groups}"
-        ),
-        "machine": data["machine"],
-        "started": data["started"],
-        "settings": data["settings"],
-        "runs": runs,
-        "cpu_s_total": sum(r["cpu_s"] for r in runs),
+        "description": first["description"],
+        "copied_from": "; ".join(p["copied_from"] for p in provenance),
+        "machine": provenance[0]["machine"],
+        "started": provenance[0]["started"],
+        "settings": provenance[0]["settings"],
+        "sources": provenance,
+        "runs": list(runs.values()),
+        "cpu_s_total": sum(r["cpu_s"] for r in runs.values()),
     }
     with atomic_path(Path(target)) as tmp:
         tmp.write_text(json.dumps(payload, indent=2) + "\n")
@@ -233,12 +250,22 @@ def main() -> None:
     parser.add_argument(
         "--export",
         metavar="JSON",
-        help="run nothing: copy the runs of --groups from the result file to JSON (the "
+        help="run nothing: copy the runs of --groups from the result file(s) to JSON (the "
         "committed copy data/simulations/run_length_N500.json is --groups ladder)",
+    )
+    parser.add_argument(
+        "--export-from",
+        nargs="+",
+        default=None,
+        metavar="NAME",
+        help="with --export: the result files to merge (names in results/benchmarks, or paths "
+        "ending in .json, such as an earlier committed copy); default --name",
     )
     args = parser.parse_args()
     if args.export:
-        export(RESULTS / f"{args.name}.json", args.export, args.groups)
+        names = args.export_from or [args.name]
+        sources = [Path(n) if n.endswith(".json") else RESULTS / f"{n}.json" for n in names]
+        export(sources, args.export, args.groups)
         return
     if args.quick:
         args.groups, args.sr, args.control_periods = ["small"], [0.3], 20
