@@ -239,7 +239,6 @@ def main() -> None:
     parser.add_argument("--small-n", type=int, default=100)
     parser.add_argument("--small-seed", type=int, default=1)
     parser.add_argument("--extra", type=int, default=3, help="periods run after the onset")
-    parser.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
     parser.add_argument("--quick", action="store_true", help="small group, Sr = 0.3 only")
     parser.add_argument(
         "--period-skipping",
@@ -286,7 +285,7 @@ def main() -> None:
         if old is not None and old.get("extra_periods") == args.extra:
             record = old
         else:
-            run = run_until_contact(config, extra_periods=args.extra, chunk_periods=args.chunk)
+            run = run_until_contact(config, extra_periods=args.extra)
             record = {
                 "group": group,
                 **run.as_dict(),

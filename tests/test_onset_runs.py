@@ -1,4 +1,4 @@
-"""Onset runs (sheared.onset_runs): chunked through the checkpoint, stopped after the first
+"""Onset runs (sheared.onset_runs): stopped by simulate's stop condition after the first
 contact, the same trajectory as one plain run; the config's ladder; bad input."""
 
 from __future__ import annotations
@@ -29,11 +29,11 @@ def small(sr: float, periods: int) -> dict:
 
 def test_stops_after_the_onset_and_matches_a_plain_run(tmp_path):
     config = small(0.03, 30)
-    run = run_until_contact(config, extra_periods=1, chunk_periods=2)
+    run = run_until_contact(config, extra_periods=1)
     assert run.onset_period is not None and not run.censored
-    assert run.onset_period + 1 <= run.periods_simulated < run.onset_period + 3
+    assert run.periods_simulated == run.onset_period + 1  # stopped extra_periods after it
     assert run.periods_simulated < 30  # it stopped early
-    # the same run in one piece, as long as the chunked one went: the same onset (the run
+    # the same run in one piece, as long as the stopped one went: the same onset (the run
     # length changes no step of the trajectory)
     simulate(small(0.03, run.periods_simulated), tmp_path / "plain.nc")
     ds = xr.load_dataset(tmp_path / "plain.nc")
@@ -49,14 +49,14 @@ def test_stops_after_the_onset_and_matches_a_plain_run(tmp_path):
 
 def test_period_skipping_finds_the_brute_force_onset():
     # Sr = 0.3: the first contact near period 75; about a fifth of the periods before it are
-    # extrapolated, and jumps carry the chunked run past chunk ends
+    # extrapolated
     runs = {}
     for skip in (False, True):
         config = onset_config(
             phi=0.4, n_particles=30, gamma0=0.05, sr=0.3, max_periods=200, seed=1,
             period_skipping=skip,
         )  # fmt: skip
-        runs[skip] = run_until_contact(config, extra_periods=1, chunk_periods=5)
+        runs[skip] = run_until_contact(config, extra_periods=1)
     brute, fast = runs[False], runs[True]
     assert brute.periods_extrapolated == 0 and brute.onset_period is not None
     assert fast.periods_extrapolated > 5
@@ -64,8 +64,28 @@ def test_period_skipping_finds_the_brute_force_onset():
     assert fast.onset_period + 1 <= fast.periods_simulated
 
 
+def test_the_stop_condition_scans_new_periods_and_starts_afresh_after_a_rollback():
+    from sheared.onset_runs import _OnsetStop
+
+    # periods 1-2 in contact (the packing's start), 3-6 free, 7 extrapolated, 8 the onset
+    active = np.zeros((10, 4), dtype=np.int8)
+    active[0:2, 0] = 1
+    active[7, 1] = 1
+    extrapolated = np.zeros(10, dtype=np.int8)
+    extrapolated[6] = 1
+    stop = _OnsetStop(extra=2)
+    assert not stop(5, active[:5], extrapolated[:5])
+    assert stop.free == 3 and stop.onset is None
+    assert not stop(8, active[:8], extrapolated[:8])
+    assert stop.onset == 8 and stop.extrapolated == 1
+    assert stop(10, active, extrapolated)
+    # a rejected jump took the run back to period 6: scanned afresh, no onset yet
+    assert not stop(6, active[:6], extrapolated[:6])
+    assert stop.onset is None and stop.free == 3 and stop.extrapolated == 0
+
+
 def test_a_run_without_contact_is_censored():
-    run = run_until_contact(small(math.inf, 4), extra_periods=1, chunk_periods=3)
+    run = run_until_contact(small(math.inf, 4), extra_periods=1)
     assert run.censored and run.onset_period is None
     assert run.periods_simulated == 4 and run.as_dict()["Sr"] == "inf"
     assert np.isfinite(run.msd_total)

@@ -2,16 +2,18 @@
 
 The run-length question (issue 13) needs the period of the first attraction-driven contact at
 several Sr, gamma0 and packings. A run that has made its contact has answered; running it on to
-a fixed length costs CPU and adds nothing. :func:`run_until_contact` therefore drives
-:func:`sheared.simulation.simulate` in chunks of whole periods through its checkpoint (the
-``stop_after_samples`` hook), reads the per-period active flags of the checkpoint after each
-chunk and stops ``extra_periods`` after the onset (:func:`sheared.analysis.activity.contact_onset`:
-the first contact after a contact-free period). A run with no onset by ``max_periods`` is
-*censored*: all it says is onset > max_periods.
+a fixed length costs CPU and adds nothing. :func:`run_until_contact` therefore runs
+:func:`sheared.simulation.simulate` with a stop condition (its ``stop_when`` hook), asked at
+every period end with the per-period active flags, which stops the run ``extra_periods``
+after the onset (:func:`sheared.analysis.activity.contact_onset`: the first contact after a
+contact-free period) and leaves its checkpoint to read. A run with no onset by
+``max_periods`` is *censored*: all it says is onset > max_periods.
 
-Chunking does not change the trajectory: the checkpoint holds the whole mutable state, and a
-resumed run is the run (tests/test_checkpoint.py). The run config, including its length
-``max_periods``, is the one a plain run of that length would have.
+Stopping does not change the trajectory: the run config, including its length
+``max_periods``, is the one a plain run of that length would have. (Until 2026-12-22 the run
+went in chunks of a few periods through its checkpoint; with period skipping a chunk passed in
+seconds while its checkpoint, sized for the whole run, took more: 1.2 GB per chunk at
+36,000 periods.)
 
 Units: periods are counted from 1; MSDs are in a_1^2; CPU seconds are process time.
 """
@@ -98,7 +100,7 @@ def onset_config(
             "period_skipping": {"enabled": bool(period_skipping)},
         },
         "sampling": {"per_period": samples_per_period},
-        # the driver checkpoints at chunk ends itself
+        # no periodic checkpoint: run_until_contact stops the run itself (stop_when)
         "checkpoint": {"every_seconds": 0, "every_samples": 0},
     }
     if seed_file:
@@ -191,20 +193,16 @@ def run_until_contact(
     config: Mapping[str, Any],
     *,
     extra_periods: int = 3,
-    chunk_periods: int = 5,
     workdir: str | os.PathLike[str] | None = None,
 ) -> OnsetRun:
-    """Run ``config`` (an oscillatory run config, e.g. from :func:`onset_config`) in chunks of
-    ``chunk_periods`` periods until ``extra_periods`` after the first contact, or to its
-    length (censored). Works in a scratch folder (or ``workdir``), removed afterwards."""
+    """Run ``config`` (an oscillatory run config, e.g. from :func:`onset_config`) until
+    ``extra_periods`` after the first contact, or to its length (censored). Works in a scratch
+    folder (or ``workdir``), removed afterwards."""
     from sheared.errors import SimulationError
-    from sheared.simulation import initial_packing, load_run_config, simulate
+    from sheared.simulation import checkpoint_path, initial_packing, load_run_config, simulate
 
-    if extra_periods < 0 or chunk_periods < 1:
-        raise ConfigError(
-            f"run_until_contact: need extra_periods >= 0 and chunk_periods >= 1, got "
-            f"{extra_periods!r}, {chunk_periods!r}"
-        )
+    if extra_periods < 0:
+        raise ConfigError(f"run_until_contact: need extra_periods >= 0, got {extra_periods!r}")
     full = load_run_config(dict(config))
     if full["protocol"] != "oscillatory" or not full["record"]["stroboscopic"]:
         raise ConfigError(
@@ -214,28 +212,38 @@ def run_until_contact(
     max_periods = int(full["length"]["periods"])
     # the box is not in the checkpoint; it is the initial packing's (fixed volume)
     box = float(initial_packing(full).box_length)
+    stop = _OnsetStop(extra_periods)
     cpu0, wall0 = time.process_time(), time.perf_counter()
     with tempfile.TemporaryDirectory(dir=workdir) as tmp:
         out = Path(tmp) / "run.nc"
         done = 0
         summary: dict[str, Any] = {}
         failure = ""
-        while done < max_periods:
-            chunk = min(chunk_periods, max_periods - done)
-            try:
-                written = simulate(full, out, stop_after_samples=chunk * per_period)
-            except SimulationError as err:
-                # the run cannot go on: what it says is the periods done before (a lower
-                # bound on the onset if none was seen), and the failure, recorded
-                failure = f"after period {done}: {err}"
-                break
-            # a jump of period skipping may carry the run past the chunk's end
+        try:
+            written = simulate(full, out, stop_when=stop)
+        except SimulationError as err:
+            # the run cannot go on: what it says is the periods done before (a lower bound on
+            # the onset if none was seen), and the failure, recorded
+            failure = f"after period {stop.done}: {err}"
+            written = checkpoint_path(out)
+        if written.exists():
             done, (active, positions, extrapolated) = _read_progress(written, per_period)
-            summary = _summarise(active, positions, box, extrapolated)
-            if summary["onset"] is not None and done >= summary["onset"] + extra_periods:
-                break
+            if done:
+                summary = _summarise(active, positions, box, extrapolated)
+        elif stop.done:
+            # a failed run leaves no file: what the stop condition saw is what it says
+            done = stop.done
+            summary = {
+                "onset": stop.onset,
+                "free": stop.free,
+                "f_a_last": math.nan,
+                "msd_total": math.nan,
+                "msd_median": math.nan,
+                "msd_before": math.nan,
+                "simulated": stop.done - stop.extrapolated,
+            }
     if not summary:
-        raise ConfigError(f"run_until_contact: the run failed in its first chunk: {failure}")
+        raise ConfigError(f"run_until_contact: the run failed in its first period: {failure}")
     onset = summary["onset"]
     initial = full["initial"]
     return OnsetRun(
@@ -265,18 +273,48 @@ def run_until_contact(
             "mu_c": full["mu_c"],
             "initial": initial["packing"],
             "extra_periods": extra_periods,
-            "chunk_periods": chunk_periods,
             "failure": failure,
             "planned_max_periods": max_periods,
         },
     )
 
 
+class _OnsetStop:
+    """The stop condition of :func:`run_until_contact`: True once ``extra`` periods have been
+    done after the onset. It keeps the contact-free period found so far, so that each call
+    scans only the periods added since the last (a rejected jump of period skipping takes
+    periods back: then it scans afresh)."""
+
+    def __init__(self, extra: int):
+        self.extra = int(extra)
+        self.done = 0
+        self.scanned = 0
+        self.free: int | None = None  # first contact-free period (counted from 1)
+        self.onset: int | None = None
+        self.extrapolated = 0  # extrapolated periods among those scanned
+
+    def __call__(self, done: int, active: np.ndarray, extrapolated: np.ndarray) -> bool:
+        if done < self.scanned:
+            self.scanned, self.free, self.onset, self.extrapolated = 0, None, None, 0
+        self.done = done
+        for p in range(self.scanned, done):
+            if extrapolated[p]:
+                self.extrapolated += 1
+                continue
+            touching = bool(np.any(active[p]))
+            if self.free is None and not touching:
+                self.free = p + 1
+            elif self.free is not None and self.onset is None and touching:
+                self.onset = p + 1
+        self.scanned = done
+        return self.onset is not None and done >= self.onset + self.extra
+
+
 def _read_progress(
     path: Path, per_period: int
 ) -> tuple[int, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """(periods done, (their active flags, stroboscopic frames 0..done, extrapolated flags))
-    from a checkpoint (.npz) or, after the last chunk, the finished run file."""
+    from the checkpoint (.npz) of a stopped run or the finished run file."""
     if path.suffix == ".npz":
         with np.load(path) as data:
             done = int(data["meta_sample"]) // per_period
@@ -350,7 +388,6 @@ def register(sub: Any) -> None:
         action="store_true",
         help="envelope following of contact-free periods (integrator.period_skipping)",
     )
-    p.add_argument("--chunk", type=int, default=5, help="periods per driver chunk")
     p.add_argument("-o", "--output", type=Path, required=True, help="JSON record to write")
     p.set_defaults(func=_cmd_onset_run)
 
@@ -367,7 +404,7 @@ def _cmd_onset_run(args: Any) -> int:
         seed=args.seed,
         period_skipping=args.period_skipping,
     )
-    run = run_until_contact(config, extra_periods=args.extra, chunk_periods=args.chunk)
+    run = run_until_contact(config, extra_periods=args.extra)
     write_onset_record(run, config, args.output)
     shown = run.onset_period if run.onset_period is not None else f"> {run.max_periods}"
     print(

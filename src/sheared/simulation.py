@@ -13,7 +13,7 @@ import os
 import sys
 import time
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -597,13 +597,18 @@ def simulate(
     out_path: str | os.PathLike[str],
     *,
     stop_after_samples: int | None = None,
+    stop_when: Callable[[int, np.ndarray, np.ndarray], bool] | None = None,
 ) -> Path:
     """Run one simulation and write its run file to ``out_path`` (netCDF, atomically).
 
     ``run_config`` is a mapping or a YAML file valid against ``schemas/run.schema.yaml``.
     ``stop_after_samples`` (for tests) checkpoints and returns early after that many samples of
-    this call, as a kill would. Raises :class:`SimulationError` on NaN, excessive overlap or
-    neighbour overflow, naming the step, the time and the pair.
+    this call, as a kill would. ``stop_when(periods_done, active, extrapolated)``, if given, is
+    asked at every period end of an oscillatory run with the per-period ``active`` flags
+    (period, particle) and ``extrapolated`` flags (period) of the periods done; True
+    checkpoints and returns early the same way (sheared.onset_runs stops a run so after its
+    first contact, without a checkpoint per chunk). Raises :class:`SimulationError` on NaN,
+    excessive overlap or neighbour overflow, naming the step, the time and the pair.
     """
     from sheared.netcdf import write_dataset
     from sheared.runfile import build_run_dataset
@@ -670,6 +675,10 @@ def simulate(
                     k = _extrapolate(k, skipper, stepper, setup, schedule, rec)
                 elif action == REJECT:
                     k = _reject(skipper, state, schedule, rec)
+            if stop_when is not None and k % per_period == 0 and stroboscopic:
+                done = k // per_period
+                if stop_when(done, rec.active[:done], rec.extrapolated[:done]):
+                    stop_at = k
             progress.update(k - k_before)
             now = time.perf_counter()
             due = (every_samples and k // every_samples > k_before // every_samples) or (
