@@ -77,6 +77,8 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   min_periods: 40               # smallest cap (periods)
   control_periods: 100          # Sr = inf control per amplitude
   extra_periods: 3              # periods run after the first contact
+  period_skipping: true         # envelope following of contact-free periods (docs/integrators.md):
+                                #   onsets as brute force finds them (benchmarks/long_runs.py)
   compare: data/simulations/run_length_N500.json  # committed N = 500 benchmark copy ("" for none)
   authors_periods: 5000         # the authors' run length (~4,800-5,700 periods, issue 13)
 

@@ -67,5 +67,7 @@ run_length:
   cap_periods_per_Sr: 600       # caps 180-6000 periods (Sr = 10: above the authors' length)
   min_periods: 40
   control_periods: 5000         # Sr = inf controls over the authors' whole run length
+  period_skipping: true         # brute force's onsets at a fraction of the cost: the onset
+                                #   run at Sr = 10 (2,400 periods) took 5 CPU minutes
   compare: ""                   # this config's own onsets are the N = 500 ones
   authors_periods: 5000
