@@ -126,3 +126,6 @@ def test_bad_input():
     steady.pop("gamma0")
     with pytest.raises(ConfigError, match="oscillatory"):
         run_until_contact(steady)
+    unrecorded = {**small(1.0, 2), "record": {"stroboscopic": False}}
+    with pytest.raises(ConfigError, match="stop_when needs"):
+        simulate(unrecorded, "never-written.nc", stop_when=lambda *args: True)

@@ -281,9 +281,11 @@ def run_until_contact(
 
 class _OnsetStop:
     """The stop condition of :func:`run_until_contact`: True once ``extra`` periods have been
-    done after the onset. It keeps the contact-free period found so far, so that each call
-    scans only the periods added since the last (a rejected jump of period skipping takes
-    periods back: then it scans afresh)."""
+    done after the onset. It is :func:`sheared.analysis.activity.contact_onset` computed
+    incrementally (extrapolated periods neither free nor in contact): the whole series at every
+    period end would cost O(periods^2 N) over a long skipping run. Each call scans only the
+    periods added since the last; a rejected jump of period skipping takes periods back, and
+    then it scans afresh. The run's record is made by contact_onset itself (_summarise)."""
 
     def __init__(self, extra: int):
         self.extra = int(extra)

@@ -622,6 +622,11 @@ def simulate(
     schedule = Schedule(config, params)
     setup = Setup(packing, params, config)
     stroboscopic = bool(config["record"]["stroboscopic"])
+    if stop_when is not None and not stroboscopic:
+        raise ConfigError(
+            "simulate: stop_when needs the per-period active flags, i.e. a run config with "
+            "record.stroboscopic = true"
+        )
     state = State(packing, setup.capacity)
     rec = Recorder(schedule.n_samples, schedule.n_frames, packing.n_particles, stroboscopic)
     stepper = Stepper(setup, state, schedule)
@@ -675,7 +680,7 @@ def simulate(
                     k = _extrapolate(k, skipper, stepper, setup, schedule, rec)
                 elif action == REJECT:
                     k = _reject(skipper, state, schedule, rec)
-            if stop_when is not None and k % per_period == 0 and stroboscopic:
+            if stop_when is not None and k % per_period == 0:
                 done = k // per_period
                 if stop_when(done, rec.active[:done], rec.extrapolated[:done]):
                     stop_at = k
