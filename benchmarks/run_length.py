@@ -184,12 +184,15 @@ def export(sources: list, target: str, groups: list[str]) -> None:
         if not picked:
             raise SystemExit(f"{source}: no runs of groups {groups}")
         runs |= {r["config_sha256"]: r for r in picked}
+        if "sources" in data:  # an earlier merged copy: keep its provenance
+            provenance.extend(data["sources"])
+            continue
         provenance.append(
             {
-                "copied_from": (
-                    f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), "
-                    f"groups {groups}"
-                ),
+                # an earlier committed copy says where it came from itself
+                "copied_from": data.get("copied_from")
+                or f"results/benchmarks/{Path(source).name} (benchmarks/{NAME}.py), "
+                f"groups {groups}",
                 "machine": data["machine"],
                 "started": data["started"],
                 "settings": data["settings"],
