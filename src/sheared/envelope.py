@@ -33,9 +33,9 @@ Error control (all lengths in a_1, counts in periods):
   it the h_inner floor of the gap limit does not apply: K c_near <= ``gap_fraction`` h_near,
   with h_near its smallest gap and c_near the change of that smallest gap since the previous
   simulated period, per period (its stroboscopic closing describes the pair at another phase
-  of the period; it still enters the gap limit above). The jump's
-  position error is held to ``gap_fraction`` h_near as well (the tolerance of the curvature
-  limit and of the a posteriori check). A near pair seen for the first time has no measured
+  of the period; it still enters the gap limit above). The jump's position error is held to
+  ``gap_fraction`` h_near as well (the tolerance of the curvature limit and of the a
+  posteriori check). A near pair seen for the first time has no measured
   closing yet and allows no jump (:func:`near_skip`). This lets a state with a reversible
   close approach, such as the authors' phi = 0.50 seed (closest approach 2.6e-5 a_1 in every
   period), be skipped, while a pair that closes on contact is simulated.
@@ -300,13 +300,12 @@ class EnvelopeController:
         if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
             return SIMULATE
         closing = -np.einsum("pc,pc->p", delta[self.track_j] - delta[self.track_i], self.track_n)
-        # near contact the measured change of the smallest gap is the closing that matters;
-        # the stroboscopic closing describes the pair at another phase of the period
-        near_closing = history
         limits = {
             "curvature": curvature_skip(curvature, tolerance, s.max_skip),
             "gap": gap_skip(closing, self.h_min, s.gap_fraction, self.h_inner, s.max_skip),
-            "near": near_skip(near_closing, h_near, s.gap_fraction, s.max_skip),
+            # near contact the measured change of the smallest gap is the closing that
+            # matters; the stroboscopic closing describes the pair at another phase
+            "near": near_skip(history, h_near, s.gap_fraction, s.max_skip),
             "far": far_skip(delta, s.gap_fraction * s.track_range, s.max_skip),
             "growth": self.k_cap,
             # the run's last period is always simulated (it checks the last jump)
@@ -398,7 +397,8 @@ class EnvelopeController:
         self.prev_keys = np.array(arrays.get("prev_keys", []), dtype=np.int64)
         self.prev_h_min = np.array(arrays.get("prev_h_min", []), dtype=float)
         for name in self.SCALARS + self.COUNTERS:
-            setattr(self, name, int(arrays.get(name, -1 if name == "prev_period" else 0)))
+            value = arrays.get(name, -1) if name == "prev_period" else arrays[name]
+            setattr(self, name, int(value))
         for name in self.FLOATS:
             setattr(self, name, float(arrays.get(name, math.inf)))
         self.snapshot = {
