@@ -52,6 +52,7 @@ from sheared.simulation import load_run_config
 GAMMA0 = 0.05
 PER_PERIOD = 50
 PAPER_PER_PERIOD = 200
+TAPER = 0.02
 
 
 def trapezoidal_integrator(skipping: dict | None) -> dict:
@@ -67,6 +68,18 @@ def trapezoidal_integrator(skipping: dict | None) -> dict:
     return integrator
 
 
+def case_config(
+    sr, periods: int, integrator: dict, per_period: int, phi: float, seed_file: str | None
+) -> dict:
+    """The run config of every run here: the authors' seed at ``phi`` (or ``seed_file``),
+    gamma0 = 0.05, lubrication taper 0.02, with ``integrator`` and ``per_period`` samples."""
+    config = seed_run_config(sr, GAMMA0, periods, integrator, per_period, phi)
+    config["lubrication_taper"] = TAPER
+    if seed_file:
+        config["initial"] = {"packing": "file", "file": seed_file}
+    return config
+
+
 def paper_integrator() -> dict:
     """workflow/configs/paper.yaml's numerics (Heun, 0.16% strain per step, CG 1e-7, 200
     samples per period): today's brute force at the paper settings, timed for reference."""
@@ -78,10 +91,7 @@ def paper_integrator() -> dict:
 
 def paper_cpu_per_period(sr, periods: int, phi: float, seed_file: str | None = None) -> float:
     """CPU s per period of ``periods`` periods at the paper settings (same seed and physics)."""
-    config = seed_run_config(sr, GAMMA0, periods, paper_integrator(), PAPER_PER_PERIOD, phi)
-    config["lubrication_taper"] = 0.02
-    if seed_file:
-        config["initial"] = {"packing": "file", "file": seed_file}
+    config = case_config(sr, periods, paper_integrator(), PAPER_PER_PERIOD, phi, seed_file)
     cpu, _ = timed_run(config)
     return cpu / periods
 
@@ -130,10 +140,7 @@ def run_case(
     """One run from the authors' seed at ``phi`` (or from ``seed_file``); its CPU time and
     per-period series."""
     integrator = trapezoidal_integrator(skipping)
-    config = seed_run_config(sr, GAMMA0, periods, integrator, PER_PERIOD, phi)
-    config["lubrication_taper"] = 0.02
-    if seed_file:
-        config["initial"] = {"packing": "file", "file": seed_file}
+    config = case_config(sr, periods, integrator, PER_PERIOD, phi, seed_file)
     cpu, ds = timed_run(config)
     sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods
     phase = ds.attrs["omega"] * ds.time.values
@@ -365,7 +372,7 @@ def main() -> None:
             "gamma0": GAMMA0,
             "samples_per_period": PER_PERIOD,
             "integrator": trapezoidal_integrator(skipping),
-            "lubrication_taper": 0.02,
+            "lubrication_taper": TAPER,
             "goal_cpu_s_per_period": 0.06,
             "paper_settings": {"integrator": paper_integrator(), "samples_per_period": 200},
         },
