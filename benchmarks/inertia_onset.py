@@ -40,15 +40,19 @@ GAMMA0 = 0.05
 SAMPLES = 50
 
 
-def overdamped() -> dict:
-    """The creep-free overdamped settings (docs/integrators.md, trapezoidal stepper)."""
-    return {
+def overdamped(period_skipping: bool = False) -> dict:
+    """The creep-free overdamped settings (docs/integrators.md, trapezoidal stepper), with or
+    without envelope following of the contact-free periods."""
+    integrator = {
         "scheme": "implicit",
         "stepper": "trapezoidal",
         "tolerance": 1.0,
         "dt_max": 1.0001 * 2 * math.pi * GAMMA0 / SAMPLES,
         "cg_tolerance": 1e-9,
     }
+    if period_skipping:
+        integrator["period_skipping"] = {"enabled": True}
+    return integrator
 
 
 def inertial(st: float, steps: int) -> dict:
@@ -62,14 +66,25 @@ def inertial(st: float, steps: int) -> dict:
     }
 
 
+def _nan_to_none(values) -> list:
+    """A JSON list with null where a period was extrapolated."""
+    return [None if math.isnan(v) else float(v) for v in np.asarray(values, dtype=float)]
+
+
 def summarise(ds, name: str, sr: str, cpu: float) -> dict:
     per = int(ds.attrs["samples_per_period"])
     periods = ds.sizes["sample"] // per
     fraction, onset = active_per_period(ds)
+    # Extrapolated periods (period skipping) hold NaN frames and stresses: averages below run
+    # over the simulated periods only, and the MSD only over steps between two simulated frames.
+    extrapolated = ds.period_extrapolated.values.astype(bool)
+    fraction = np.where(extrapolated, np.nan, fraction)
     msd = msd_per_period(ds)
     half = len(msd) // 2
     contacts = ds.n_contacts.values.reshape(periods, per).mean(axis=1)
-    shear = ds.stress.sel(component="xy").sum("contribution").values
+    contacts = np.where(extrapolated, np.nan, contacts)
+    # skipna=False: an extrapolated sample's NaN contributions must not sum to a zero stress
+    shear = ds.stress.sel(component="xy").sum("contribution", skipna=False).values
     phase = float(ds.attrs["omega"]) * ds.time.values
     late = slice(half * per, None)
     any_contact = np.flatnonzero(fraction > 0)
@@ -79,13 +94,15 @@ def summarise(ds, name: str, sr: str, cpu: float) -> dict:
         "periods": periods,
         "first_contact_period": int(any_contact[0] + 1) if any_contact.size else None,
         "onset_after_contact_free_period": None if math.isnan(onset) else float(onset),
-        "active_fraction": fraction.tolist(),
-        "active_fraction_late": float(np.mean(fraction[half:])),
-        "contacts_per_sample": contacts.tolist(),
-        "msd_per_period": msd.tolist(),
-        "diffusivity_late": float(np.mean(msd[half:]) / 6.0),
-        "eta_prime_late": float(2 * np.mean(shear[late] * np.cos(phase[late]))),
-        "eta_double_prime_late": float(2 * np.mean(shear[late] * np.sin(phase[late]))),
+        "active_fraction": _nan_to_none(fraction),
+        "active_fraction_late": float(np.nanmean(fraction[half:])),
+        "contacts_per_sample": _nan_to_none(contacts),
+        "msd_per_period": _nan_to_none(msd),
+        "diffusivity_late": float(np.nanmean(msd[half:]) / 6.0),
+        "eta_prime_late": float(2 * np.nanmean(shear[late] * np.cos(phase[late]))),
+        "eta_double_prime_late": float(2 * np.nanmean(shear[late] * np.sin(phase[late]))),
+        "periods_extrapolated": int(extrapolated.sum()),
+        "periods_extrapolated_late": int(extrapolated[half:].sum()),
         "cpu_s_per_period": cpu / periods,
     }
 
@@ -112,6 +129,12 @@ def main() -> None:
         "crossings kick the inertial velocities: at 100 steps per period the MSD is then 1.7 "
         "times Verlet's, against 1.0 with the taper; the overdamped runs always use 0.02)",
     )
+    parser.add_argument(
+        "--period-skipping",
+        action="store_true",
+        help="envelope following of the overdamped runs' contact-free periods "
+        "(integrator.period_skipping; onsets as brute force's, benchmarks/long_runs.py)",
+    )
     parser.add_argument("--name", default="inertia_onset", help="result file name")
     parser.add_argument(
         "--no-control",
@@ -123,7 +146,11 @@ def main() -> None:
     srs = ([] if args.no_control else ["inf"]) + [f"{v:g}" for v in args.sr]
     runs = []
     for scheme in args.schemes.split(","):
-        integrator = inertial(args.st, args.steps) if scheme == "inertial" else overdamped()
+        integrator = (
+            inertial(args.st, args.steps)
+            if scheme == "inertial"
+            else overdamped(args.period_skipping)
+        )
         taper = 0.02 if scheme == "overdamped" else args.taper
         for sr in srs:
             value = "inf" if sr == "inf" else float(sr)
@@ -134,6 +161,8 @@ def main() -> None:
             tag = f"{scheme}_phi{args.phi}_Sr{sr}_P{args.periods}" + (
                 f"_N{args.N}" if args.N != 500 else ""
             )
+            if scheme == "overdamped" and args.period_skipping:
+                tag += "_skip"
             if scheme == "inertial":
                 tag += f"_St{args.st}_n{args.steps}" + (
                     f"_taper{args.taper:g}" if args.taper else ""
@@ -168,6 +197,7 @@ def main() -> None:
             "inertial_steps_per_period": args.steps,
             "inertial_lubrication_taper": args.taper,
             "samples_per_period": SAMPLES,
+            "overdamped_period_skipping": args.period_skipping,
             "runs": runs,
             "machine": machine(),
         },
@@ -186,8 +216,10 @@ def plot(runs: list[dict], name: str) -> None:
         style = "-" if row["name"] == "inertial" else "--"
         label = f"{row['name']}, Sr {row['Sr']}"
         periods = np.arange(1, row["periods"] + 1)
-        axes[0].plot(periods, row["active_fraction"], style, label=label)
-        axes[1].semilogy(periods[1:], np.maximum(row["msd_per_period"][1:], 1e-20), style)
+        fraction = np.array(row["active_fraction"], dtype=float)  # None (extrapolated) -> NaN
+        msd = np.array(row["msd_per_period"], dtype=float)
+        axes[0].plot(periods, fraction, style, label=label)
+        axes[1].semilogy(periods[1:], np.maximum(msd[1:], 1e-20), style)
     axes[0].set_xlabel("period")
     axes[0].set_ylabel("active fraction f_a (contact in the period)")
     axes[1].set_xlabel("period")

@@ -22,6 +22,7 @@ from sheared.envelope import (
     pair_gaps,
     periodic_increment,
 )
+from sheared.runinfo import mean_viscosity
 from sheared.simulation import checkpoint_path, load_run_config, simulate
 
 # -- the pieces --------------------------------------------------------------------------------
@@ -375,6 +376,12 @@ def test_skipping_run_marks_extrapolated_periods_and_resumes_identically(tmp_pat
         assert np.isnan(a.stress.values[np.repeat(flags, 16).astype(bool)]).all()
         for name in a.data_vars:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+        # `sheared info` averages the simulated periods; an extrapolated one is not zero stress
+        simulated = ~np.repeat(flags, 16).astype(bool)
+        sxy = a.stress.sel(component="xy").values.sum(axis=1)[simulated]
+        phase = a.attrs["omega"] * a.time.values[simulated]
+        expected = 2 * np.mean(sxy * np.cos(phase))
+        assert mean_viscosity(a)["eta'_total"] == pytest.approx(expected, rel=1e-12)
 
 
 def test_skipping_reproduces_brute_force_eta_prime_and_onset(tmp_path):

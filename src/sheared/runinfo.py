@@ -13,20 +13,23 @@ def mean_viscosity(ds: xr.Dataset) -> dict[str, float]:
     """Whole-run viscosities per contribution and in total (a quick look, not the analysis).
 
     Oscillatory: eta' and eta'' by projection over all recorded periods (rectangle rule over
-    uniformly spaced samples). Steady: eta_r averaged over the second half of the strain.
+    uniformly spaced samples; periods extrapolated by period skipping hold NaN and are left
+    out, rather than counted as zero stress). Steady: eta_r averaged over the second half of
+    the strain.
     """
     shear = ds.stress.sel(component="xy")
+    total = shear.sum("contribution", skipna=False)
     out: dict[str, float] = {}
     if ds.attrs["protocol"] == "oscillatory":
         phase = float(ds.attrs["omega"]) * ds.time
         for name in [*ds.contribution.values.tolist(), "total"]:
-            s = shear.sum("contribution") if name == "total" else shear.sel(contribution=name)
+            s = total if name == "total" else shear.sel(contribution=name)
             out[f"eta'_{name}"] = float(2 * (s * np.cos(phase)).mean())
             out[f"eta''_{name}"] = float(2 * (s * np.sin(phase)).mean())
     else:
         late = ds.strain >= 0.5 * float(ds.strain.max())
         for name in [*ds.contribution.values.tolist(), "total"]:
-            s = shear.sum("contribution") if name == "total" else shear.sel(contribution=name)
+            s = total if name == "total" else shear.sel(contribution=name)
             out[f"eta_r_{name}"] = float((s / ds.gamma_dot).where(late).mean())
     return out
 
