@@ -127,6 +127,9 @@ BENCHMARKS = {
     "long_runs": Benchmark(("json", "pdf", "png"), 120, 4000, ()),
     # ~35 CPU minutes: onset runs that stop at their first contact (issue 13, experiments 1-2)
     "run_length": Benchmark(("json",), 120, 2000, ()),
+    # issue 13: the measured cost of workflow/configs/authors.yaml (its onset ladder in full,
+    # ~40 CPU minutes; the sweeps' cost per period in contact-free and contact-rich states)
+    "workflow_cost": Benchmark(("json",), 180, 4000, ()),
 }
 
 
