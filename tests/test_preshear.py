@@ -42,6 +42,18 @@ def test_pre_shear_keeps_the_hamaker_constant(tmp_path):
     assert steady["initial"]["pre_shear_strain"] == 0
 
 
+def test_an_inertial_pre_shear_keeps_its_solver_tolerance(tmp_path):
+    """The steady stage takes the default step control, but implicit_inertial's CG tolerance
+    is part of the scheme's verified accuracy: the schema default (1e-5) would warn."""
+    config = oscillatory_config(tmp_path, pre_shear_strain=1)
+    config["integrator"] = {"scheme": "implicit_inertial", "St": 0.005, "cg_tolerance": 1e-8}
+    steady = pre_shear_config(load_run_config(config))
+    assert steady["integrator"]["cg_tolerance"] == 1e-8
+    assert "dt_max" not in steady["integrator"]
+    overdamped = pre_shear_config(load_run_config(oscillatory_config(tmp_path, pre_shear_strain=1)))
+    assert "cg_tolerance" not in overdamped["integrator"]
+
+
 def test_oscillation_starts_from_the_pre_sheared_state_and_reuses_it(tmp_path):
     config = oscillatory_config(tmp_path, pre_shear_strain=2)
     simulate(config, tmp_path / "run.nc")

@@ -49,9 +49,12 @@ def pre_shear_config(config: Mapping[str, Any]) -> dict[str, Any]:
     # shear (Heun, displacement budget): an oscillation's creep-free one-step-per-sample
     # settings would cut steady shear with contacts into needlessly many corrector solves.
     integrator = dict(steady.get("integrator", {}))
-    steady["integrator"] = {
-        key: integrator[key] for key in ("scheme", "St", "dt", "skin") if key in integrator
-    }
+    kept = ["scheme", "St", "dt", "skin"]
+    if integrator.get("scheme") == "implicit_inertial":
+        # its solver tolerance is part of the scheme's accuracy (the schema's 1e-5 default is
+        # above what it was verified at, simulation.INERTIAL_CG_TOLERANCE), not step control
+        kept.append("cg_tolerance")
+    steady["integrator"] = {key: integrator[key] for key in kept if key in integrator}
     steady["integrator"]["period_skipping"] = {"enabled": False}
     return steady
 
