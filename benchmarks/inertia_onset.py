@@ -135,6 +135,13 @@ def main() -> None:
         help="envelope following of the overdamped runs' contact-free periods "
         "(integrator.period_skipping; onsets as brute force's, benchmarks/long_runs.py)",
     )
+    parser.add_argument(
+        "--merge",
+        default="",
+        help="an earlier result file of this script (same phi, N, packing, gamma0, St, steps, "
+        "taper, samples) whose runs of the schemes not run now are kept in the output, with "
+        "its machine record under merged_from",
+    )
     parser.add_argument("--name", default="inertia_onset", help="result file name")
     parser.add_argument(
         "--no-control",
@@ -176,6 +183,9 @@ def main() -> None:
                 flush=True,
             )
             runs.append(row)
+    merged_from = None
+    if args.merge:
+        runs, merged_from = merge_runs(args, runs)
     for row in runs:
         control = next((r for r in runs if r["name"] == row["name"] and r["Sr"] == "inf"), None)
         if control is None:
@@ -199,10 +209,45 @@ def main() -> None:
             "samples_per_period": SAMPLES,
             "overdamped_period_skipping": args.period_skipping,
             "runs": runs,
+            "merged_from": merged_from,
             "machine": machine(),
         },
     )
     plot(runs, args.name)
+
+
+def merge_runs(args: argparse.Namespace, runs: list[dict]) -> tuple[list[dict], dict]:
+    """The runs of ``args.merge`` whose scheme was not run now, before ``runs``; refuses a file
+    made with other settings (their runs would not be comparable)."""
+    import hashlib
+    import json
+    from pathlib import Path
+
+    path = Path(args.merge)
+    data = json.loads(path.read_text())
+    expected = {
+        "phi": args.phi,
+        "N": args.N,
+        "gamma0": GAMMA0,
+        "St": args.st,
+        "inertial_steps_per_period": args.steps,
+        "inertial_lubrication_taper": args.taper,
+        "samples_per_period": SAMPLES,
+    }
+    for key, value in expected.items():
+        if data.get(key) != value:
+            raise SystemExit(
+                f"{path}: {key} = {data.get(key)!r}, this run has {value!r}; not merged"
+            )
+    now = {row["name"] for row in runs}
+    kept = [row for row in data["runs"] if row["name"] not in now]
+    record = {
+        "file": str(path),
+        "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+        "schemes": sorted({row["name"] for row in kept}),
+        "machine": data.get("machine"),
+    }
+    return kept + runs, record
 
 
 def plot(runs: list[dict], name: str) -> None:
