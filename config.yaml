@@ -79,7 +79,10 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   extra_periods: 3              # periods run after the first contact
   period_skipping: true         # envelope following of contact-free periods (docs/integrators.md):
                                 #   onsets as brute force finds them (benchmarks/long_runs.py)
-  compare: data/simulations/run_length_N500.json  # committed N = 500 benchmark copy ("" for none)
+  compare:                      # committed onset runs, each file fitted apart ("" or [] for none)
+    - data/simulations/run_length_N500.json        # authors' phi = 0.40 seed, N = 500
+    - data/simulations/run_length_phi05_N500.json  # authors' phi = 0.50 seed, N = 500
+    - data/simulations/run_length_phi05_N100.json  # phi = 0.50, a fresh N = 100 packing
   authors_periods: 5000         # the authors' run length (~4,800-5,700 periods, issue 13)
 
 protocol_effects:               # "What sets Sr_c": inertia and pre-shear, from committed benchmark

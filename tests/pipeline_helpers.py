@@ -24,6 +24,7 @@ from synthetic_runs import (
 
 from sheared.analysis.run_analysis import analyse_run
 from sheared.cli import main
+from sheared.config import load_yaml
 from sheared.netcdf import write_dataset
 
 REPO = Path(__file__).resolve().parents[1]
@@ -215,7 +216,15 @@ def build_products(root: Path) -> dict[str, Path]:
             str(p["hamaker"]),
         ],
         ["phase-diagram", "--hamaker", str(p["hamaker"]), "-o", str(p["phase_diagram"])],
-        ["run-length", str(onsets), "-o", str(p["run_length"])],
+        # with the committed comparison files of config.yaml (one group each in Fig. 6)
+        [
+            "run-length",
+            str(onsets),
+            "--compare",
+            *(str(REPO / f) for f in load_yaml(REPO / "config.yaml")["run_length"]["compare"]),
+            "-o",
+            str(p["run_length"]),
+        ],
         ["cluster-snapshot", str(runs / "osc_0.4_0.1.nc"), "-o", str(root / "cluster_snapshot.nc")],
     ]
     for argv in steps:

@@ -14,6 +14,7 @@ from sheared.config import (
     ConfigWarning,
     load_schema,
     load_yaml,
+    merge_configs,
     package_schema,
     validate,
 )
@@ -40,6 +41,8 @@ def leaf_properties(schema: dict[str, Any], path: str = "") -> Iterator[tuple[st
 
 def is_constrained(sub: dict[str, Any]) -> bool:
     kind = sub.get("type")
+    if isinstance(kind, list):  # e.g. [string, array]: each kind constrained
+        return bool(kind) and all(is_constrained({**sub, "type": k}) for k in kind)
     if "enum" in sub or "const" in sub or kind in ("boolean", "object"):
         return True
     if kind in ("number", "integer"):
@@ -201,3 +204,38 @@ def test_yaml_syntax_error_names_file_and_line(tmp_path):
 def test_missing_file_is_a_config_error(tmp_path):
     with pytest.raises(ConfigError, match="cannot read"):
         load_yaml(tmp_path / "absent.yaml")
+
+
+@pytest.mark.parametrize(
+    "compare",
+    ["", "data/simulations/run_length_N500.json", [], ["a.json", "b/c.json"]],
+)
+def test_run_length_compare_takes_one_file_or_a_list(workflow_schema, compare):
+    filled = validate({"run_length": {"compare": compare}}, workflow_schema)
+    assert filled["run_length"]["compare"] == compare
+
+
+@pytest.mark.parametrize(
+    ("compare", "expected"),
+    [
+        (["a.json", ""], "key 'run_length.compare[1]' = ''"),
+        (["a.json", "a.json"], "non-unique"),
+        (["a b.json"], "key 'run_length.compare[0]' = 'a b.json'"),
+        ("a b.json", "key 'run_length.compare' = 'a b.json'"),
+        (3, "string or array"),
+    ],
+)
+def test_run_length_compare_rejects_bad_files(workflow_schema, compare, expected):
+    with pytest.raises(ConfigError) as info:
+        validate({"run_length": {"compare": compare}}, workflow_schema)
+    assert expected in str(info.value)
+
+
+@pytest.mark.parametrize("name", ["ci.yaml", "authors.yaml", "paper.yaml"])
+def test_shipped_configs_name_existing_compare_files(repo_root, workflow_schema, name):
+    config = merge_configs(
+        load_yaml(repo_root / "config.yaml"), load_yaml(repo_root / "workflow" / "configs" / name)
+    )
+    compare = validate(config, workflow_schema)["run_length"]["compare"]
+    files = [compare] if isinstance(compare, str) else compare
+    assert all((repo_root / f).is_file() for f in files if f), files

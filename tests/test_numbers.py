@@ -18,20 +18,26 @@ from sheared.report.claims import (
     Claim,
     compare,
     evaluate_claims,
+    format_significant,
     format_two,
     format_uncertainty,
     format_value,
+    interval_digits,
     threshold,
 )
 from sheared.report.claims_csv import write_claims_csv
 from sheared.report.numbers import (
+    REPORTED_COMPARE_GROUPS,
+    compare_macros,
+    compare_tag,
+    count_name,
     number_name,
     numbers_tex,
     tex_escape,
     tex_number,
     tex_text,
 )
-from sheared.report.results import Results, RunLengthResults
+from sheared.report.results import CompareGroupResults, Results, RunLengthResults
 
 
 def run_length_like(**changes) -> RunLengthResults:
@@ -60,9 +66,41 @@ def run_length_like(**changes) -> RunLengthResults:
         sr_c_authors_low=56.0,
         sr_c_authors_high=178.0,
         n_fitted=(100,),
-        n_compare=(500,),
+        compare=(SEED_PHI04, SEED_PHI05),
     )
     return replace(base, **changes)
+
+
+#: comparison groups: the authors' phi = 0.40 seed (Sr_c 21 at 5000 periods, t = 2.5) and the
+#: phi = 0.50 seed (Sr_c 1660, t = 12.7, se 0.002: [1570, 1760])
+SEED_PHI04 = CompareGroupResults(
+    label="phi = 0.40, N = 500, authors' seed",
+    phi=0.4,
+    N=500,
+    fitted=True,
+    exponent_sr=1.0,
+    exponent_sr_se=0.001,
+    log10_prefactor=math.log10(238.0),
+    t_factor=2.5,
+    sr_c_authors=21.0,
+    sr_c_authors_log10_se=0.001,
+    control_runs=2,
+    control_periods=5000.0,
+)
+SEED_PHI05 = CompareGroupResults(
+    label="phi = 0.50, N = 500, authors' seed",
+    phi=0.5,
+    N=500,
+    fitted=True,
+    exponent_sr=0.995,
+    exponent_sr_se=0.0015,
+    log10_prefactor=math.log10(3.11),
+    t_factor=12.7,
+    sr_c_authors=1660.0,
+    sr_c_authors_log10_se=0.002,
+    control_runs=1,
+    control_periods=5000.0,
+)
 
 
 def paper_like(**changes) -> Results:
@@ -412,3 +450,83 @@ def test_claims_table_typesets_symbols_and_the_csv_keeps_plain_text(tmp_path):
     rows = {row["key"]: row for row in csv.DictReader(path.open())}
     assert rows["Beta"]["claim"] == "<f_a^inf> ~ Sr^beta below Sr_c (Fig. 4b)"
     assert "$" not in path.read_text()
+
+
+def test_count_names_and_compare_tags():
+    assert count_name(500) == "FiveHundred" and count_name(100) == "OneHundred"
+    assert count_name(50) == "Fifty" and count_name(2048) == "TwoThousandFortyEight"
+    assert count_name(1000) == "OneThousand" and count_name(120_305) == (
+        "OneHundredTwentyThousandThreeHundredFive"
+    )
+    with pytest.raises(ValueError):
+        count_name(1.5)
+    assert compare_tag(0.5, 500) == "PhiFiftyNFiveHundred"
+    assert compare_tag(0.4, 100) == "PhiFortyNOneHundred"
+    assert compare_tag(math.nan, 0) == "PhiUnknownNUnknown"
+
+
+def test_narrow_intervals_keep_their_ends_apart():
+    # the rounding step is at most a tenth of the interval's width (2 to 4 digits)
+    assert interval_digits(100.0, 56.0, 178.0) == 2
+    assert interval_digits(1664.0, 1570.0, 1763.0) == 3
+    assert interval_digits(21.01, 20.89, 21.12) == 4
+    assert format_significant(1663.67, 3) == "1660" and format_significant(21.0085, 4) == "21.01"
+    assert format_significant(1.23e-7, 3) == "1.23e-7"
+
+
+def test_each_comparison_group_gets_its_macros_with_its_own_interval():
+    macros = _macros("\n".join(compare_macros(run_length_like())))
+    assert macros["NumCompareGroups"] == "2"
+    a, b = "NumComparePhiFortyNFiveHundred", "NumComparePhiFiftyNFiveHundred"
+    assert macros[f"{a}Phi"] == "0.40" and macros[f"{b}Phi"] == "0.50"
+    assert macros[f"{b}N"] == "500"
+    assert macros[f"{b}OnsetPrefactor"] == "3.11" and macros[f"{a}OnsetPrefactor"] == "238"
+    assert macros[f"{b}OnsetExponentSr"] == "0.9950" and macros[f"{b}OnsetExponentSrErr"] == (
+        "0.0015"
+    )
+    # phi = 0.50 seed: 10^(log10 1660 -+ 12.7 x 0.002) = [1570, 1760], the group's own t
+    assert macros[f"{b}SrCAuthors"] == "1660"
+    assert macros[f"{b}SrCAuthorsLow"] == "1570" and macros[f"{b}SrCAuthorsHigh"] == "1760"
+    # phi = 0.40 seed: t = 2.5, se 0.001: [20.88, 21.12]
+    assert macros[f"{a}SrCAuthors"] == "21.00"
+    assert macros[f"{a}SrCAuthorsLow"] == "20.88" and macros[f"{a}SrCAuthorsHigh"] == "21.12"
+    assert macros[f"{a}ControlRuns"] == "2" and macros[f"{a}ControlPeriods"] == "5000"
+    # a group the report names but the product lacks: n/a, so the report still builds
+    c = "NumComparePhiFiftyNOneHundred"
+    assert macros[f"{c}SrCAuthors"] == r"\mbox{n/a}" and macros[f"{c}Phi"] == "n/a"
+    assert macros[f"{c}ControlRuns"] == "n/a"
+    assert {compare_tag(phi, n) for phi, n in REPORTED_COMPARE_GROUPS} == {
+        "PhiFortyNFiveHundred",
+        "PhiFiftyNFiveHundred",
+        "PhiFiftyNOneHundred",
+    }
+
+
+def test_two_groups_at_one_phi_and_n_get_distinct_macros():
+    twin = replace(SEED_PHI05, label="phi = 0.50, N = 500, random packing", sr_c_authors=20.0)
+    macros = _macros("\n".join(compare_macros(run_length_like(compare=(SEED_PHI05, twin)))))
+    assert macros["NumComparePhiFiftyNFiveHundredSrCAuthors"] == "1660"
+    assert macros["NumComparePhiFiftyNFiveHundredBSrCAuthors"] == "20.0"
+
+
+def test_sr_c_authors_row_names_each_comparison_group_and_keeps_its_rule():
+    claim = next(c for c in evaluate_claims(paper_like()) if c.key == "SrCAuthors")
+    assert claim.status == REPRODUCED  # the rule: the workflow's own law (Sr_c = 100)
+    assert "phi = 0.50, N = 500, authors' seed: M_on ~ 3.11 Sr^0.995" in claim.reason
+    assert "Sr_c = 1660 [1570, 1760]" in claim.reason
+    assert "Sr_c = 21.00 [20.88, 21.12]" in claim.reason
+    # the comparison groups do not change the status
+    far = replace(SEED_PHI04, sr_c_authors=1e4)
+    other = next(
+        c
+        for c in evaluate_claims(paper_like(run_length=run_length_like(compare=(far,))))
+        if c.key == "SrCAuthors"
+    )
+    assert other.status == REPRODUCED and other.value == claim.value
+    unfitted = replace(SEED_PHI05, fitted=False, note="needs at least 3", sr_c_authors=math.nan)
+    row = next(
+        c
+        for c in evaluate_claims(paper_like(run_length=run_length_like(compare=(unfitted,))))
+        if c.key == "SrCAuthors"
+    )
+    assert "phi = 0.50, N = 500, authors' seed: no law (needs at least 3)" in row.reason

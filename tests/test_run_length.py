@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from sheared.analysis import AnalysisError
 from sheared.analysis.run_length import (
     Onset,
     censored_consistency,
+    compare_groups,
     fit_onset_law,
+    group_labels,
     load_onset_records,
     onsets_from_records,
     run_length_product,
@@ -104,7 +108,7 @@ def test_load_records_errors(tmp_path):
         load_onset_records(wrong)
 
 
-def _records(onsets, n=100):
+def _records(onsets, n=100, phi=0.4):
     return [
         {
             "Sr": o.sr,
@@ -113,10 +117,24 @@ def _records(onsets, n=100):
             "max_periods": o.cap,
             "censored": o.censored,
             "N": n,
-            "phi": 0.4,
+            "phi": phi,
         }
         for o in onsets
     ]
+
+
+def _control(n=500, phi=0.4, periods=5000, msd=1e-11):
+    return {
+        "Sr": "inf",
+        "gamma0": 0.05,
+        "onset_period": None,
+        "max_periods": periods,
+        "periods_simulated": periods,
+        "censored": True,
+        "N": n,
+        "phi": phi,
+        "msd_total": msd,
+    }
 
 
 def test_product_metadata_and_values():
@@ -146,7 +164,9 @@ def test_product_metadata_and_values():
     np.testing.assert_allclose(ds["gamma_tot"], 4 * 0.05 * ds["run_length"])
     # Sr_c grows with the run length, and the compare fit sees its own prefactor
     assert np.all(np.diff(ds["Sr_c"].values) > 0)
-    assert float(ds["compare_log10_prefactor"]) == pytest.approx(math.log10(300), abs=0.05)
+    assert ds.sizes["compare_group"] == 1  # one plain list of records: one group
+    assert ds["compare_log10_prefactor"].values[0] == pytest.approx(math.log10(300), abs=0.05)
+    assert str(ds["compare_source"].values[0]) == ""
 
 
 def test_product_without_a_law_says_why():
@@ -157,3 +177,185 @@ def test_product_without_a_law_says_why():
     assert np.isnan(float(ds["Sr_c_authors"]))
     with pytest.raises(AnalysisError, match="no onset run"):
         run_length_product([])
+
+
+def _exact(c, p, srs=(30.0, 100.0, 300.0)):
+    """Onsets of the exact law M = c Sr^p at gamma0 = 0.05."""
+    return [Onset(sr=sr, gamma0=0.05, onset=c * sr**p, cap=10**6, censored=False) for sr in srs]
+
+
+def test_each_comparison_file_gets_its_own_law_sr_c_and_controls():
+    records = _records(synthetic(c=200.0, noise=0.03, seed=5))
+    compare = {
+        "data/a.json": [*_records(_exact(240.0, 1.0), n=500), _control(msd=2e-11)],
+        "data/b.json": _records(_exact(3.0, 1.2), n=500, phi=0.5),
+    }
+    ds = run_length_product(records, compare=compare, authors_periods=5000)
+    assert ds.sizes["compare_group"] == 2
+    np.testing.assert_allclose(ds["compare_exponent_sr"], [1.0, 1.2], atol=1e-9)
+    np.testing.assert_allclose(
+        ds["compare_log10_prefactor"], [math.log10(240), math.log10(3)], atol=1e-9
+    )
+    # Sr_c(5000) = (5000 / c)^(1/p), each from its own law
+    np.testing.assert_allclose(
+        ds["compare_Sr_c_authors"], [5000 / 240, (5000 / 3) ** (1 / 1.2)], rtol=1e-9
+    )
+    # exact laws: the interval closes on the value
+    np.testing.assert_allclose(ds["compare_Sr_c_authors_low"], ds["compare_Sr_c_authors"])
+    # the group's Sr_c(M) curve passes through its value at the authors' run length
+    b = ds.isel(compare_group=1)
+    at = np.interp(math.log10(5000), np.log10(ds["run_length"]), np.log10(b["compare_Sr_c"]))
+    assert 10**at == pytest.approx(float(b["compare_Sr_c_authors"]), rel=1e-9)
+    assert ds["compare_phi"].values.tolist() == [0.4, 0.5]
+    assert ds["compare_N"].values.tolist() == [500, 500]
+    assert ds["compare_source"].values.tolist() == ["a.json", "b.json"]
+    assert ds["compare_label"].values.tolist() == ["phi = 0.40, N = 500", "phi = 0.50, N = 500"]
+    # the controls stay with their file
+    assert ds["compare_control_runs"].values.tolist() == [1.0, 0.0]
+    assert float(ds["compare_control_msd_total"][0]) == 2e-11
+    assert math.isnan(float(ds["compare_control_msd_total"][1]))
+    assert ds["compare_law_fitted"].values.tolist() == [1, 1]
+    # runs: the fitted ones first (group -1), then each group's onsets in order
+    assert ds["run_group"].values.tolist() == [-1] * 10 + [0] * 3 + [1] * 3
+    assert int(ds["in_fit"].sum()) == 10
+    # the workflow's own law does not see the comparison runs
+    alone = run_length_product(records, authors_periods=5000)
+    assert float(ds["exponent_sr"]) == float(alone["exponent_sr"])
+    assert alone.sizes["compare_group"] == 0
+
+
+def test_a_file_that_mixes_phi_splits_into_groups():
+    mixed = [
+        *_records(_exact(240.0, 1.0), n=500, phi=0.4),
+        *_records(_exact(3.0, 1.0), n=500, phi=0.5),
+        _control(phi=0.5),
+    ]
+    ds = run_length_product(_records(synthetic(gammas=(0.05,))), compare={"mixed.json": mixed})
+    assert ds["compare_phi"].values.tolist() == [0.4, 0.5]
+    assert ds["compare_source"].values.tolist() == ["mixed.json", "mixed.json"]
+    np.testing.assert_allclose(
+        ds["compare_log10_prefactor"], [math.log10(240), math.log10(3)], atol=1e-9
+    )
+    # the phi = 0.50 control belongs to the phi = 0.50 group only
+    assert ds["compare_control_runs"].values.tolist() == [0.0, 1.0]
+
+
+def test_groups_split_by_packing_and_duplicate_labels_name_their_file():
+    seeded = [{**r, "seed_file": "seed.dat"} for r in _records(_exact(240.0, 1.0), n=500)]
+    fresh = [{**r, "seed_file": ""} for r in _records(_exact(250.0, 1.0), n=500)]
+    groups = compare_groups({"one.json": seeded + fresh, "two.json": fresh})
+    assert [g.label for g in groups] == [
+        "phi = 0.40, N = 500, authors' seed",
+        "phi = 0.40, N = 500, random packing",
+        "phi = 0.40, N = 500, random packing",
+    ]
+    assert group_labels(groups)[1:] == [
+        "phi = 0.40, N = 500, random packing (one.json)",
+        "phi = 0.40, N = 500, random packing (two.json)",
+    ]
+
+
+def test_a_group_that_cannot_be_fitted_is_nan_with_a_note():
+    compare = {
+        "short.json": _records(_exact(240.0, 1.0, srs=(1.0, 2.0)), n=500),
+        "controls.json": [_control()],
+        "good.json": _records(_exact(3.0, 1.0), n=500, phi=0.5),
+    }
+    ds = run_length_product(_records(synthetic(gammas=(0.05,))), compare=compare)
+    assert ds["compare_law_fitted"].values.tolist() == [0, 0, 1]
+    assert "at least 3 uncensored" in str(ds["compare_note"].values[0])
+    assert "controls only" in str(ds["compare_note"].values[1])
+    assert str(ds["compare_note"].values[2]) == ""
+    for name in ("compare_exponent_sr", "compare_Sr_c_authors", "compare_Sr_c_authors_high"):
+        assert np.isnan(ds[name].values[:2]).all(), name
+        assert np.isfinite(ds[name].values[2]), name
+    assert np.isnan(ds["compare_Sr_c"].values[:2]).all()
+    assert float(ds["compare_control_runs"][1]) == 1.0
+
+
+def test_the_cli_reads_each_compare_file_as_a_group(tmp_path):
+    from sheared.analysis.workflow_cli import _cmd_run_length  # noqa: F401 (the command)
+    from sheared.cli import main
+    from sheared.report.results import extract_run_length
+
+    onsets = tmp_path / "onsets.json"
+    onsets.write_text(json.dumps({"runs": _records(synthetic(gammas=(0.05,)))}))
+    files = []
+    for name, c, phi in (("a.json", 240.0, 0.4), ("b.json", 3.0, 0.5)):
+        path = tmp_path / name
+        path.write_text(json.dumps({"runs": _records(_exact(c, 1.0), n=500, phi=phi)}))
+        files.append(str(path))
+    out = tmp_path / "rl.nc"
+    # repeated --compare (as the rule writes it) and several files after one --compare
+    for argv in (
+        ["--compare", files[0], "--compare", files[1]],
+        ["--compare", *files],
+    ):
+        assert main(["run-length", str(onsets), *argv, "-o", str(out)]) == 0
+        rl = extract_run_length(xr.load_dataset(out))
+        assert [g.source for g in rl.compare] == ["a.json", "b.json"]
+        assert [round(10**g.log10_prefactor, 6) for g in rl.compare] == [240.0, 3.0]
+        assert rl.compare_group(0.5, 500).sr_c_authors == pytest.approx(5000 / 3)
+        assert rl.compare_group(0.5, 100) is None
+
+
+def test_the_committed_comparison_files_give_their_laws():
+    """The three files of config.yaml's run_length.compare (data/simulations/README.md)."""
+    from sheared.config import path_list
+
+    root = Path(__file__).resolve().parents[1]
+    files = path_list(
+        [
+            "data/simulations/run_length_N500.json",
+            "data/simulations/run_length_phi05_N500.json",
+            "data/simulations/run_length_phi05_N100.json",
+        ],
+        root,
+    )
+    ds = run_length_product(
+        _records(synthetic(gammas=(0.05,))),
+        compare={f: load_onset_records(f) for f in files},
+    )
+    assert ds["compare_label"].values.tolist() == [
+        "phi = 0.40, N = 500, authors' seed",
+        "phi = 0.50, N = 500, authors' seed",
+        "phi = 0.50, N = 100, random packing",
+    ]
+    np.testing.assert_allclose(ds["compare_exponent_sr"], [1.000, 0.995, 0.999], atol=1e-3)
+    np.testing.assert_allclose(
+        10 ** ds["compare_log10_prefactor"].values, [238.0, 3.11, 253.0], rtol=5e-3
+    )
+    np.testing.assert_allclose(ds["compare_Sr_c_authors"], [21.0, 1664, 19.8], rtol=5e-3)
+    np.testing.assert_allclose(ds["compare_Sr_c_authors_low"][1], 1570, rtol=5e-3)
+    np.testing.assert_allclose(ds["compare_Sr_c_authors_high"][1], 1763, rtol=5e-3)
+    assert ds["compare_control_contacts"].values.tolist() == [0.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("setting", "expected"),
+    [
+        ("", []),
+        ([], []),
+        (None, []),
+        ("a.json", ["base/a.json"]),
+        (["a.json", "b/c.json"], ["base/a.json", "base/b/c.json"]),
+    ],
+)
+def test_compare_setting_is_one_file_or_a_list(setting, expected):
+    from sheared.config import path_list
+
+    assert path_list(setting, "base") == expected
+    assert path_list(setting) == [e.removeprefix("base/") for e in expected]
+
+
+def test_product_with_groups_round_trips_through_netcdf(tmp_path):
+    from sheared.netcdf import write_dataset
+    from sheared.report.results import extract_run_length
+
+    records = _records(synthetic(gammas=(0.05,)))
+    for compare in ({}, {"a.json": _records(_exact(240.0, 1.0), n=500)}):
+        path = write_dataset(run_length_product(records, compare=compare), tmp_path / "rl.nc")
+        rl = extract_run_length(xr.load_dataset(path))
+        assert len(rl.compare) == len(compare)
+    assert rl.compare[0].label == "phi = 0.40, N = 500"
+    assert rl.compare[0].fitted and rl.compare[0].note == ""

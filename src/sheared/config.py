@@ -171,6 +171,13 @@ def _coerce(instance: Any, schema: Mapping[str, Any], path: list[Any], source: s
     return value
 
 
+def path_list(setting: str | Sequence[str] | None, base: str | os.PathLike[str] = "") -> list[str]:
+    """The files of a setting that takes one path or a list of paths (``run_length.compare``):
+    ``""``, ``[]`` or None for none; each joined to ``base`` (the workflow folder) if given."""
+    paths = [setting] if isinstance(setting, str) else list(setting or [])
+    return [str(Path(base) / path) if base else str(path) for path in paths if path]
+
+
 def merge_configs(base: Mapping[str, Any], override: Mapping[str, Any] | None) -> dict[str, Any]:
     """``base`` updated by ``override`` recursively, as Snakemake's ``--configfile`` merges an
     override file into the embedded config: mappings merge key by key, anything else (lists

@@ -69,5 +69,8 @@ run_length:
   control_periods: 5000         # Sr = inf controls over the authors' whole run length
   period_skipping: true         # brute force's onsets at a fraction of the cost: the onset
                                 #   run at Sr = 10 (2,400 periods) took 5 CPU minutes
-  compare: ""                   # this config's own onsets are the N = 500 ones
+  compare:                      # this config's own onsets are the phi = 0.40 N = 500 ones;
+                                #   shown beside them, each fitted apart: phi = 0.50
+    - data/simulations/run_length_phi05_N500.json  # authors' phi = 0.50 seed, N = 500
+    - data/simulations/run_length_phi05_N100.json  # a fresh phi = 0.50 N = 100 packing
   authors_periods: 5000

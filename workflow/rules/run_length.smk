@@ -3,11 +3,13 @@
 # per (gamma0, Sr) of the config's run_length section, and the onset-period law fitted to them
 # with Sr_c against run length (`sheared run-length`, sheared.analysis.run_length). The N = 500
 # runs on the authors' seed (benchmarks/run_length.py, ~35 CPU minutes) are too slow for the
-# default workflow: Fig. 6 shows the committed copy run_length.compare (data/simulations/,
-# provenance in data/simulations/README.md) beside the workflow's own N = 100 ladder.
+# default workflow: Fig. 6 shows the committed copies run_length.compare (data/simulations/,
+# provenance in data/simulations/README.md; the authors' phi = 0.40 and 0.50 seeds and a fresh
+# phi = 0.50 packing) beside the workflow's own N = 100 ladder, each file fitted on its own.
 import shlex
 
 from sheared.code_dependencies import module_file
+from sheared.config import path_list
 from sheared.onset_runs import ladder_runs
 
 RUN_LENGTH_DIR = f"{RESULTS}/run_length"
@@ -18,11 +20,8 @@ RUN_LENGTH_SEED = (
     if config["run_length"]["seed_file"]
     else ""
 )
-RUN_LENGTH_COMPARE = (
-    [str(Path(workflow.basedir) / config["run_length"]["compare"])]
-    if config["run_length"]["compare"]
-    else []
-)
+# run_length.compare: one file or a list of files ("" or [] for none), each its own group
+RUN_LENGTH_COMPARE = path_list(config["run_length"]["compare"], workflow.basedir)
 
 
 rule onset_run:

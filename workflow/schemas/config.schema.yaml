@@ -303,13 +303,24 @@ properties:
           (benchmarks/long_runs.py), at a fraction of the cost of the long censored runs.
         default: false
       compare:
-        type: string
+        type: [string, array]
         pattern: "^[A-Za-z0-9_./-]*$"
+        items:
+          type: string
+          minLength: 1
+          pattern: "^[A-Za-z0-9_./-]+$"
+        uniqueItems: true
         description: >
-          Onset records shown in Fig. 6 and fitted apart (relative to the workflow folder; ""
-          for none): by default the committed copy of benchmarks/run_length.py at N = 500 on
-          the authors' seed.
-        default: data/simulations/run_length_N500.json
+          Onset records shown in Fig. 6 and fitted apart: one file or a list of files
+          (relative to the workflow folder; "" or [] for none), each file its own comparison
+          group (split further by phi and N if it mixes them), with its own law and Sr_c at
+          the authors' run length. By default the committed copies of benchmarks/run_length.py
+          at N = 500 on the authors' phi = 0.40 and 0.50 seeds and the phi = 0.50 runs on a
+          fresh N = 100 packing (data/simulations/README.md).
+        default:
+          - data/simulations/run_length_N500.json
+          - data/simulations/run_length_phi05_N500.json
+          - data/simulations/run_length_phi05_N100.json
       seed_file:
         type: string
         pattern: "^[A-Za-z0-9_./-]*$"

@@ -22,6 +22,12 @@ likelihood), and each is checked against the fitted law: a censored run whose ca
 the law's prediction of its onset (by more than the interval) contradicts the law; the product
 counts those (``n_censored_inconsistent``) and the claims table reports them.
 
+Comparison runs (another N, packing, phi or source: committed benchmark copies) are not in
+the fitted law. They are split into *groups*, one per source file and, within a file, one per
+(phi, N) (:func:`compare_groups`), and each group gets its own law, its own Sr_c at the authors'
+run length with its log10 interval (its own Student quantile) and its own control summary,
+along the product's dimension ``compare_group``.
+
 Units: periods (M, onsets) are counts; gamma0 and Sr are dimensionless (oscillatory
 convention, docs/parameters.md); gamma_tot = 4 gamma0 M.
 """
@@ -266,10 +272,119 @@ def load_onset_records(path: str | Path) -> list[dict[str, Any]]:
     return data["runs"]
 
 
+@dataclass(frozen=True)
+class CompareGroup:
+    """The comparison records of one source file and one (phi, N, packing): fitted apart.
+    ``seed_file`` is the records' authors' seed file ("" for a random packing, None when the
+    records do not say); ``records`` includes the group's Sr = inf controls."""
+
+    source: str
+    phi: float
+    N: int
+    seed_file: str | None
+    records: tuple[Mapping[str, Any], ...]
+
+    @property
+    def packing(self) -> str:
+        if self.seed_file is None:
+            return ""
+        return "authors' seed" if self.seed_file else "random packing"
+
+    @property
+    def label(self) -> str:
+        """``phi = 0.50, N = 500, authors' seed`` (what the figure's legend says)."""
+        parts = [
+            "phi = ?" if math.isnan(self.phi) else f"phi = {self.phi:.2f}",
+            f"N = {self.N}" if self.N else "N = ?",
+        ]
+        return ", ".join(parts + ([self.packing] if self.packing else []))
+
+
+def _group_key(record: Mapping[str, Any]) -> tuple[Any, int, str | None]:
+    phi = float(record.get("phi", math.nan))
+    seed_file = record.get("seed_file")
+    return (
+        None if math.isnan(phi) else round(phi, 6),
+        int(record.get("N", 0)),
+        None if seed_file is None else str(seed_file),
+    )
+
+
+def compare_groups(
+    compare: Sequence[Mapping[str, Any]] | Mapping[str, Sequence[Mapping[str, Any]]],
+) -> list[CompareGroup]:
+    """The comparison records split into groups: one per source file (``compare`` as a
+    mapping source -> records; a plain sequence of records is one source, "") and, within a
+    source, one per (phi, N, packing) in the order they first appear. Sr = inf controls join
+    the group of their (phi, N, packing); an unknown phi is NaN, an unknown N 0. Groups with
+    the same label get their source's file name appended (``source`` keeps it whole)."""
+    sources = compare.items() if isinstance(compare, Mapping) else [("", compare)]
+    groups: list[CompareGroup] = []
+    for source, records in sources:
+        split: dict[tuple[Any, int, str | None], list[Mapping[str, Any]]] = {}
+        for record in records:
+            split.setdefault(_group_key(record), []).append(record)
+        for (phi, n, seed_file), recs in split.items():
+            groups.append(
+                CompareGroup(
+                    source=str(source),
+                    phi=math.nan if phi is None else float(phi),
+                    N=n,
+                    seed_file=seed_file,
+                    records=tuple(recs),
+                )
+            )
+    return groups
+
+
+def group_labels(groups: Sequence[CompareGroup]) -> list[str]:
+    """One label per group, unique: a label two groups share gets the file name added."""
+    labels = [g.label for g in groups]
+    return [
+        f"{label} ({Path(g.source).name})" if labels.count(label) > 1 and g.source else label
+        for label, g in zip(labels, groups, strict=True)
+    ]
+
+
+def _group_fit(
+    group: CompareGroup, *, gamma0_ref: float, authors_periods: int, m: np.ndarray
+) -> dict[str, Any]:
+    """The law of one comparison group, its Sr_c at the authors' run length and over ``m``,
+    and its control summary; NaN with a note where the law cannot be fitted or inverted."""
+    onsets = onsets_from_records(group.records)
+    out: dict[str, Any] = {
+        "onsets": onsets,
+        "note": "",
+        "law": None,
+        "sr_c": (math.nan, math.nan),
+        "curve": np.full(len(m), np.nan),
+        "consistent": [],
+        "control": control_summary(group.records),
+    }
+    if not onsets:
+        out["note"] = "no onset run with a finite Sr (controls only)"
+        return out
+    try:
+        law = fit_onset_law(onsets, gamma0_ref=gamma0_ref)
+    except AnalysisError as err:
+        out["note"] = str(err)
+        return out
+    out["law"] = law
+    out["consistent"] = censored_consistency(law, onsets)
+    g_at = gamma0_ref if law.fits_gamma0 else law.gamma0_single
+    out["gamma0"] = g_at
+    try:
+        out["sr_c"] = law.log10_sr_c(authors_periods, g_at)
+        out["curve"] = 10 ** np.array([law.log10_sr_c(x, g_at)[0] for x in m])
+    except AnalysisError as err:
+        out["note"] = str(err)
+    return out
+
+
 def run_length_product(
     records: Sequence[Mapping[str, Any]],
     *,
-    compare: Sequence[Mapping[str, Any]] = (),
+    compare: Sequence[Mapping[str, Any]] | Mapping[str, Sequence[Mapping[str, Any]]] = (),
     gamma0_ref: float = GAMMA0_REF,
     default_periods: int = DEFAULT_PERIODS,
     authors_periods: int = AUTHORS_PERIODS,
@@ -284,9 +399,16 @@ def run_length_product(
     over ``run_length`` (periods) with coordinate ``gamma_tot`` (= 4 gamma0_ref M):
     ``Sr_c``, ``Sr_c_log10``, ``Sr_c_log10_se``, ``Sr_c_low``/``Sr_c_high`` (the log10
     interval); and ``Sr_c_default``/``Sr_c_authors`` with the same fields at the default and
-    the authors' run lengths. ``compare`` records (another N, packing or source) are listed
-    on ``run`` with ``in_fit`` = 0 and fitted on their own (``compare_*``; NaN with
-    ``compare_note`` when they cannot be).
+    the authors' run lengths. ``compare`` records (another N, phi, packing or source; a
+    mapping source file -> records, or one sequence of records) are listed on ``run`` with
+    ``in_fit`` = 0 and ``run_group`` their group (:func:`compare_groups`; -1 for the fitted
+    runs), and each group is fitted on its own: over ``compare_group`` (coordinates
+    ``compare_phi``, ``compare_N``, ``compare_label``, ``compare_source``) the law
+    (``compare_exponent_sr``, ``compare_log10_prefactor``, ... with ``_se``), ``Sr_c`` at the
+    authors' run length with its log10 interval (``compare_Sr_c_authors``, ``_log10_se``,
+    ``_low``, ``_high``; the group's own ``compare_t_factor``), ``compare_Sr_c`` over
+    ``run_length``, and the group's control summary (``compare_control_*``). A group whose
+    law cannot be fitted has NaN there, ``compare_law_fitted`` = 0 and its ``compare_note``.
     """
     fitted = onsets_from_records(records)
     if not fitted:
@@ -300,12 +422,17 @@ def run_length_product(
         law_note = str(err)
         law = _nan_law(gamma0_ref)
     consistent = censored_consistency(law, fitted) if not law_note else []
-    others = onsets_from_records(compare)
-    onsets = fitted + others
     gamma0_at = gamma0_ref if law.fits_gamma0 else law.gamma0_single
     m = np.asarray(
         run_lengths if run_lengths is not None else np.geomspace(10, 1e5, 41), dtype=float
     )
+    groups = compare_groups(compare)
+    group_fits = [
+        _group_fit(g, gamma0_ref=gamma0_ref, authors_periods=authors_periods, m=m) for g in groups
+    ]
+    others = [o for fit in group_fits for o in fit["onsets"]]
+    run_group = [-1] * len(fitted) + [k for k, fit in enumerate(group_fits) for _ in fit["onsets"]]
+    onsets = fitted + others
     t = law.t_factor
     logs = np.array([law.log10_sr_c(x, gamma0_at) for x in m])
     n = len(onsets)
@@ -316,6 +443,12 @@ def run_length_product(
                 "run",
                 units="1",
                 long_name="1 if the run is in the fitted law, 0 if a comparison run",
+            ),
+            "run_group": variable(
+                np.array(run_group, dtype=np.int32),
+                "run",
+                units="1",
+                long_name="comparison group of the run (index on compare_group; -1: fitted)",
             ),
             "Sr": variable([o.sr for o in onsets], "run", units="1", long_name="Sr of the run"),
             "gamma0": variable(
@@ -410,27 +543,18 @@ def run_length_product(
             10 ** (value + t * se), "1", f"upper end of the log10 interval ({tag})"
         )
         ds[f"periods_{tag}"] = scalar(periods, "1", f"{tag} run length (periods)")
-    compare_note = "no comparison runs" if not others else ""
-    other_law = None
-    if others:
-        try:
-            other_law = fit_onset_law(others, gamma0_ref=gamma0_ref)
-        except AnalysisError as err:
-            compare_note = str(err)
-    for prefix, recs in (("control", records), ("compare_control", compare)):
-        summary = control_summary(recs)
-        ds[f"{prefix}_runs"] = scalar(summary["n"], "1", f"Sr = inf runs ({prefix})")
-        ds[f"{prefix}_contacts"] = scalar(
-            summary["contacts"], "1", f"Sr = inf runs with a (spurious) contact ({prefix})"
-        )
-        ds[f"{prefix}_periods"] = scalar(
-            summary["periods"], "1", f"longest Sr = inf run, periods ({prefix})"
-        )
-        ds[f"{prefix}_msd_total"] = scalar(
-            summary["msd_total"],
-            "a_1^2",
-            f"largest mean-square displacement over a whole Sr = inf run ({prefix}): the creep",
-        )
+    summary = control_summary(records)
+    ds["control_runs"] = scalar(summary["n"], "1", "Sr = inf runs")
+    ds["control_contacts"] = scalar(
+        summary["contacts"], "1", "Sr = inf runs with a (spurious) contact"
+    )
+    ds["control_periods"] = scalar(summary["periods"], "1", "longest Sr = inf run, periods")
+    ds["control_msd_total"] = scalar(
+        summary["msd_total"],
+        "a_1^2",
+        "largest mean-square displacement over a whole Sr = inf run: the creep",
+    )
+    ds = ds.merge(_compare_variables(groups, group_fits, m))
     # the onset-period law's prediction at the paper's Sr_c (how long a run must be)
     if not law_note:
         m_paper, m_paper_se = law.log10_onset(PAPER_SR_C, gamma0_at)
@@ -442,28 +566,6 @@ def run_length_product(
     ds["periods_for_paper_Sr_c_log10_se"] = scalar(
         m_paper_se, "1", "standard error of log10 periods_for_paper_Sr_c"
     )
-    nan = math.nan
-    c_value, c_se = nan, nan
-    if other_law is not None:
-        try:
-            g_at = gamma0_ref if other_law.fits_gamma0 else other_law.gamma0_single
-            c_value, c_se = other_law.log10_sr_c(authors_periods, g_at)
-        except AnalysisError as err:
-            compare_note = str(err)
-    ok = other_law is not None
-    ds["compare_exponent_sr"] = scalar(other_law.p if ok else nan, "1", "p of the comparison runs")
-    ds["compare_exponent_sr_se"] = scalar(
-        other_law.se(1) if ok else nan, "1", "standard error of the comparison runs' p"
-    )
-    ds["compare_log10_prefactor"] = scalar(
-        other_law.log10_c if ok else nan, "1", "log10 c of the comparison runs"
-    )
-    ds["compare_Sr_c_authors"] = scalar(
-        10**c_value, "1", "Sr_c at the authors' run length from the comparison runs"
-    )
-    ds["compare_Sr_c_authors_log10_se"] = scalar(
-        c_se, "1", "standard error of log10 of compare_Sr_c_authors"
-    )
     return finish(
         ds,
         title="run-length analysis: onset-period law and Sr_c against run length",
@@ -474,9 +576,140 @@ def run_length_product(
         "the least-squares fit and checked against the law's upper onset bound",
         law="log10 M_on = log10 c + p log10 Sr - q log10(gamma0/gamma0_ref)",
         source_file=source or None,
-        compare_note=compare_note or None,
         law_note=law_note or None,
     )
+
+
+def _compare_variables(
+    groups: Sequence[CompareGroup], fits: Sequence[Mapping[str, Any]], m: np.ndarray
+) -> xr.Dataset:
+    """The per-group variables of the comparison runs along ``compare_group``."""
+    nan = math.nan
+    dim = "compare_group"
+
+    def law_value(fit: Mapping[str, Any], get: Any) -> float:
+        law = fit["law"]
+        return nan if law is None else float(get(law))
+
+    laws = {
+        "exponent_sr": (lambda law: law.p, "exponent p of Sr in the group's onset law"),
+        "exponent_sr_se": (lambda law: law.se(1), "standard error of the group's p"),
+        "log10_prefactor": (lambda law: law.log10_c, "log10 c of the group's onset law"),
+        "log10_prefactor_se": (lambda law: law.se(0), "standard error of the group's log10 c"),
+        "exponent_gamma0": (lambda law: law.q, "exponent q of 1/gamma0 (NaN: not fitted)"),
+        "exponent_gamma0_se": (
+            lambda law: law.se(2) if law.fits_gamma0 else nan,
+            "standard error of the group's q",
+        ),
+        "dof": (lambda law: law.dof, "residual degrees of freedom of the group's fit"),
+        "t_factor": (
+            lambda law: law.t_factor,
+            f"Student t quantile of the group's {CONFIDENCE:.0%} interval",
+        ),
+        "n_used": (lambda law: law.n_used, "uncensored onsets in the group's fit"),
+    }
+    data: dict[str, xr.DataArray] = {}
+    for name, (get, long_name) in laws.items():
+        data[f"compare_{name}"] = variable(
+            np.array([law_value(f, get) for f in fits], dtype=float),
+            dim,
+            units="1",
+            long_name=long_name,
+        )
+    data["compare_law_fitted"] = variable(
+        np.array([f["law"] is not None and not f["note"] for f in fits], dtype=np.int8),
+        dim,
+        units="1",
+        long_name="1 if the group's onset law could be fitted and inverted",
+    )
+    data["compare_n_censored"] = variable(
+        np.array([sum(o.censored for o in f["onsets"]) for f in fits], dtype=float),
+        dim,
+        units="1",
+        long_name="censored runs of the group (excluded from its fit)",
+    )
+    data["compare_n_censored_inconsistent"] = variable(
+        np.array([len(f["consistent"]) - sum(f["consistent"]) for f in fits], dtype=float),
+        dim,
+        units="1",
+        long_name="censored runs of the group whose cap exceeds its law's upper onset bound",
+    )
+    value = np.array([f["sr_c"][0] for f in fits], dtype=float)
+    se = np.array([f["sr_c"][1] for f in fits], dtype=float)
+    t = data["compare_t_factor"].values
+    for name, values, long_name in (
+        ("Sr_c_authors", 10**value, "Sr_c at the authors' run length from the group's law"),
+        ("Sr_c_authors_log10_se", se, "standard error of log10 compare_Sr_c_authors"),
+        (
+            "Sr_c_authors_low",
+            10 ** (value - t * se),
+            f"lower end of the group's {CONFIDENCE:.0%} log10 interval (its own t)",
+        ),
+        (
+            "Sr_c_authors_high",
+            10 ** (value + t * se),
+            f"upper end of the group's {CONFIDENCE:.0%} log10 interval (its own t)",
+        ),
+        (
+            "gamma0",
+            np.array([f.get("gamma0", nan) for f in fits], dtype=float),
+            "strain amplitude the group's Sr_c is quoted at",
+        ),
+    ):
+        data[f"compare_{name}"] = variable(values, dim, units="1", long_name=long_name)
+    data["compare_Sr_c"] = variable(
+        np.array([f["curve"] for f in fits], dtype=float).reshape(len(fits), len(m)),
+        (dim, "run_length"),
+        units="1",
+        long_name="critical Sr of a run of M periods from the group's law",
+    )
+    controls = {
+        "runs": ("n", "1", "Sr = inf runs of the group"),
+        "contacts": ("contacts", "1", "Sr = inf runs of the group with a (spurious) contact"),
+        "periods": ("periods", "1", "longest Sr = inf run of the group, periods"),
+        "msd_total": (
+            "msd_total",
+            "a_1^2",
+            "largest mean-square displacement over a whole Sr = inf run of the group: the creep",
+        ),
+    }
+    for name, (key, units, long_name) in controls.items():
+        data[f"compare_control_{name}"] = variable(
+            np.array([f["control"][key] for f in fits], dtype=float),
+            dim,
+            units=units,
+            long_name=long_name,
+        )
+    data["compare_note"] = variable(
+        np.array([str(f["note"]) for f in fits], dtype=str),
+        dim,
+        units="1",
+        long_name="why the group's law is NaN (empty: fitted)",
+    )
+    coords = {
+        dim: coordinate(np.arange(len(groups)), dim, units="1", long_name="comparison group"),
+        "compare_phi": (
+            dim,
+            np.array([g.phi for g in groups], dtype=float),
+            {"units": "1", "long_name": "volume fraction of the group (NaN: not recorded)"},
+        ),
+        "compare_N": (
+            dim,
+            np.array([g.N for g in groups], dtype=np.int64),
+            {"units": "1", "long_name": "particles of the group (0: not recorded)"},
+        ),
+        "compare_label": (
+            dim,
+            np.array(group_labels(groups), dtype=str),
+            {"units": "1", "long_name": "the group: phi, N and packing"},
+        ),
+        "compare_source": (
+            dim,
+            np.array([Path(g.source).name for g in groups], dtype=str),
+            {"units": "1", "long_name": "file name of the group's records"},
+        ),
+    }
+    return xr.Dataset(data, coords=coords)
 
 
 def _nan_law(gamma0_ref: float) -> OnsetLaw:

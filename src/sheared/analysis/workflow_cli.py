@@ -132,7 +132,8 @@ def _cmd_run_length(args: argparse.Namespace) -> int:
     from sheared.analysis.run_length import load_onset_records, run_length_product
 
     records = [r for path in args.onsets for r in load_onset_records(path)]
-    compare = [r for path in args.compare for r in load_onset_records(path)]
+    # one comparison group per file (and per phi, N within a file): sheared.analysis.run_length
+    compare = {str(path): load_onset_records(path) for path in args.compare}
     product = run_length_product(
         records,
         compare=compare,
@@ -153,6 +154,17 @@ def _cmd_run_length(args: argparse.Namespace) -> int:
         f"{int(product['periods_authors'])}: {float(product['Sr_c_authors']):.3g} "
         f"[{float(product['Sr_c_authors_low']):.3g}, {float(product['Sr_c_authors_high']):.3g}]"
     )
+    for k in range(product.sizes["compare_group"]):
+        group = product.isel(compare_group=k)
+        print(
+            f"  compare {group['compare_label'].values!s}: onset ~ "
+            f"{10 ** float(group['compare_log10_prefactor']):.3g} "
+            f"Sr^{float(group['compare_exponent_sr']):.3f}; Sr_c = "
+            f"{float(group['compare_Sr_c_authors']):.3g} "
+            f"[{float(group['compare_Sr_c_authors_low']):.3g}, "
+            f"{float(group['compare_Sr_c_authors_high']):.3g}]"
+            + (f" ({group['compare_note'].values})" if str(group["compare_note"].values) else "")
+        )
     return 0
 
 
@@ -262,7 +274,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("run-length", help="onset-period law and Sr_c against run length (Fig. 6)")
     p.add_argument("onsets", type=Path, nargs="+", help="onset-run JSON records to fit")
     p.add_argument(
-        "--compare", type=Path, nargs="*", default=[], help="onset records shown, fitted apart"
+        "--compare",
+        type=Path,
+        action="extend",
+        nargs="*",
+        default=[],
+        help="onset records shown and fitted apart, one law per file (and per phi, N in it)",
     )
     p.add_argument("--default-periods", type=int, default=80, help="the default run length")
     p.add_argument("--authors-periods", type=int, default=5000, help="the authors' run length")

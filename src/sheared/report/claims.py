@@ -30,7 +30,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from sheared.analysis.parameters import PAPER_SR_C
-from sheared.report.results import Results
+from sheared.report.results import Results, RunLengthResults
 
 REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE = "reproduced", "not reproduced", "not testable"
 STATUSES = (REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE)
@@ -253,17 +253,35 @@ def claim_alpha_positive_max_forty(r: Results) -> Claim:
 def format_two(x: float) -> str:
     """Two significant digits without Python's ``1e+02`` form (``160``, ``0.63``,
     ``1.2e-5`` outside [1e-3, 1e5)); ``n/a`` when missing."""
+    return format_significant(x, 2)
+
+
+def format_significant(x: float, digits: int) -> str:
+    """``digits`` significant digits, as :func:`format_two` (which is ``digits`` = 2)."""
     if _missing(x):
         return "n/a"
     if x == 0:
         return "0"
     exp = math.floor(math.log10(abs(x)))
     if exp < -3 or exp >= 5:
-        return f"{x / 10.0**exp:.1f}e{exp}"
-    value = round(x, 1 - exp)
+        return f"{x / 10.0**exp:.{digits - 1}f}e{exp}"
+    value = round(x, digits - 1 - exp)
     # rounding can carry into the next decade (99.6 -> 100): recount the decimals
     exp = math.floor(math.log10(abs(value)))
-    return f"{value:.{max(0, 1 - exp)}f}"
+    return f"{value:.{max(0, digits - 1 - exp)}f}"
+
+
+def interval_digits(x: float, lo: float, hi: float, most: int = 4) -> int:
+    """Significant digits to print ``x [lo, hi]`` with: two, or more (up to ``most``) until
+    the rounding step of ``x`` is at most a tenth of the interval's width, so that a narrow
+    interval does not print as ``21 [21, 21]``."""
+    if _missing(x, lo, hi) or x <= 0 or not hi > lo:
+        return 2
+    exp = math.floor(math.log10(abs(x)))
+    for digits in range(2, most + 1):
+        if 10.0 ** (exp - digits + 1) <= (hi - lo) / 10:
+            return digits
+    return most
 
 
 def log10_interval(log_x: float, half: float) -> tuple[float, float]:
@@ -328,6 +346,30 @@ def claim_sr_c(r: Results) -> Claim:
     )
 
 
+def compare_groups_text(rl: RunLengthResults) -> str:
+    """The comparison groups of the run-length product in words: each group's own law and
+    its Sr_c at the authors' run length with the log10 interval of its own Student quantile
+    (the interval Fig. 6 and the report's macros give), or why it has none."""
+    parts = []
+    for g in rl.compare:
+        if not g.fitted or _missing(g.sr_c_authors, g.sr_c_authors_log10_se, g.t_factor):
+            parts.append(f"{g.label}: no law ({g.note or 'not fitted'})")
+            continue
+        half = g.t_factor * g.sr_c_authors_log10_se
+        lo, hi = log10_interval(math.log10(g.sr_c_authors), half)
+        d = interval_digits(g.sr_c_authors, lo, hi)
+        parts.append(
+            f"{g.label}: M_on ~ {10**g.log10_prefactor:.3g} Sr^{g.exponent_sr:.3f} "
+            f"(se {g.exponent_sr_se:.2g}), Sr_c = {format_significant(g.sr_c_authors, d)} "
+            f"[{format_significant(lo, d)}, {format_significant(hi, d)}]"
+        )
+    level = "" if _missing(rl.confidence) else f"{rl.confidence:.0%} "
+    return (
+        f"comparison runs fitted apart (Sr_c at {rl.periods_authors:g} periods, "
+        f"{level}log10 interval): " + "; ".join(parts)
+    )
+
+
 def claim_sr_c_authors(r: Results) -> Claim:
     """3b. Sr_c at the authors' run length: the run-length law's Sr_c(M = ~5000 periods)
     (sheared.analysis.run_length), against the paper's Sr_c ~ 100, in log10. The interval is
@@ -389,6 +431,8 @@ def claim_sr_c_authors(r: Results) -> Claim:
             + f" from {rl.n_used} onsets at N = {', '.join(map(str, rl.n_fitted))},"
             f" {rl.n_censored} censored excluded; extrapolated from the measured onsets"
         )
+    if rl.compare:
+        reason += "; not in the rule, " + compare_groups_text(rl)
     return Claim(
         "SrCAuthors",
         text,

@@ -27,7 +27,7 @@ from sheared.report.claims import (
     format_uncertainty,
     format_value,
 )
-from sheared.report.results import ProtocolResults, ProtocolRun, Results
+from sheared.report.results import ProtocolResults, ProtocolRun, Results, RunLengthResults
 from sheared.report.sampling import Sampling, error_factor, sampling_rows
 
 # --------------------------------------------------------------------------------------------
@@ -125,6 +125,21 @@ def number_name(value: float) -> str:
     if frac:
         word += "Point" + "".join(_ONES[int(d)] for d in frac)
     return word
+
+
+def count_name(value: int) -> str:
+    """A whole count in letters for a macro name: 500 -> ``FiveHundred``, 2048 ->
+    ``TwoThousandFortyEight`` (0 <= value < 10^6)."""
+    n = int(value)
+    if not 0 <= n < 1_000_000 or n != value:
+        raise ValueError(f"macro names spell whole counts 0..999999, got {value}")
+    if n >= 1000:
+        rest = n % 1000
+        return count_name(n // 1000) + "Thousand" + (count_name(rest) if rest else "")
+    if n >= 100:
+        rest = n % 100
+        return _ONES[n // 100] + "Hundred" + (number_name(rest) if rest else "")
+    return number_name(n)
 
 
 def _macro(name: str, body: str) -> str:
@@ -378,7 +393,6 @@ def sr_c_macros(results: Results) -> list[str]:
         )
     )
     from sheared.analysis.parameters import PAPER_SR_C
-    from sheared.report.results import RunLengthResults
 
     out.append(_macro("NumPaperSrC", f"{PAPER_SR_C:g}"))
     # without a run-length product every macro exists, as n/a
@@ -392,7 +406,6 @@ def sr_c_macros(results: Results) -> list[str]:
     for name, x, se in (
         ("OnsetExponentSr", rl.exponent_sr, rl.exponent_sr_se),
         ("OnsetExponentGamma", rl.exponent_gamma0, rl.exponent_gamma0_se),
-        ("CompareOnsetExponentSr", rl.compare_exponent_sr, rl.compare_exponent_sr_se),
     ):
         out.append(_macro(f"Num{name}", tex_number(format_value(x, se))))
         out.append(_macro(f"Num{name}Err", tex_number(format_uncertainty(se, x))))
@@ -402,33 +415,112 @@ def sr_c_macros(results: Results) -> list[str]:
             tex_number(f"{10**rl.log10_prefactor:.3g}") if rl.fitted else "n/a",
         )
     )
-    out += _interval_macros(
-        "CompareSrCAuthors",
-        rl.compare_sr_c_authors,
-        rl.compare_sr_c_authors_log10_se,
-        t * rl.compare_sr_c_authors_log10_se,
-    )
+    out += compare_macros(rl)
     from sheared.report.claims import format_two
 
     out += [
         _macro("NumPeriodsForPaperSrC", tex_number(format_two(rl.periods_for_paper_sr_c))),
         _macro("NumControlRuns", str(rl.control_runs)),
         _macro("NumControlContacts", str(rl.control_contacts)),
-        _macro("NumControlPeriods", tex_number(format_value(rl.control_periods))),
+        _macro("NumControlPeriods", _count_tex(rl.control_periods)),
         _macro("NumControlMsd", tex_number(format_two(rl.control_msd_total))),
-        _macro("NumCompareControlRuns", str(rl.compare_control_runs)),
-        _macro("NumCompareControlContacts", str(rl.compare_control_contacts)),
-        _macro("NumCompareControlPeriods", tex_number(format_value(rl.compare_control_periods))),
-        _macro("NumCompareControlMsd", tex_number(format_two(rl.compare_control_msd_total))),
         _macro("NumOnsetConfidence", f"{100 * rl.confidence:.0f}" if rl.fitted else "n/a"),
         _macro("NumOnsetUsed", str(rl.n_used)),
         _macro("NumOnsetCensored", str(rl.n_censored)),
         _macro("NumOnsetCensoredInconsistent", str(rl.n_censored_inconsistent)),
         _macro("NumOnsetN", ", ".join(map(str, rl.n_fitted)) or "n/a"),
-        _macro("NumCompareN", ", ".join(map(str, rl.n_compare)) or "n/a"),
         _macro("NumOnsetGammaRef", f"{rl.gamma0_ref:g}"),
     ]
     return out
+
+
+#: The comparison groups (phi, N) the report's text names: their macros exist whatever the
+#: config lists (n/a when absent), so the report builds with any run_length.compare.
+REPORTED_COMPARE_GROUPS = ((0.4, 500), (0.5, 500), (0.5, 100))
+
+
+def compare_tag(phi: float, n: int) -> str:
+    """The macro name part of a comparison group: ``PhiFiftyNFiveHundred`` (phi = 0.50,
+    N = 500); ``PhiUnknown`` / ``NUnknown`` where the records do not say."""
+    phi_part = "Unknown" if _missing(phi) else number_name(round(100 * phi, 4))
+    return f"Phi{phi_part}N{count_name(n) if n else 'Unknown'}"
+
+
+def compare_macros(rl: RunLengthResults) -> list[str]:
+    """``NumCompare<tag><field>`` for each comparison group (tag :func:`compare_tag`; a
+    second group with the same phi and N gets ``B``, ``C``, ...): its ``Phi``, ``N``, onset
+    law (``OnsetExponentSr`` with ``Err``, ``OnsetPrefactor``), Sr_c at the authors' run
+    length with the log10 interval of the group's own Student quantile (``SrCAuthors``,
+    ``Low``, ``High``, ``Factor``, ``LogSe``) and its controls (``ControlRuns``,
+    ``ControlContacts``, ``ControlPeriods``, ``ControlMsd``); and ``NumCompareGroups``. The
+    groups of :data:`REPORTED_COMPARE_GROUPS` are always written, n/a when absent."""
+    from sheared.report.claims import format_two
+    from sheared.report.results import CompareGroupResults
+
+    groups: dict[str, CompareGroupResults] = {}
+    for g in rl.compare:
+        tag = compare_tag(g.phi, g.N)
+        k = 0
+        while tag + ("" if k == 0 else chr(ord("A") + k)) in groups:
+            k += 1
+        groups[tag + ("" if k == 0 else chr(ord("A") + k))] = g
+    for phi, n in REPORTED_COMPARE_GROUPS:
+        groups.setdefault(compare_tag(phi, n), CompareGroupResults(label="", phi=math.nan))
+    out = [_macro("NumCompareGroups", str(len(rl.compare)))]
+    for tag, g in groups.items():
+        name = f"Compare{tag}"
+        present = bool(g.label)
+        out += [
+            _macro(f"Num{name}Phi", f"{g.phi:.2f}" if present and not _missing(g.phi) else "n/a"),
+            _macro(f"Num{name}N", str(g.N) if present and g.N else "n/a"),
+            _macro(
+                f"Num{name}OnsetExponentSr",
+                tex_number(format_value(g.exponent_sr, g.exponent_sr_se)),
+            ),
+            _macro(
+                f"Num{name}OnsetExponentSrErr",
+                tex_number(format_uncertainty(g.exponent_sr_se, g.exponent_sr)),
+            ),
+            _macro(
+                f"Num{name}OnsetPrefactor",
+                tex_number(f"{10**g.log10_prefactor:.3g}") if g.fitted else "n/a",
+            ),
+        ]
+        out += _narrow_interval_macros(
+            f"{name}SrCAuthors", g.sr_c_authors, g.sr_c_authors_log10_se, g.t_factor
+        )
+        out += [
+            _macro(f"Num{name}ControlRuns", str(g.control_runs) if present else "n/a"),
+            _macro(f"Num{name}ControlContacts", str(g.control_contacts) if present else "n/a"),
+            _macro(f"Num{name}ControlPeriods", _count_tex(g.control_periods)),
+            _macro(f"Num{name}ControlMsd", tex_number(format_two(g.control_msd_total))),
+        ]
+    return out
+
+
+def _count_tex(x: float) -> str:
+    """A count of periods as a whole number (``5000``, not ``5e+03``); n/a when missing."""
+    return r"\mbox{n/a}" if _missing(x) else f"{x:.0f}"
+
+
+def _narrow_interval_macros(name: str, x: float, log_se: float, t: float) -> list[str]:
+    """As :func:`_interval_macros` with half-width ``t log_se``, printed with the digits
+    :func:`~sheared.report.claims.interval_digits` gives (a narrow interval keeps its ends
+    apart); ``LogSe`` with two significant digits."""
+    from sheared.report.claims import format_significant, format_two, interval_digits
+
+    half = t * log_se
+    if _missing(x, log_se, half) or x <= 0:
+        return _interval_macros(name, x, log_se, half)
+    lo, hi = 10 ** (math.log10(x) - half), 10 ** (math.log10(x) + half)
+    digits = interval_digits(x, lo, hi)
+    return [
+        _macro(f"Num{name}", tex_number(format_significant(x, digits))),
+        _macro(f"Num{name}LogSe", tex_number(format_two(log_se))),
+        _macro(f"Num{name}Factor", tex_number(format_significant(10**half, max(digits, 2)))),
+        _macro(f"Num{name}Low", tex_number(format_significant(lo, digits))),
+        _macro(f"Num{name}High", tex_number(format_significant(hi, digits))),
+    ]
 
 
 def _sr_tex(sr: float) -> str:

@@ -62,6 +62,39 @@ class Results:
     notes: dict[str, str] = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class CompareGroupResults:
+    """One comparison group of the run-length product (its own law; NaN where not fitted,
+    with ``note``): its onset law, Sr_c at the authors' run length with its log10 interval
+    (``low``/``high`` with the group's own Student quantile ``t_factor``), its controls."""
+
+    label: str
+    source: str = ""
+    phi: float = math.nan
+    N: int = 0
+    fitted: bool = False
+    note: str = ""
+    exponent_sr: float = math.nan
+    exponent_sr_se: float = math.nan
+    log10_prefactor: float = math.nan
+    log10_prefactor_se: float = math.nan
+    t_factor: float = math.nan
+    n_used: int = 0
+    n_censored: int = 0
+    sr_c_authors: float = math.nan
+    sr_c_authors_log10_se: float = math.nan
+    sr_c_authors_low: float = math.nan
+    sr_c_authors_high: float = math.nan
+    control_runs: int = 0
+    control_contacts: int = 0
+    control_periods: float = math.nan
+    control_msd_total: float = math.nan
+
+    def is_at(self, phi: float, n: int) -> bool:
+        """True for the group of volume fraction ``phi`` and ``n`` particles."""
+        return n == self.N and math.isclose(self.phi, phi, abs_tol=1e-6)
+
+
 @dataclass
 class RunLengthResults:
     """The onset-period law and Sr_c at the default and the authors' run lengths (log10
@@ -91,23 +124,20 @@ class RunLengthResults:
     sr_c_authors_log10_se: float = math.nan
     sr_c_authors_low: float = math.nan
     sr_c_authors_high: float = math.nan
-    compare_exponent_sr: float = math.nan
-    compare_exponent_sr_se: float = math.nan
-    compare_sr_c_authors: float = math.nan
-    compare_sr_c_authors_log10_se: float = math.nan
     periods_for_paper_sr_c: float = math.nan
     periods_for_paper_sr_c_log10_se: float = math.nan
     control_runs: int = 0
     control_contacts: int = 0
     control_periods: float = math.nan
     control_msd_total: float = math.nan
-    compare_control_runs: int = 0
-    compare_control_contacts: int = 0
-    compare_control_periods: float = math.nan
-    compare_control_msd_total: float = math.nan
-    #: N of the fitted and of the comparison runs
+    #: N of the fitted runs
     n_fitted: tuple[int, ...] = ()
-    n_compare: tuple[int, ...] = ()
+    #: the comparison groups (one per file and (phi, N) in it), in the product's order
+    compare: tuple[CompareGroupResults, ...] = ()
+
+    def compare_group(self, phi: float, n: int) -> CompareGroupResults | None:
+        """The first comparison group at ``phi`` and ``n`` particles, or None."""
+        return next((g for g in self.compare if g.is_at(phi, n)), None)
 
 
 @dataclass(frozen=True)
@@ -205,29 +235,21 @@ def extract_run_length(ds: xr.Dataset) -> RunLengthResults:
         "t_factor",
         "periods_default",
         "periods_authors",
-        "compare_exponent_sr",
-        "compare_exponent_sr_se",
         "periods_for_paper_Sr_c",
         "periods_for_paper_Sr_c_log10_se",
         "control_periods",
         "control_msd_total",
-        "compare_control_periods",
-        "compare_control_msd_total",
     ):
         setattr(out, name.replace("Sr_c", "sr_c"), _f(ds, name))
     for name in (
         "control_runs",
         "control_contacts",
-        "compare_control_runs",
-        "compare_control_contacts",
     ):
         value = _f(ds, name)
         setattr(out, name, int(value) if math.isfinite(value) else 0)
     for tag in ("default", "authors"):
         for suffix in ("", "_log10_se", "_low", "_high"):
             setattr(out, f"sr_c_{tag}{suffix}", _f(ds, f"Sr_c_{tag}{suffix}"))
-    out.compare_sr_c_authors = _f(ds, "compare_Sr_c_authors")
-    out.compare_sr_c_authors_log10_se = _f(ds, "compare_Sr_c_authors_log10_se")
     for name in ("n_used", "n_censored", "n_censored_inconsistent"):
         setattr(out, name, int(ds[name]))
     out.confidence = float(ds.attrs.get("confidence", math.nan))
@@ -235,8 +257,51 @@ def extract_run_length(ds: xr.Dataset) -> RunLengthResults:
     in_fit = ds["in_fit"].values.astype(bool)
     n = ds["N"].values.astype(int)
     out.n_fitted = tuple(sorted(set(n[in_fit].tolist())))
-    out.n_compare = tuple(sorted(set(n[~in_fit].tolist())))
+    out.compare = extract_compare_groups(ds)
     return out
+
+
+def extract_compare_groups(ds: xr.Dataset) -> tuple[CompareGroupResults, ...]:
+    """The comparison groups of the run-length product (dimension ``compare_group``)."""
+    if "compare_group" not in ds.dims:
+        return ()
+
+    def count(value: float) -> int:
+        return int(value) if math.isfinite(value) else 0
+
+    out = []
+    for k in range(ds.sizes["compare_group"]):
+        g = ds.isel(compare_group=k)
+        values = {
+            name: _f(g, f"compare_{name}")
+            for name in (
+                "exponent_sr",
+                "exponent_sr_se",
+                "log10_prefactor",
+                "log10_prefactor_se",
+                "t_factor",
+            )
+        }
+        for suffix in ("", "_log10_se", "_low", "_high"):
+            values[f"sr_c_authors{suffix}"] = _f(g, f"compare_Sr_c_authors{suffix}")
+        out.append(
+            CompareGroupResults(
+                label=str(g["compare_label"].values),
+                source=str(g["compare_source"].values),
+                phi=float(g["compare_phi"]),
+                N=int(g["compare_N"]),
+                fitted=bool(int(g["compare_law_fitted"])),
+                note=str(g["compare_note"].values),
+                n_used=count(_f(g, "compare_n_used")),
+                n_censored=count(_f(g, "compare_n_censored")),
+                control_runs=count(_f(g, "compare_control_runs")),
+                control_contacts=count(_f(g, "compare_control_contacts")),
+                control_periods=_f(g, "compare_control_periods"),
+                control_msd_total=_f(g, "compare_control_msd_total"),
+                **values,
+            )
+        )
+    return tuple(out)
 
 
 def note_text(note: Any) -> str:
