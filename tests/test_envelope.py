@@ -223,7 +223,7 @@ def test_closing_pair_limits_the_jumps_and_stops_them_near_contact():
     assert gap < 0.0, "the pair should have been brought to contact by simulated periods"
 
 
-def near_pair_run(closing, n_periods, drift=1e-7, gap0=2.6e-5, kernel_gap=False):
+def near_pair_run(closing, n_periods, drift=1e-7, gap0=2.6e-5, kernel_gap=False, near_fraction=0.1):
     """A pair at gap ``gap0`` (a_1) closing by ``closing`` per period beside drifting far
     spheres, driven like the simulation; returns the controller, the pair's gap before and
     after every jump (with the smallest gap of the period it jumped from) and the final gap.
@@ -232,7 +232,9 @@ def near_pair_run(closing, n_periods, drift=1e-7, gap0=2.6e-5, kernel_gap=False)
     box = 40.0
     pos = np.array([[5.0, 5.0, 5.0], [7.0 + gap0, 5.0, 5.0], [25.0, 25.0, 25.0], [25.0, 5.0, 25.0]])
     radius = np.ones(len(pos))
-    settings = SkipSettings(enabled=True, tolerance=1e-5, max_skip=64, settle_periods=2)
+    settings = SkipSettings(
+        enabled=True, tolerance=1e-5, max_skip=64, settle_periods=2, near_fraction=near_fraction
+    )
     ctl = EnvelopeController(settings, radius, box, 0.001)
     x, n, jumps = pos.copy(), 0, []
 
@@ -282,6 +284,23 @@ def test_a_near_pair_closing_on_contact_is_brought_there_by_simulated_periods():
     assert ctl.n_rejected == 0
     # below 0.1 h / c = 2 periods of room (h < 4e-6) only simulated periods remain
     assert min(after for _, after, _ in jumps) > 0.9 * 2 * closing / 0.1
+
+
+def test_near_fraction_sets_how_much_of_its_gap_a_jump_may_close():
+    """A pair closing steadily on contact: each jump closes at most near_fraction of the gap,
+    so the approach takes ~ln(h0/h1)/near_fraction jumps; a larger fraction simulates fewer
+    periods and still reaches contact in a simulated period, at the same period."""
+    closing, out = 2e-7, {}
+    for fraction in (0.1, 0.5):
+        ctl, jumps, final = near_pair_run(closing, 2000, near_fraction=fraction)
+        for before, after, _k in jumps:
+            assert before - after <= fraction * before + 1e-15
+        # reached by a simulated period: the overlap is one period's closing, not a jump's
+        assert -closing - 1e-15 <= final < 0.0 and ctl.n_rejected == 0
+        out[fraction] = ctl
+    assert out[0.5].last["period"] == out[0.1].last["period"], "same contact period"
+    assert out[0.5].n_jumps < out[0.1].n_jumps
+    assert out[0.5].n_extrapolated > out[0.1].n_extrapolated
 
 
 def test_a_near_approach_seen_only_by_the_kernels_limits_the_jumps_too():

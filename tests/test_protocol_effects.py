@@ -9,6 +9,7 @@ import json
 import math
 import re
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -396,3 +397,26 @@ def test_late_standard_error_and_the_rate_dependence_phrase(tmp_path):
     ds = protocol_effects_product(write(tmp_path, "i3.json", data), None)
     m = macros(protocol_macros(extract_protocol_effects(ds)))
     assert m["RunInertiaRateDependence"].startswith("the runs carry no error bar")
+
+
+def test_extrapolated_periods_are_left_out_of_the_late_error(tmp_path):
+    """A run with period skipping writes null for its extrapolated periods: the late error is
+    that of the simulated periods alone; anything else in the series is refused."""
+    transient = [0.0] * 20
+    simulated = [0.4, 0.4, 0.6, 0.6] * 5
+    # the late half of 40 periods: simulated[:10] interleaved with nulls, 10 values
+    with_gaps = transient + [x for v in simulated[:10] for x in (v, None)]
+    data = inertia_file(tmp_path)
+    data["runs"] = [
+        run("overdamped", "inf", periods=40, active_fraction=transient + simulated,
+            active_fraction_late=0.5),
+        run("overdamped", "10", periods=40, active_fraction=with_gaps, active_fraction_late=0.5),
+    ]  # fmt: skip
+    ds = protocol_effects_product(write(tmp_path, "gaps.json", data), None)
+    late = np.array(with_gaps[20:], dtype=float)
+    late = late[np.isfinite(late)]
+    expected = float(np.std(late.reshape(10, -1).mean(axis=1), ddof=1) / math.sqrt(10))
+    assert ds["active_fraction_late_se"].values[1] == pytest.approx(expected)
+    data["runs"][1]["active_fraction"] = [*with_gaps[:-1], "x"]
+    with pytest.raises(AnalysisError, match=r"runs\[1\]: key 'active_fraction' must be a list"):
+        protocol_effects_product(write(tmp_path, "bad.json", data), None)

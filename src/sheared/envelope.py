@@ -30,7 +30,7 @@ Error control (all lengths in a_1, counts in periods):
   range: 2 K max|Delta| <= ``gap_fraction`` ``track_range`` (:func:`far_skip`).
 * **Near contact.** A pair whose gap came below ``contact_guard`` in the simulated period
   (tracked at the samples, or the kernels' smallest gap over every step) is near contact. For
-  it the h_inner floor of the gap limit does not apply: K c_near <= ``gap_fraction`` h_near,
+  it the h_inner floor of the gap limit does not apply: K c_near <= ``near_fraction`` h_near,
   with h_near its smallest gap and c_near the change of that smallest gap since the previous
   simulated period, per period (its stroboscopic closing describes the pair at another phase
   of the period; it still enters the gap limit above). The jump's position error is held to
@@ -74,6 +74,7 @@ class SkipSettings:
     min_skip: int = 2
     gap_fraction: float = 0.1
     contact_guard: float = 0.0005
+    near_fraction: float = 0.1
     track_range: float = 0.5
     settle_periods: int = 3
     growth: float = 2.0
@@ -305,7 +306,7 @@ class EnvelopeController:
             "gap": gap_skip(closing, self.h_min, s.gap_fraction, self.h_inner, s.max_skip),
             # near contact the measured change of the smallest gap is the closing that
             # matters; the stroboscopic closing describes the pair at another phase
-            "near": near_skip(history, h_near, s.gap_fraction, s.max_skip),
+            "near": near_skip(history, h_near, s.near_fraction, s.max_skip),
             "far": far_skip(delta, s.gap_fraction * s.track_range, s.max_skip),
             "growth": self.k_cap,
             # the run's last period is always simulated (it checks the last jump)

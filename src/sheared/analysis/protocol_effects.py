@@ -13,7 +13,8 @@ Inputs (JSON):
   ``runs``; each run ``name`` (the scheme: ``inertial`` or ``overdamped``), ``Sr`` (``"inf"`` or
   a number as a string), ``periods``, ``first_contact_period`` (int or null),
   ``active_fraction_late``, ``diffusivity_late``, ``eta_prime_late``,
-  ``eta_double_prime_late`` and, optionally, ``diffusivity_ratio`` /
+  ``eta_double_prime_late``, optionally ``active_fraction`` (per period, null where period
+  skipping extrapolated the period) and ``diffusivity_ratio`` /
   ``active_fraction_ratio`` (vs the same scheme's Sr = inf run; null where that is zero).
 * **pre-shear** (``benchmarks/pre_shear.py``): top level ``phi``, ``N``, ``packing``,
   ``gamma0``, ``pre_shear_strain`` and ``runs`` with the per-run fields above plus
@@ -194,17 +195,22 @@ def _runs(
 
 def _late_standard_error(series: Any, where: str) -> float:
     """Batch-means standard error of the mean of a per-period f_a series over its second half
-    (the benchmark's "late" window); NaN without a series or when that half is shorter than
-    stats.MIN_BLOCKS periods."""
+    (the benchmark's "late" window); NaN without a series or when that half has fewer than
+    stats.MIN_BLOCKS simulated periods. A null entry is a period that period skipping
+    extrapolated (no f_a): left out, as the benchmark's late mean leaves it out."""
     if series is None:
         return math.nan
-    try:
-        values = np.asarray(series, dtype=float)
-    except (TypeError, ValueError) as err:
-        raise AnalysisError(f"{where}: key 'active_fraction' is not a list of numbers") from err
-    if values.ndim != 1 or not np.all(np.isfinite(values)):
+    if not isinstance(series, list) or not all(
+        v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in series
+    ):
+        raise AnalysisError(
+            f"{where}: key 'active_fraction' must be a list of numbers (null: extrapolated)"
+        )
+    values = np.array([math.nan if v is None else float(v) for v in series], dtype=float)
+    if values.ndim != 1 or np.any(np.isinf(values)):
         raise AnalysisError(f"{where}: key 'active_fraction' must be a list of finite numbers")
     late = values[values.size // 2 :]
+    late = late[np.isfinite(late)]
     if late.size < MIN_BLOCKS:
         return math.nan
     return batch_means(late, what=f"{where}: active_fraction").se

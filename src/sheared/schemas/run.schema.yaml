@@ -291,11 +291,23 @@ properties:
             maximum: 0.5
             description: >
               Gaps below this (a_1) at any sample or step of a simulated period are near
-              contact: a jump may close such a pair by at most gap_fraction of its own gap (no
+              contact: a jump may close such a pair by at most near_fraction of its own gap (no
               h_inner floor), from its measured closing per period, and its position error is
-              held to the same fraction of the gap; a pair first seen near contact allows no
+              held to gap_fraction of the gap; a pair first seen near contact allows no
               jump. Half the authors' h_inner. A contact (a negative gap) allows no jump at all.
             default: 0.0005
+          near_fraction:
+            type: number
+            exclusiveMinimum: 0.0
+            maximum: 0.9
+            description: >
+              A jump closes a pair near contact (below contact_guard) by at most this fraction
+              of its own gap, from its measured closing per period (its position error stays
+              held to gap_fraction of the gap). Each jump then leaves at least 1 -
+              near_fraction of the gap: a pair closing at a steady rate approaches contact in
+              geometrically shrinking jumps, about ln(h0/h1)/near_fraction of them from h0 to
+              h1, each checked by a simulated period.
+            default: 0.1
           track_range:
             type: number
             exclusiveMinimum: 0.0
