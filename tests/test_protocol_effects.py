@@ -149,8 +149,9 @@ def test_inertia_product_known_answers(tmp_path):
     assert ds["active_fraction_ratio"].values[1] == pytest.approx(2.5)
     assert ds["diffusivity_ratio"].values[1] == pytest.approx(1.5)
     assert ds["diffusivity_ratio"].values[0] == pytest.approx(1.0)
-    # given by the file: kept, null as NaN
-    assert ds["diffusivity_ratio"].values[3] == 4e7
+    # given by the file: null as NaN; and D/D^inf over a control that never touched (the
+    # overdamped Sr = inf run) is the numerical floor's ratio, NaN although the file gives 4e7
+    assert math.isnan(ds["diffusivity_ratio"].values[3])
     assert math.isnan(ds["active_fraction_ratio"].values[3])
     assert float(ds["inertia_N"]) == 500 and float(ds["inertia_St"]) == 0.005
     assert ds["eta_double_prime_late"].values[1] == -0.08
@@ -289,7 +290,8 @@ def test_macros_from_the_product(tmp_path):
     table = m["RunInertiaTable"].split(r"\tabularnewline")[1:-1]
     assert len(table) == 4  # one row per run
     assert "overdamped & 10 & 7 &" in table[3]
-    assert r"\ensuremath{4.00\times10^{7}}" in table[3] and r"\mbox{n/a}" in table[3]
+    # D/D^inf and f_a/f_a^inf over an absorbing control are n/a (not the file's 4e7)
+    assert "4.00" not in table[3] and table[3].count(r"\mbox{n/a}") == 2
     assert m["NumPreShearStrain"] == "3" and m["NumPreShearN"] == "100"
     assert m["NumPreShearSr"] == r"\ensuremath{\infty}, 10"
     assert m["NumPreShearFaPreInf"] == "0.60" and m["NumPreShearFaFreshInf"] == "0"

@@ -27,7 +27,8 @@ Inputs (JSON):
 
 A ratio missing from a file is computed as the benchmark does: the run's value over the
 value of the Sr = inf run of the same scheme (or pre-shear state), NaN when there is no such
-run or its value is not > 0.
+run or its value is not > 0. D/D^inf is NaN whenever that Sr = inf run made no contact: an
+absorbing control's D is the integrator's numerical floor, not a diffusivity.
 
 Units: periods are counts; f_a is a fraction; D is a_1^2 per period (stroboscopic MSD per
 period / 6); eta', eta'' are in units of the solvent viscosity; Sr, St, gamma0 are
@@ -225,10 +226,14 @@ def _fill_ratios(rows: list[dict[str, Any]]) -> None:
             ("diffusivity_ratio", "diffusivity_late"),
             ("active_fraction_ratio", "active_fraction_late"),
         ):
-            if row[ratio] is not None:
-                continue
-            base = math.nan if control is None else control[field]
-            row[ratio] = row[field] / base if base > 0 else math.nan
+            if row[ratio] is None:
+                base = math.nan if control is None else control[field]
+                row[ratio] = row[field] / base if base > 0 else math.nan
+        # A control that never touched is absorbing: its D is the integrator's floor (the
+        # overdamped model's creep), not a diffusivity, and D/D^inf would only measure that
+        # floor (issue 13). Such ratios are NaN, whatever the file computed.
+        if control is not None and math.isnan(control["first_contact_period"]):
+            row["diffusivity_ratio"] = math.nan
         # the ratio's error from both runs' errors (independent runs)
         row["active_fraction_ratio_se"] = math.nan
         if control is not None and row is not control:
