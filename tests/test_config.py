@@ -20,8 +20,13 @@ from sheared.config import (
 )
 from sheared.simulation import load_run_config
 
-#: Workflow keys without a default: absent unless the user sets them.
-OPTIONAL = {"run_defaults.checkpoint"}
+#: Workflow keys without a default: absent unless the user sets them (with everything below
+#: them: the sweeps' integrator overrides, whose unset keys leave run_defaults' in force).
+OPTIONAL = {"run_defaults.checkpoint", "sweeps.oscillatory.integrator", "sweeps.steady.integrator"}
+
+
+def optional(path: str) -> bool:
+    return any(path == key or path.startswith(key + ".") for key in OPTIONAL)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +70,7 @@ def test_every_key_typed_described_defaulted_and_constrained(workflow_schema):
     problems = []
     for path, sub in leaf_properties(workflow_schema):
         for needed in ("type", "description", "default"):
-            if needed not in sub and not (needed == "default" and path in OPTIONAL):
+            if needed not in sub and not (needed == "default" and optional(path)):
                 problems.append(f"{path}: no {needed}")
         if not is_constrained(sub):
             problems.append(f"{path}: no range, enum or pattern")
@@ -88,10 +93,13 @@ def test_default_config_file_is_valid_and_complete(repo_root, workflow_schema):
     # run defaults by name in comments (their values are the run schema's), the rest as keys.
     text = (repo_root / "config.yaml").read_text()
     comments = " ".join(line.split("#", 1)[1] for line in text.splitlines() if "#" in line)
+    words = comments.replace(",", " ").replace(":", " ").split()
     for path, _ in leaf_properties(workflow_schema):
-        if path.startswith("run_defaults."):
-            words = comments.replace(",", " ").replace(":", " ").split()
-            assert path.rsplit(".", 1)[1] in words, f"config.yaml lacks {path}"
+        if path.startswith("run_defaults.") or optional(path):
+            # named in a comment, or set (config.yaml sets few of these)
+            assert path.rsplit(".", 1)[1] in words + list(_keys_at(raw, path)), (
+                f"config.yaml lacks {path}"
+            )
             continue
         node: Any = raw
         for part in path.split("."):
@@ -99,9 +107,19 @@ def test_default_config_file_is_valid_and_complete(repo_root, workflow_schema):
             node = node[part]
 
 
+def _keys_at(raw: Any, path: str) -> Iterator[str]:
+    """The keys config.yaml sets in the mapping that holds ``path`` (none if it is absent)."""
+    node = raw
+    for part in path.split(".")[:-1]:
+        if not isinstance(node, dict) or part not in node:
+            return iter(())
+        node = node[part]
+    return iter(node) if isinstance(node, dict) else iter(())
+
+
 def test_run_defaults_are_written_once_in_the_run_schema(repo_root):
     """The workflow schema's run defaults are $refs into the run schema, never values of its
-    own, and config.yaml sets none of them."""
+    own, and config.yaml sets only the one it needs for its creep-free oscillatory runs."""
     raw = load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
     run_defaults = raw["properties"]["run_defaults"]
     leaves = [
@@ -118,7 +136,9 @@ def test_run_defaults_are_written_once_in_the_run_schema(repo_root):
     for name, node in leaves:
         assert node["$ref"].startswith("sheared:run.schema.yaml#/properties/"), name
         assert "default" not in node, name
-    assert load_yaml(repo_root / "config.yaml")["run_defaults"] == {}
+    # config.yaml keeps the run schema's defaults but for the lubrication taper, which the
+    # creep-free stepper of its oscillatory runs needs (sweeps.oscillatory.integrator)
+    assert load_yaml(repo_root / "config.yaml")["run_defaults"] == {"lubrication_taper": 0.02}
     resolved = validate({}, load_schema(repo_root / "workflow" / "schemas" / "config.schema.yaml"))
     run_schema = package_schema("run")["properties"]
     assert resolved["run_defaults"]["integrator"]["scheme"] == "implicit"

@@ -20,6 +20,7 @@ from sheared.sweeps import (
     run_id,
     run_ids,
     snapshot_run_id,
+    sweep_integrator,
 )
 
 finite = st.floats(min_value=1e-9, max_value=1e9, allow_nan=False, allow_infinity=False)
@@ -98,3 +99,33 @@ def test_selections_outside_the_sweeps_are_reported(workflow_config):
     assert len(problems) == 2
     assert "0.3 is not in sweeps.oscillatory.phi" in problems[0]
     assert "no oscillatory or steady run at phi = 0.45" in problems[1]
+
+
+def test_a_sweeps_integrator_overrides_run_defaults_for_its_runs_only(repo_root):
+    """sweeps.<protocol>.integrator: its keys win for that protocol's runs, every other key
+    (and the other protocol) keeps run_defaults.integrator; the override is not filled with
+    the run schema's defaults, which would silently undo a run_defaults setting."""
+    schema = load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+    config = validate(
+        {
+            "run_defaults": {"integrator": {"cg_tolerance": 1e-7, "dt_max": 0.002}},
+            "sweeps": {
+                "oscillatory": {"Sr": [10.0], "integrator": {"stepper": "trapezoidal"}},
+                "steady": {"Sr": [1.0]},
+            },
+        },
+        schema,
+    )
+    assert config["sweeps"]["oscillatory"]["integrator"] == {"stepper": "trapezoidal"}
+    assert "integrator" not in config["sweeps"]["steady"]
+    osc = next(r for r in run_ids(config) if r.startswith("osc/"))
+    steady = next(r for r in run_ids(config) if r.startswith("steady/"))
+    assert sweep_integrator(config, "oscillatory") == {
+        **config["run_defaults"]["integrator"],
+        "stepper": "trapezoidal",
+    }
+    run_osc = run_config(config, osc)["integrator"]
+    run_steady = run_config(config, steady)["integrator"]
+    assert run_osc["stepper"] == "trapezoidal" and run_steady["stepper"] == "heun"
+    assert run_osc["cg_tolerance"] == run_steady["cg_tolerance"] == 1e-7
+    assert run_osc["dt_max"] == run_steady["dt_max"] == 0.002

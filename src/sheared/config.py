@@ -50,6 +50,8 @@ warnings.formatwarning = _format_config_warning
 #: ``src/sheared/schemas/run.schema.yaml``. The workflow schema takes its run defaults this way,
 #: so that each default is written once, in the run schema.
 PACKAGE_REF = "sheared:"
+#: Keyword beside such a ``$ref``: take the node without its ``default``.
+NO_DEFAULT = "x-no-default"
 
 
 def load_yaml(path: str | os.PathLike[str]) -> Any:
@@ -81,7 +83,8 @@ def _package_schema(name: str) -> dict[str, Any]:
 def resolve_refs(schema: Any) -> Any:
     """A copy of ``schema`` with every ``$ref`` to a package schema replaced by the node it
     points to (see :data:`PACKAGE_REF`). Keywords beside the ``$ref`` (a workflow-specific
-    ``description``, say) override the referenced node's. Other references are left alone.
+    ``description``, say) override the referenced node's; :data:`NO_DEFAULT` drops its default.
+    Other references are left alone.
     """
     if isinstance(schema, list):
         return [resolve_refs(item) for item in schema]
@@ -91,6 +94,10 @@ def resolve_refs(schema: Any) -> Any:
     if isinstance(ref, str) and ref.startswith(PACKAGE_REF):
         node = resolve_refs(_package_node(ref))
         node.update({k: resolve_refs(v) for k, v in schema.items() if k != "$ref"})
+        # an override of a run-schema key (sweeps.*.integrator) must not be filled with the
+        # run schema's default: unset, it leaves run_defaults' value in force
+        if node.pop(NO_DEFAULT, False):
+            node.pop("default", None)
         return node
     return {key: resolve_refs(value) for key, value in schema.items()}
 

@@ -151,16 +151,17 @@ def estimate_cost(
     onset runs always use the trapezoidal settings. Below N ~ 200 a fixed per-step overhead
     makes the scaling underestimate (N = 100: 0.22-0.29 s measured, 0.09 s estimated)."""
     from sheared.onset_runs import ladder_runs
-    from sheared.sweeps import parse_run_id, run_ids
+    from sheared.sweeps import parse_run_id, run_ids, sweep_integrator
 
     defaults = config["run_defaults"]
-    stepper = defaults["integrator"].get("stepper", "heun")
+    osc_integrator = sweep_integrator(config, "oscillatory")
+    stepper = osc_integrator.get("stepper", "heun")
     sweep_period = seconds_per_period or (
         SECONDS_PER_PERIOD_N500 if stepper == "trapezoidal" else SECONDS_PER_PERIOD_N500_HEUN
     )
     onset_period = seconds_per_period or SECONDS_PER_PERIOD_N500
     n_scale = (defaults["N"] / 500.0) ** exponent
-    inertial = defaults["integrator"].get("scheme") == "implicit_inertial"
+    inertial = osc_integrator.get("scheme") == "implicit_inertial"
     sims = []
     for rid in run_ids(config):
         values = parse_run_id(rid)
@@ -171,7 +172,7 @@ def estimate_cost(
             if inertial and seconds_per_period is None:
                 # its steps are dt_max's (tolerance 1), whatever the sampling
                 per_step = SECONDS_PER_PERIOD_N500_INERTIAL_100 / 100.0
-                dt_max = float(defaults["integrator"].get("dt_max", 0.0035))
+                dt_max = float(osc_integrator.get("dt_max", 0.0035))
                 per_period = per_step * max(2 * math.pi * values["gamma0"] / dt_max, 1.0)
                 steps = 1.0
             sims.append(periods * per_period * n_scale * steps)

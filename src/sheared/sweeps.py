@@ -103,6 +103,14 @@ def packing_parameters(config: Mapping[str, Any], pid: str) -> dict[str, Any]:
     }
 
 
+def sweep_integrator(config: Mapping[str, Any], protocol: str) -> dict[str, Any]:
+    """The integrator block of the runs of the ``protocol`` sweep: ``run_defaults.integrator``
+    with the sweep's own ``integrator`` keys over it (config.yaml gives the oscillatory runs the
+    creep-free step ladder, which has no meaning in steady shear)."""
+    sweep = config.get("sweeps", {}).get(protocol) or {}
+    return {**config["run_defaults"]["integrator"], **(sweep.get("integrator") or {})}
+
+
 def run_config(
     config: Mapping[str, Any], rid: str, packing_file: str | None = None
 ) -> dict[str, Any]:
@@ -125,7 +133,7 @@ def run_config(
             "pre_shear_strain",
         )
     }
-    run["integrator"] = dict(defaults["integrator"])
+    run["integrator"] = sweep_integrator(config, protocol)
     run["sampling"] = {
         "per_period": defaults["samples_per_period"],
         "per_strain": defaults["samples_per_strain"],

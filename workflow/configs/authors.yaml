@@ -50,6 +50,11 @@ sweeps:
     gamma0: [0.05]              # dt_max above is for this amplitude only
     Sr: [0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]
     periods: 5000               # the authors' run length
+    integrator:                 # the run_defaults above, also for the oscillatory runs (config.yaml
+      stepper: heun             #   gives them its creep-free overdamped ladder in
+      tolerance: 1.0            #   sweeps.oscillatory.integrator, which would otherwise apply here)
+      dt_max: 0.0031419
+      cg_tolerance: 1.0e-8
     seeds: [1]
   steady:
     phi: [0.4]

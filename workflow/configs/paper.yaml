@@ -17,6 +17,8 @@ run_defaults:
     cg_tolerance: 1.0e-7        # with 0.16% steps: no contact in 1000 periods, stroboscopic
                                 #   MSD 3e-13 a_1^2 per period (docs/integrators.md)
   samples_per_period: 200       # stress samples per period (and steps, at gamma0 = 0.05)
+  lubrication_taper: 0.0        # the authors' jump at h_outer (config.yaml's 0.02 is for its
+                                #   creep-free stepper)
 
 sweeps:
   oscillatory:
@@ -24,6 +26,11 @@ sweeps:
     gamma0: [0.05, 0.1, 0.2]    # the paper's range of amplitudes
     Sr: [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]
     periods: 1000               # thousands of strain units for the stroboscopic statistics
+    integrator:                 # the run_defaults above, also for the oscillatory runs (config.yaml
+      stepper: heun             #   gives them its creep-free ladder in sweeps.oscillatory.integrator,
+      tolerance: 0.5            #   which would otherwise apply here too)
+      dt_max: 0.0016
+      cg_tolerance: 1.0e-7
     seeds: [1, 2, 3]            # independent packings
   steady:
     phi: [0.4, 0.5]             # steady-shear reference

@@ -115,6 +115,24 @@ properties:
             maximum: 100000
             description: Number of oscillation periods per run.
             default: 20
+          integrator:
+            type: object
+            additionalProperties: false
+            properties:
+              scheme: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/scheme", x-no-default: true}
+              stepper: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/stepper", x-no-default: true}
+              tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/tolerance", x-no-default: true}
+              cg_tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/cg_tolerance", x-no-default: true}
+              preconditioner: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/preconditioner", x-no-default: true}
+              predict_slides: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/predict_slides", x-no-default: true}
+              dt_max: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt_max", x-no-default: true}
+              dt: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt", x-no-default: true}
+              St: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/St", x-no-default: true}
+            description: >
+              Integrator settings of the oscillatory runs only, over run_defaults.integrator
+              (a key set here wins; the others are run_defaults'). No defaults of its own:
+              config.yaml puts the creep-free step ladder here, which is specific to an
+              oscillation (docs/integrators.md).
           seeds:
             type: array
             description: Random seeds of the initial packings (one run per seed).
@@ -145,6 +163,22 @@ properties:
             maximum: 1.0e+5
             description: Total applied strain per run.
             default: 5.0
+          integrator:
+            type: object
+            additionalProperties: false
+            properties:
+              scheme: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/scheme", x-no-default: true}
+              stepper: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/stepper", x-no-default: true}
+              tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/tolerance", x-no-default: true}
+              cg_tolerance: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/cg_tolerance", x-no-default: true}
+              preconditioner: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/preconditioner", x-no-default: true}
+              predict_slides: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/predict_slides", x-no-default: true}
+              dt_max: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt_max", x-no-default: true}
+              dt: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/dt", x-no-default: true}
+              St: {$ref: "sheared:run.schema.yaml#/properties/integrator/properties/St", x-no-default: true}
+            description: >
+              Integrator settings of the steady runs only, over run_defaults.integrator (a key
+              set here wins; the others are run_defaults'). No defaults of its own.
           seeds:
             type: array
             description: Random seeds of the initial packings (one run per seed).

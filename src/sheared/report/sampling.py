@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from sheared.dimensionless import implicit_strain_per_step
+from sheared.sweeps import sweep_integrator
 
 
 @dataclass(frozen=True)
@@ -54,7 +55,7 @@ def sweep_sampling(config: Mapping[str, Any]) -> Sampling:
     try:
         osc = config["sweeps"]["oscillatory"]
         defaults = config["run_defaults"]
-        integrator = defaults["integrator"]
+        integrator = sweep_integrator(config, "oscillatory")
         implicit = (
             {
                 "dt_max": float(integrator["dt_max"]),
