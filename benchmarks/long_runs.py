@@ -225,6 +225,11 @@ def compare(brute: dict, fast: dict) -> dict:
     }
 
 
+def contact_periods(run: dict) -> list[int]:
+    """The periods (from 1) in which a particle had a contact (simulated periods only)."""
+    return [int(p) + 1 for p in np.flatnonzero(np.nan_to_num(run["f_a"]) > 0)]
+
+
 def onset_ok(brute: float, fast: float) -> bool | None:
     if math.isnan(brute) and math.isnan(fast):
         return True
@@ -247,6 +252,12 @@ def main() -> None:
         default=None,
         help="Sr:span:long,... (Sr may be inf; long 0 = no fast-only long run); default "
         "inf:SPAN:HORIZON,100:SPAN:LONG,1:SPAN_ACTIVE:0",
+    )
+    parser.add_argument(
+        "--near-fraction",
+        type=float,
+        default=None,
+        help="period_skipping.near_fraction of the fast runs (default: the schema's, 0.1)",
     )
     parser.add_argument("--name", default="long_runs", help="result file name")
     parser.add_argument(
@@ -271,6 +282,8 @@ def main() -> None:
         args.tolerances = [1e-5]
     warm_up()
     skipping = {"enabled": True}
+    if args.near_fraction is not None:
+        skipping["near_fraction"] = args.near_fraction
     wall0 = time.time()
     cases = []
     if args.cases is None:
@@ -308,6 +321,10 @@ def main() -> None:
             "onset_fast": fast["onset"],
             "first_contact_brute": brute["first_contact"],
             "first_contact_fast": fast["first_contact"],
+            # every period with a contact: after the first, contacts may recur (a pair pushed
+            # open by its contact and closed again by attraction)
+            "contact_periods_brute": contact_periods(brute),
+            "contact_periods_fast": contact_periods(fast),
             "onset_within_10_percent": onset_ok(brute["onset"], fast["onset"]),
             "min_gap_brute": brute["min_gap"],
         }
@@ -327,6 +344,7 @@ def main() -> None:
                 "rejected_jumps": run["rejected"],
                 "first_contact": run["first_contact"],
                 "onset": run["onset"],
+                "contact_periods": contact_periods(run),
             }
             if sr == "inf":
                 case["horizon"] = {
