@@ -51,6 +51,12 @@ set -e
 WORKFLOW_S=$(python -c "print(round($(now) - $t0, 1))")
 LOAD_AFTER=$(load)
 JOBS=$(grep -Eo '[0-9]+ of [0-9]+ steps \(100%\) done' "$LOG" | tail -1 || true)
+# the CPU seconds of every rule (Snakemake's benchmark files): what the wall time is made of,
+# and the wall time an idle machine would need at best (their sum over the two cores)
+COST_TABLE=$(python -m sheared.cost results/benchmarks/rules 2>/dev/null || true)
+CPU_S=$(printf '%s\n' "$COST_TABLE" | awk -F'|' '/\*\*total\*\*/ {gsub(/ /, "", $6); print $6}')
+CPU_S=${CPU_S:-null}
+printf '== per-rule cost\n%s\n' "$COST_TABLE" >>"$LOG"
 
 python - "$OUT" <<EOF
 import json, os, platform, sys
@@ -72,6 +78,7 @@ result = {
     "workflow_s": $WORKFLOW_S,
     "workflow_exit_status": $STATUS,
     "workflow_jobs": "$JOBS",
+    "rules_cpu_s": $CPU_S,
     "machine": {
         "nproc": os.cpu_count(),
         "cpu_model": cpu_model(),
