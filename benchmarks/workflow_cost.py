@@ -155,15 +155,28 @@ def sweep_costs(config: dict, args: argparse.Namespace, folder: Path) -> dict:
     return {"oscillatory": oscillatory, "steady": steady, "contact_state": contact}
 
 
-def onset_costs(config: dict) -> list[dict]:
-    """Every onset run of ``run_length``, in full, by the workflow rule's command."""
+def onset_costs(config: dict, save) -> list[dict]:
+    """Every onset run of ``run_length``, in full, by the workflow rule's command; ``save``
+    (called with the list after each run) keeps what is measured if the benchmark is stopped.
+    The reference amplitude's runs come first, then the others' controls, then their attracting
+    runs."""
     from sheared.onset_runs import ladder_runs
 
     section = config["run_length"]
     seed_file = str(ROOT / section["seed_file"]) if section.get("seed_file") else ""
+    reference = section["gamma0"][0]
+    # (the other amplitudes' controls before their attracting runs, whose contacts make them
+    # the slowest: measured ones are kept if the benchmark has to be stopped)
+    runs = sorted(
+        ladder_runs(section).items(),
+        key=lambda kv: (
+            kv[1]["gamma0"] != reference,
+            kv[1]["gamma0"] != reference and kv[1]["Sr"] != "inf",
+        ),
+    )
     out = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, spec in ladder_runs(section).items():
+        for name, spec in runs:
             record = Path(tmp) / f"{name}.json"
             command = [
                 sys.executable,
@@ -213,6 +226,7 @@ def onset_costs(config: dict) -> list[dict]:
                 }
             )
             print(f"onset run {name}: {cpu:.0f} CPU s, onset {rec.get('onset_period')}")
+            save(out)
     return out
 
 
@@ -265,32 +279,42 @@ def main() -> None:
     parser.add_argument("--name", default="workflow_cost")
     args = parser.parse_args()
     from sheared.cost import estimate_cost, resolved_config
+    from sheared.onset_runs import ladder_runs
 
     config = resolved_config(args.configfile, ROOT)
     first_contact = args.first_contact or measured_first_contact()
     warm_up()
     started = machine()
+    estimate = {c.rule: c.core_hours for c in estimate_cost(config)}
+    onset_total = len(ladder_runs(config["run_length"])) if not args.no_onsets else 0
+
+    def save(parts: dict, complete: bool) -> None:
+        # written after every part, so that a stopped benchmark keeps what it measured
+        done = len(parts.get("onsets", []))
+        write_result(
+            args.name,
+            {
+                "description": __doc__.splitlines()[0],
+                "configfile": args.configfile,
+                "config": config,
+                "settings": {k: v for k, v in vars(args).items() if k != "configfile"},
+                "machine_at_start": started,
+                "complete": complete,
+                "onset_runs_measured": f"{done} of {onset_total}",
+                **parts,
+                "totals": totals(config, parts, first_contact),
+                "sheared_cost_estimate_core_hours": estimate,
+                "command": shlex.join([sys.executable, *sys.argv]),
+            },
+        )
+
     with tempfile.TemporaryDirectory() as tmp:
         parts = sweep_costs(config, args, Path(tmp))
+    save(parts, complete=args.no_onsets)
     if not args.no_onsets:
-        parts["onsets"] = onset_costs(config)
-    summary = totals(config, parts, first_contact)
-    estimate = {c.rule: c.core_hours for c in estimate_cost(config)}
-    print(json.dumps(summary, indent=1))
-    write_result(
-        args.name,
-        {
-            "description": __doc__.splitlines()[0],
-            "configfile": args.configfile,
-            "config": config,
-            "settings": {k: v for k, v in vars(args).items() if k != "configfile"},
-            "machine_at_start": started,
-            **parts,
-            "totals": summary,
-            "sheared_cost_estimate_core_hours": estimate,
-            "command": shlex.join([sys.executable, *sys.argv]),
-        },
-    )
+        parts["onsets"] = onset_costs(config, lambda runs: save({**parts, "onsets": runs}, False))
+        save(parts, complete=True)
+    print(json.dumps(totals(config, parts, first_contact), indent=1))
 
 
 if __name__ == "__main__":
