@@ -1,10 +1,10 @@
 # The authors' protocol (Ge et al. 2021, released HLGD driver; issue 13). For a cluster:
 #   snakemake --profile profiles/slurm --configfile workflow/configs/authors.yaml -n   # dry run
 #   snakemake --profile profiles/slurm --configfile workflow/configs/authors.yaml
-# Estimated cost (an estimate scaled from measured per-period costs, not a measurement of
-# this config): `python -m sheared.cost --estimate workflow/configs/authors.yaml`
-# (docs/cluster.md quotes its output). Measured costs come after a run from
-# `python -m sheared.cost results/benchmarks/rules`.
+# Cost, measured job by job on the 2-core development machine (benchmarks/workflow_cost.py,
+# data/simulations/workflow_cost_authors.json; docs/cluster.md): 10.6-60 core-hours, the
+# longest job (an oscillatory run) 0.8-4.3 h, depending on how contact-rich inertia makes the
+# runs. `python -m sheared.cost results/benchmarks/rules` gives the actual cost after a run.
 #
 # What carries over from the authors' protocol:
 # * run length: their driver runs to step 1.8e9 at dt = 2e-4, omega = 0.1, about 4,800 periods
