@@ -5,7 +5,7 @@
 
 results_dir: results            # every product goes below this folder (never committed)
 
-run_defaults:                   # model and numerics shared by every run of the sweeps. Each key
+run_defaults: {}                # model and numerics shared by every run of the sweeps. Each key
                                 #   takes the run schema's default (src/sheared/schemas/run.schema.yaml,
                                 #   written there once); set one here to change it for every run.
                                 #   `sheared check-config config.yaml` prints the values in force:
@@ -32,8 +32,6 @@ run_defaults:                   # model and numerics shared by every run of the 
 # samples_per_period            stress samples per oscillation period
 # samples_per_strain            stress samples per unit strain (steady)
 # checkpoint:                   optional: every_seconds (default 600) or every_samples
-  lubrication_taper: 0.02       # smooth cutoff: the time-symmetric stepper (sweeps.oscillatory.
-                                #   integrator) is creep-free only with it (docs/integrators.md)
 
 sweeps:
   oscillatory:                  # gamma(t) = gamma0 sin(omega t); one run per combination
@@ -41,14 +39,14 @@ sweeps:
     gamma0: [0.05]              # strain amplitudes
     Sr: [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A
                                 #   (varied through A); >= 3 points each side of Sr_c for its fit
-    periods: 150                # oscillation periods per run: the longest that keeps the default
-                                #   workflow within ~20 minutes on 2 cores (README); Sr_c(M) ~ M / 240
-                                #   periods, so attraction-driven contacts only below Sr ~ 0.6 (Fig. 6)
-    integrator:                 # the creep-free step ladder, over run_defaults.integrator (oscillation
-      stepper: trapezoidal      #   only): time-symmetric steps, one per sample, so that a contact-free
-      tolerance: 1.0            #   state does not creep (Heun's default creeps ~1e-5 a_1 per period at
-      dt_max: 0.0062838         #   CG 1e-5, as much as the attraction's drift at Sr ~ 3; docs/integrators.md)
-      cg_tolerance: 1.0e-9      #   dt_max = 1.0001 x 2 pi gamma0 / samples_per_period at gamma0 = 0.05
+    periods: 80                 # oscillation periods per run. Longer does not fit ~20 minutes here:
+                                #   with the creep-free ladder below, 150 periods cost 66-137 CPU s
+                                #   per run at Sr >= 0.3, but 5-10 s per period in the contact-rich
+                                #   Sr = 0.1 runs (README, "The default run's length")
+    # integrator:               overrides of run_defaults.integrator for the oscillatory runs only
+                                #   (none: run_defaults'); the creep-free ladder would be
+                                #   {stepper: trapezoidal, tolerance: 1.0, dt_max: 0.0062838,
+                                #   cg_tolerance: 1.0e-9} with run_defaults.lubrication_taper: 0.02
     seeds: [1]                  # packing seeds
   steady:                       # constant shear rate
     phi: [0.4]                  # volume fractions

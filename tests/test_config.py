@@ -119,7 +119,7 @@ def _keys_at(raw: Any, path: str) -> Iterator[str]:
 
 def test_run_defaults_are_written_once_in_the_run_schema(repo_root):
     """The workflow schema's run defaults are $refs into the run schema, never values of its
-    own, and config.yaml sets only the one it needs for its creep-free oscillatory runs."""
+    own, and config.yaml sets none of them."""
     raw = load_yaml(repo_root / "workflow" / "schemas" / "config.schema.yaml")
     run_defaults = raw["properties"]["run_defaults"]
     leaves = [
@@ -136,9 +136,7 @@ def test_run_defaults_are_written_once_in_the_run_schema(repo_root):
     for name, node in leaves:
         assert node["$ref"].startswith("sheared:run.schema.yaml#/properties/"), name
         assert "default" not in node, name
-    # config.yaml keeps the run schema's defaults but for the lubrication taper, which the
-    # creep-free stepper of its oscillatory runs needs (sweeps.oscillatory.integrator)
-    assert load_yaml(repo_root / "config.yaml")["run_defaults"] == {"lubrication_taper": 0.02}
+    assert load_yaml(repo_root / "config.yaml")["run_defaults"] == {}
     resolved = validate({}, load_schema(repo_root / "workflow" / "schemas" / "config.schema.yaml"))
     run_schema = package_schema("run")["properties"]
     assert resolved["run_defaults"]["integrator"]["scheme"] == "implicit"

@@ -43,11 +43,10 @@ def test_shipped_configs_give_known_sampling(repo_root):
     assert error_factor(default, paper) == pytest.approx(math.sqrt(ratio))
     rows = dict((name, (a, b)) for name, a, b in sampling_rows(default, paper))
     assert rows["periods per run"] == (str(osc["periods"]), str(ref["periods"]))
-    # the default's 50 samples at gamma0 = 0.05 with its creep-free ladder (dt_max just above
-    # a sampling interval): one step of 0.628% per interval
-    assert default.largest_strain_per_step == pytest.approx(2 * math.pi * 0.05 / 50)
+    # the default's 50 samples at gamma0 = 0.05: 0.628% intervals in two equal steps of 0.314%
+    assert default.largest_strain_per_step == pytest.approx(math.pi * 0.05 / 50)
     assert paper.largest_strain_per_step <= 0.0016 * (1 + 1e-12)
-    assert rows["CG residual"] == ("1e-09", "1e-07")
+    assert rows["CG residual"] == ("1e-05", "1e-07")
 
 
 def test_numbers_tex_writes_the_sampling_table(repo_root):

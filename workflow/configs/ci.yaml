@@ -8,8 +8,8 @@ results_dir: results
 
 run_defaults:
   N: 50                         # spheres per run (the paper: 500)
-  integrator:                   # the steady runs' (the oscillatory runs take config.yaml's
-    scheme: implicit            #   creep-free ladder, sweeps.oscillatory.integrator)
+  integrator:
+    scheme: implicit            # overdamped scheme with adaptive steps
     tolerance: 0.1              # displacement budget per step (default 0.5)
     dt_max: 0.01
   samples_per_period: 50        # enough for the viscosity projections (>= 8)
