@@ -84,6 +84,22 @@ def _interval_text(value: float, lo: float, hi: float) -> str:
     )
 
 
+def _plot_onsets(ax, runs, sel, marker: str, labels: tuple[str, str], **style) -> None:
+    """The measured onsets of the runs ``sel`` (``marker``) and the caps of its censored ones
+    (triangles); ``runs`` = (Sr, onset, cap, censored), ``labels`` = (onsets' label, what the
+    censored label names)."""
+    sr, onset, cap, censored = runs
+    seen = sel & ~censored
+    if seen.any():
+        ax.plot(sr[seen], onset[seen], ls="none", marker=marker, ms=4.5, label=labels[0], **style)
+    cut = sel & censored
+    if cut.any():
+        ax.plot(
+            sr[cut], cap[cut], ls="none", marker="^", ms=5,
+            label=f"no contact by the cap ({labels[1]})", **style,
+        )  # fmt: skip
+
+
 def build(*, run_length: str | os.PathLike[str]):
     """The Fig. 6 figure from the run-length product (sheared run-length)."""
     import matplotlib.pyplot as plt
@@ -111,28 +127,11 @@ def build(*, run_length: str | os.PathLike[str]):
             colour, marker = GAMMA0_COLOURS[i % 4], GAMMA0_MARKERS[i % 4]
             sel = (g0 == g) & in_fit
             tag = f"N = {', '.join(str(int(k)) for k in sorted(set(n[sel].tolist())))}"
-            seen = sel & ~censored
-            if seen.any():
-                ax.plot(
-                    sr[seen],
-                    onset[seen],
-                    ls="none",
-                    marker=marker,
-                    color=colour,
-                    ms=4.5,
-                    label=f"this run: $\\gamma_0$ = {g:g}, {tag}",
-                )
-            cut = sel & censored
-            if cut.any():
-                ax.plot(
-                    sr[cut],
-                    cap[cut],
-                    ls="none",
-                    marker="^",
-                    color=colour,
-                    ms=5,
-                    label=f"no contact by the cap ($\\gamma_0$ = {g:g}, {tag})",
-                )
+            _plot_onsets(
+                ax, (sr, onset, cap, censored), sel, marker,
+                (f"this run: $\\gamma_0$ = {g:g}, {tag}", f"$\\gamma_0$ = {g:g}, {tag}"),
+                color=colour,
+            )  # fmt: skip
             if fitted:
                 xs = np.geomspace(sr_lo, sr_hi, 50)
                 q = float(ds["exponent_gamma0"])
@@ -146,28 +145,10 @@ def build(*, run_length: str | os.PathLike[str]):
             sel = run_group == grp["index"]
             # open and see-through: a run under a comparison run of the same onset shows
             style = {"mfc": "none", "mec": grp["colour"], "color": grp["colour"]}
-            seen = sel & ~censored
-            if seen.any():
-                ax.plot(
-                    sr[seen],
-                    onset[seen],
-                    ls="none",
-                    marker=grp["marker"],
-                    ms=4.5,
-                    label=grp["label"],
-                    **style,
-                )
-            cut = sel & censored
-            if cut.any():
-                ax.plot(
-                    sr[cut],
-                    cap[cut],
-                    ls="none",
-                    marker="^",
-                    ms=5,
-                    label=f"no contact by the cap ({grp['label']})",
-                    **style,
-                )
+            _plot_onsets(
+                ax, (sr, onset, cap, censored), sel, grp["marker"], (grp["label"], grp["label"]),
+                **style,
+            )  # fmt: skip
             if grp["fitted"] and sel.any():
                 lo = max(sr_lo, float(sr[sel].min()) / 2)
                 hi = min(sr_hi, float(sr[sel].max()) * 2)
