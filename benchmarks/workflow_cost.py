@@ -79,9 +79,9 @@ def timed_simulation(run: dict, folder: Path, name: str) -> tuple[float, dict]:
     simulate(run, out)
     cpu = time.process_time() - cpu
     with xr.open_dataset(out) as ds:
-        contacts = float(ds.n_contacts.mean())
-        steps = int(ds.attrs.get("n_steps", 0)) if "n_steps" in ds.attrs else None
-    return cpu, {"contacts_per_sample": contacts, "steps": steps}
+        health = {"contacts_per_sample": float(ds.n_contacts.mean())}
+        health["steps"] = int(ds.attrs["n_steps"]) if "n_steps" in ds.attrs else None
+    return cpu, health
 
 
 def sweep_costs(config: dict, args: argparse.Namespace, folder: Path) -> dict:
@@ -178,28 +178,11 @@ def onset_costs(config: dict, save) -> list[dict]:
     with tempfile.TemporaryDirectory() as tmp:
         for name, spec in runs:
             record = Path(tmp) / f"{name}.json"
-            command = [
-                sys.executable,
-                "-m",
-                "sheared",
-                "onset-run",
-                "--phi",
-                str(spec["phi"]),
-                "-N",
-                str(spec["N"]),
-                "--seed",
-                str(spec["seed"]),
-                "--gamma0",
-                str(spec["gamma0"]),
-                "--Sr",
-                str(spec["Sr"]),
-                "--max-periods",
-                str(spec["max_periods"]),
-                "--extra",
-                str(section["extra_periods"]),
-                "-o",
-                str(record),
-            ]
+            options = {"--phi": spec["phi"], "-N": spec["N"], "--seed": spec["seed"]}
+            options |= {"--gamma0": spec["gamma0"], "--Sr": spec["Sr"]}
+            options |= {"--max-periods": spec["max_periods"], "--extra": section["extra_periods"]}
+            command = [sys.executable, "-m", "sheared", "onset-run", "-o", str(record)]
+            command += [str(x) for pair in options.items() for x in pair]
             if seed_file:
                 command += ["--seed-file", seed_file]
             if spec["period_skipping"]:

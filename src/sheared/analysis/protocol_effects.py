@@ -208,7 +208,7 @@ def _late_standard_error(series: Any, where: str) -> float:
             f"{where}: key 'active_fraction' must be a list of numbers (null: extrapolated)"
         )
     values = np.array([math.nan if v is None else float(v) for v in series], dtype=float)
-    if values.ndim != 1 or np.any(np.isinf(values)):
+    if np.any(np.isinf(values)):
         raise AnalysisError(f"{where}: key 'active_fraction' must be a list of finite numbers")
     late = values[values.size // 2 :]
     late = late[np.isfinite(late)]
