@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
 from test_simulation import base_config
 
 from sheared.kernels.pair_laws import lubrication_taper
-from sheared.packing import Packing, write_seed_file
+from sheared.packing import Packing, read_seed_file, write_seed_file
 from sheared.simulation import simulate
 
 
@@ -86,3 +88,55 @@ def test_trapezoidal_period_map_is_the_identity_in_a_reversible_state(tmp_path, 
     heun = largest_period_displacement(tmp_path, "heun", y_offset)
     assert trapezoidal < 1e-11
     assert heun > 1e-8
+
+
+CONTACT_RICH = Path(__file__).parent / "fixtures" / "states" / "contact_rich_phi0.4_N100.dat"
+
+
+def contact_rich_period(tmp_path, stall):
+    """One period (Sr = 0.1, mu_c = 0.5) from a state with ~5 frictional contacts, at the
+    creep-free trapezoidal settings and ``fp_stall_iterations`` = ``stall``: (eta', extra
+    corrector solves, largest unconverged position change)."""
+    packing = read_seed_file(CONTACT_RICH)
+    samples = 50
+    period = 2 * np.pi * 0.05
+    config = base_config(
+        CONTACT_RICH,
+        packing,
+        protocol="oscillatory",
+        gamma0=0.05,
+        Sr=0.1,
+        mu_c=0.5,
+        lubrication_taper=0.02,
+        length={"periods": 1},
+        sampling={"per_period": samples},
+        integrator={
+            "scheme": "implicit",
+            "stepper": "trapezoidal",
+            "tolerance": 1.0,
+            "dt_max": 1.0001 * period / samples,
+            "cg_tolerance": 1e-9,
+            "fp_stall_iterations": stall,
+        },
+    )
+    out = tmp_path / f"stall{stall}.nc"
+    simulate(config, out)
+    with xr.open_dataset(out) as ds:
+        assert ds.n_contacts.values.mean() > 2.0
+        sxy = ds.stress.sel(component="xy").values.sum(axis=1)
+        eta = 2.0 * np.mean(sxy * np.cos(ds.attrs["omega"] * ds.time.values)) / 0.05
+        return eta, int(ds.fp_iterations.values.sum()), float(ds.fp_unconverged.values.max())
+
+
+def test_stalled_corrector_iteration_stops_early_with_the_same_stress(tmp_path):
+    """With frictional contacts the trapezoidal corrector iteration stagnates short of
+    fp_tolerance. fp_stall_iterations stops it after 3 solves without progress: far fewer
+    solves, and the stress of the period is unchanged (the iterates it skips do not
+    converge either). Contact-free steps never stall (the three-sphere test above records
+    no unconverged step with the default of 3)."""
+    eta_stop, solves_stop, left_stop = contact_rich_period(tmp_path, 3)
+    eta_full, solves_full, left_full = contact_rich_period(tmp_path, 0)
+    assert left_full > 1e-6  # the stagnation exists without the stop
+    assert left_stop > 1e-6
+    assert solves_stop < 0.75 * solves_full
+    assert eta_stop == pytest.approx(eta_full, rel=1e-3)

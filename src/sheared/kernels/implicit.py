@@ -53,6 +53,7 @@ from sheared.kernels.stage import (
     C_DT_MIN,
     C_FP_DEPTH,
     C_FP_MAXITER,
+    C_FP_STALL,
     C_FP_TOL,
     C_TOL,
     I_DT_MAX,
@@ -572,7 +573,11 @@ def trapezoidal_iteration(times, m2, pos, vel, model, shear, control, plist, sol
     ``heun`` the first corrector's (``vel_pred``) at the predictor ``pos_pred`` (``m2`` its
     active pairs); on exit ``pos_pred`` is the converged end point and ``vel_pred`` the
     velocities there (to within the tolerance). Contacts keep Heun's treatment of their
-    springs and stretches. Returns (status, active pairs of the last corrector solve)."""
+    springs and stretches. With frictional contacts the map need not contract (measured:
+    position changes that stagnate at 1e-4 a_1 over 30 iterations), so the iteration also
+    stops after ``C_FP_STALL`` solves that did not halve the smallest change so far; such a
+    step, like one that reaches ``C_FP_MAXITER``, is an unconverged one (I_FP_LEFT).
+    Returns (status, active pairs of the last corrector solve)."""
     _, t_new, dt = times
     pos_pred = heun[H_POS_PRED]
     vel_pred = heun[H_VEL_PRED]
@@ -585,11 +590,23 @@ def trapezoidal_iteration(times, m2, pos, vel, model, shear, control, plist, sol
     history_g = np.empty((depth, n, 3))
     history_f = np.empty((depth, n, 3))
     count = 0
+    stall_limit = int(control[C_FP_STALL])
+    reference = np.inf
+    stalled = 0
     for _iteration in range(int(control[C_FP_MAXITER])):
         change = trapezoidal_map(times, pos, vel, pos_pred, vel_pred, half, shear, g)
         if change <= control[C_FP_TOL]:
             pos_pred[:] = g
             return kf.STATUS_OK, m2
+        # progress = halving the smallest change so far; a contraction of the
+        # trapezoidal map gains far more per iteration (Anderson: ~10x)
+        if change < 0.5 * reference:
+            reference = change
+            stalled = 0
+        else:
+            stalled += 1
+            if stall_limit > 0 and stalled >= stall_limit:
+                break
         if depth > 0:
             for i in range(n):
                 for c in range(3):

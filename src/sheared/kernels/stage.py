@@ -26,7 +26,8 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 
 # Indices of the integrator control vector. C_FP_*: the trapezoidal stepper's corrector
 # iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
-# (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth.
+# (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth,
+# C_FP_STALL the extra solves without progress after which it gives up (0 = never).
 # C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI. C_PREDICT_SLIDES:
 # 1 to start each stage's active set with the contacts that slide at the warm start.
 (
@@ -40,8 +41,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
     C_FP_DEPTH,
     C_PRECONDITIONER,
     C_PREDICT_SLIDES,
-) = range(10)
-N_CONTROL = 10
+    C_FP_STALL,
+) = range(11)
+N_CONTROL = 11
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
@@ -92,6 +94,11 @@ def solve_stage(
         return kf.STATUS_OVERLAP, m
     ka.set_spring_terms(act, act_k, m, dt, params[kf.P_KT], use_friction, stretch)
     predicted = use_friction and dt > 0.0 and control[C_PREDICT_SLIDES] != 0.0
+    # A contact's springs (dt k_n, dt k_t) are the stiffest terms of the matrix, and the
+    # active-set sweeps switch them on and off: a factor from another stage or sweep then
+    # costs more CG iterations than a fresh one (docs/integrators.md, "Contact-rich steps").
+    # Contact-free solves keep the first stage's factor.
+    touching = tally[kl.T_DIAG][kf.D_N_CONTACTS] > 0
     if predicted:
         ka.predict_slides(act, act_k, m, pairs, radius, vel, stretch, dt, params)
     for sweep in range(MAX_SWEEPS):
@@ -111,7 +118,7 @@ def solve_stage(
             control[C_CG_TOL],
             int(control[C_CG_MAXITER]),
             work,
-            int(control[C_PRECONDITIONER]) + 1 if refactor and sweep == 0 else 0,
+            int(control[C_PRECONDITIONER]) + 1 if refactor or touching else 0,
         )
         if iters < 0:
             return STATUS_CG_FAILED, m

@@ -231,6 +231,17 @@ properties:
           trapezoidal: earlier iterates combined by Anderson acceleration of the corrector
           iteration (0 = plain fixed-point iteration).
         default: 3
+      fp_stall_iterations:
+        type: integer
+        minimum: 0
+        maximum: 100
+        description: >
+          trapezoidal: stop the corrector iteration after this many extra solves that did not
+          halve the smallest position change so far (0 = only fp_max_iterations stops it).
+          Frictional contacts can make the iteration stagnate; such a step counts as
+          unconverged (fp_unconverged), as one that reaches fp_max_iterations does
+          (docs/integrators.md, "Contact-rich steps").
+        default: 3
       skin:
         type: number
         exclusiveMinimum: 0.0
