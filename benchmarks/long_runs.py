@@ -15,7 +15,9 @@ trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubri
 * at Sr = 100, the fast method over the span at several tolerances: cost against error (figure);
 * ``--active Sr:lead``: the cost where contacts exist (no period can be skipped): from the
   state after ``lead`` periods (past the onset), ``--active-window`` periods of brute force,
-  of the fast method and of the paper settings;
+  of the fast method, of the paper settings and of brute force with the previous stop's
+  numerics (``BEFORE``: no contact-solve preconditioner refresh, no stall stop, no period
+  recall), with eta' of the last two compared;
 * for reference, ``--paper-span`` periods at workflow/configs/paper.yaml's numerics (Heun,
   0.16% strain per step, CG 1e-7), the brute force the issue measured at 0.64 s per period.
 
@@ -80,6 +82,12 @@ def case_config(
     return config
 
 
+#: The creep-free numerics as of the previous stop (git c2d13e1): the preconditioner
+#: refactored once per step, the corrector iterated to fp_max_iterations even where it
+#: stalls, and each corrector started from Euler's predictor.
+BEFORE = {"preconditioner_refresh": "step", "fp_stall_iterations": 0, "recall_period": False}
+
+
 def paper_integrator() -> dict:
     """workflow/configs/paper.yaml's numerics (Heun, 0.16% strain per step, CG 1e-7, 200
     samples per period): today's brute force at the paper settings, timed for reference."""
@@ -100,7 +108,8 @@ def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict
     """Cost where contacts exist and periods cannot be skipped: the fast method runs ``lead``
     periods from the authors' seed (past the onset at this Sr), and from its last stroboscopic
     state (written as a seed file; contact stretches start afresh) brute force, the fast
-    method and the paper settings each run ``window`` periods, timed."""
+    method, the paper settings and brute force with the previous stop's numerics
+    (:data:`BEFORE`) each run ``window`` periods, timed."""
     import tempfile
 
     from sheared.packing import Packing, read_seed_file, write_seed_file
@@ -114,6 +123,10 @@ def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict
         brute = run_case(sr, window, None, phi, str(state))
         fast = run_case(sr, window, skipping, phi, str(state))
         paper = paper_cpu_per_period(sr, window, phi, str(state))
+        before = run_case(sr, window, None, phi, str(state), BEFORE)
+    batches = max(2, min(5, window // 2))
+    eta_brute, eta_brute_se = batch_mean(brute["eta_prime"], batches)
+    eta_before, eta_before_se = batch_mean(before["eta_prime"], batches)
     return {
         "Sr": sr,
         "phi": phi,
@@ -131,15 +144,30 @@ def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict
         "speedup_fast_vs_brute": brute["cpu_s"] / fast["cpu_s"],
         "speedup_fast_vs_paper_settings": paper * window / fast["cpu_s"],
         "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
+        "contacts_per_sample_before": before["contacts_per_sample"],
+        "cpu_s_per_period_before": before["cpu_s"] / window,
+        "cg_iterations_per_period_before": before["cg_per_simulated_period"],
+        "speedup_brute_vs_before": before["cpu_s"] / brute["cpu_s"],
+        "eta_prime_mean_brute": eta_brute,
+        "eta_prime_mean_before": eta_before,
+        "eta_prime_diff_in_se": (eta_brute - eta_before) / math.hypot(eta_brute_se, eta_before_se),
+        "f_a_mean_before": float(np.nanmean(before["f_a"])),
     }
 
 
 def run_case(
-    sr, periods: int, skipping: dict | None, phi: float = 0.4, seed_file: str | None = None
+    sr,
+    periods: int,
+    skipping: dict | None,
+    phi: float = 0.4,
+    seed_file: str | None = None,
+    overrides: dict | None = None,
 ) -> dict:
-    """One run from the authors' seed at ``phi`` (or from ``seed_file``); its CPU time and
+    """One run from the authors' seed at ``phi`` (or from ``seed_file``), with the
+    integrator keys ``overrides`` on top of the creep-free settings; its CPU time and
     per-period series."""
     integrator = trapezoidal_integrator(skipping)
+    integrator.update(overrides or {})
     config = case_config(sr, periods, integrator, PER_PERIOD, phi, seed_file)
     cpu, ds = timed_run(config)
     sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods

@@ -140,3 +140,86 @@ def test_stalled_corrector_iteration_stops_early_with_the_same_stress(tmp_path):
     assert left_stop > 1e-6
     assert solves_stop < 0.75 * solves_full
     assert eta_stop == pytest.approx(eta_full, rel=1e-3)
+
+
+def test_period_recall_round_trip_and_re_imaged_sphere():
+    """recall_guess inverts remember_step: the same start gives back the stored end point
+    and velocities; a start re-imaged across the sheared face (y - L, x - gamma(t) L) gives
+    the image of the end point at t_new, whose flow velocity differs by gdot L."""
+    from sheared.kernels import implicit as ki
+    from sheared.kernels import protocol as kp
+
+    rng = np.random.default_rng(3)
+    n, box = 4, 10.0
+    half = 0.5 * box
+    shear = kp.shear_vector(True, 0.05, 20.0, 0.0, 3.0, 0.3)
+    times = (0.31, 0.3163, 0.0063)
+    pos = rng.uniform(0.0, box, (n, 3))
+    pos_end = pos + rng.normal(0.0, 1e-3, (n, 3))
+    vel_end = rng.normal(0.0, 1.0, (n, 6))
+    recall = (np.zeros(2), np.zeros((2, n, 3)), np.zeros((2, n, 6)))
+    ki.remember_step(times, pos, pos_end, vel_end, recall, 1, shear, half)
+    guess_pos = np.zeros((n, 3))
+    guess_vel = np.zeros((n, 6))
+    assert not ki.recall_guess(times, pos, recall, 0, shear, half, guess_pos, guess_vel)
+    assert ki.recall_guess(times, pos, recall, 1, shear, half, guess_pos, guess_vel)
+    np.testing.assert_allclose(guess_pos, pos_end, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(guess_vel, vel_end, rtol=0, atol=1e-14)
+    # a step of another length is another step
+    other = (0.31, 0.3164, 0.0064)
+    assert not ki.recall_guess(other, pos, recall, 1, shear, half, guess_pos, guess_vel)
+
+    t, t_new, _ = times
+    image = pos.copy()
+    image[:, 1] -= box
+    image[:, 0] -= kp.box_strain(t, shear) * box
+    ki.recall_guess(times, image, recall, 1, shear, half, guess_pos, guess_vel)
+    expected = pos_end.copy()
+    expected[:, 1] -= box
+    expected[:, 0] -= kp.box_strain(t_new, shear) * box
+    np.testing.assert_allclose(guess_pos, expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        guess_vel[:, 0], vel_end[:, 0] - kp.shear_rate(t_new, shear) * box, rtol=0, atol=1e-12
+    )
+
+
+def recall_run(tmp_path, recall):
+    """Three periods of a contact-free N = 60 packing at Sr = inf, trapezoidal, with or
+    without the period recall: (final positions, CG iterations of the last two periods)."""
+    config = {
+        "protocol": "oscillatory",
+        "phi": 0.3,
+        "N": 60,
+        "seed": 4,
+        "gamma0": 0.05,
+        "Sr": "inf",
+        "progress": False,
+        "lubrication_taper": 0.02,
+        "initial": {"packing": "random", "min_gap": 0.02},
+        "length": {"periods": 3},
+        "sampling": {"per_period": 50},
+        "integrator": {
+            "scheme": "implicit",
+            "stepper": "trapezoidal",
+            "tolerance": 1.0,
+            "dt_max": 1.0001 * 2 * np.pi * 0.05 / 50,
+            "cg_tolerance": 1e-9,
+            "recall_period": recall,
+        },
+    }
+    out = tmp_path / f"recall_{recall}.nc"
+    simulate(config, out)
+    with xr.open_dataset(out) as ds:
+        assert ds.n_contacts.values.max() == 0
+        assert ds.fp_unconverged.values.max() == 0.0
+        return ds.final_position.values, int(ds.cg_iterations.values[50:].sum())
+
+
+def test_period_recall_reaches_the_same_fixed_point_with_fewer_iterations(tmp_path):
+    """In an absorbing state each step repeats the same step of the last period, so the
+    recall starts its corrector next to the fixed point: the same end state (to within the
+    corrector and CG tolerances) for a fraction of the CG iterations."""
+    with_recall, cg_recall = recall_run(tmp_path, True)
+    without, cg_plain = recall_run(tmp_path, False)
+    np.testing.assert_allclose(with_recall, without, rtol=0, atol=1e-8)
+    assert cg_recall < 0.2 * cg_plain

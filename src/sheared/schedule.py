@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from sheared.dimensionless import OSCILLATORY, CodeParameters
-from sheared.steps import equal_steps
+from sheared.steps import RECALL_STEPS_PER_SAMPLE, equal_steps
 
 
 class Schedule:
@@ -43,6 +43,22 @@ class Schedule:
             self.steps_per_sample = 0  # adaptive
             self.dt = min(config["integrator"]["dt_max"], self.interval)
         self.n_frames = self.n_samples // self.per_frame + 1
+        # the trapezoidal stepper's period recall (kernels/implicit.py): one slot per step
+        # of a period that it keeps
+        integrator = config["integrator"]
+        recall = (
+            params.protocol == OSCILLATORY
+            and self.scheme == "implicit"
+            and integrator["stepper"] == "trapezoidal"
+            and integrator["recall_period"]
+        )
+        self.recall_slots = self.samples_per_period * RECALL_STEPS_PER_SAMPLE if recall else 0
+
+    def recall_slot(self, k: int) -> int:
+        """The period-recall slot of the first step after sample k (-1: no recall)."""
+        if self.recall_slots == 0:
+            return -1
+        return (k % self.samples_per_period) * RECALL_STEPS_PER_SAMPLE
 
     def time(self, k: int) -> float:
         """Time of sample k (sample 0 is the initial instant)."""

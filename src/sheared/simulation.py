@@ -132,9 +132,12 @@ class State:
         "dt_next",
         "steps_done",
         "energy",
+        "recall_dt",
+        "recall_step",
+        "recall_velocity",
     )
 
-    def __init__(self, packing: Packing, capacity: int):
+    def __init__(self, packing: Packing, capacity: int, recall_slots: int = 0):
         n = packing.n_particles
         self.pos = packing.positions.astype(np.float64).copy()
         self.vel = np.zeros((n, 3))
@@ -155,6 +158,11 @@ class State:
         self.steps_done = np.zeros(1, dtype=np.int64)
         # energy integrals since t = 0 and the last powers (forces.E_* indices)
         self.energy = np.zeros(kf.N_ENERGY)
+        # the trapezoidal stepper's period recall (kernels/implicit.RECALL_FIELDS); a dt of 0
+        # marks an empty slot
+        self.recall_dt = np.zeros(recall_slots)
+        self.recall_step = np.zeros((recall_slots, n, 3))
+        self.recall_velocity = np.zeros((recall_slots, n, 6))
 
     def velocities(self, scheme: str) -> tuple[np.ndarray, np.ndarray]:
         """(translational, angular) velocities of the integrator that ran."""
@@ -315,6 +323,7 @@ class Setup:
         control[ks.C_CG_MAXITER] = 20 * packing.n_particles
         control[ks.C_PRECONDITIONER] = PRECONDITIONERS[integrator["preconditioner"]]
         control[ks.C_PREDICT_SLIDES] = float(integrator["predict_slides"])
+        control[ks.C_PC_REFRESH] = float(integrator["preconditioner_refresh"] == "contact_solves")
         if integrator["stepper"] == "trapezoidal":
             control[ks.C_FP_TOL] = integrator["fp_tolerance"]
             control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]
@@ -489,6 +498,9 @@ class Stepper:
             self.plist,
             self.solver,
             tally,
+            (st.recall_dt, st.recall_step, st.recall_velocity),
+            # a State made without the schedule's recall slots runs without the recall
+            sc.recall_slot(k - 1) if st.recall_dt.size == sc.recall_slots else -1,
         )
         steps = int(stats[ks.I_STEPS])
         if status != kf.STATUS_OK:
@@ -628,7 +640,7 @@ def simulate(
             "simulate: stop_when needs the per-period active flags, i.e. a run config with "
             "record.stroboscopic = true"
         )
-    state = State(packing, setup.capacity)
+    state = State(packing, setup.capacity, schedule.recall_slots)
     rec = Recorder(schedule.n_samples, schedule.n_frames, packing.n_particles, stroboscopic)
     stepper = Stepper(setup, state, schedule)
 

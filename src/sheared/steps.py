@@ -9,6 +9,11 @@ from __future__ import annotations
 
 import math
 
+#: Steps of a sampling interval that the trapezoidal stepper's period recall keeps
+#: (kernels/implicit.py; the creep-free ladder takes one step per interval). Its slots are
+#: numbered by the interval within the period times this, plus the step within the interval.
+RECALL_STEPS_PER_SAMPLE = 2
+
 
 def equal_steps(span: float, dt_target: float) -> int:
     """Fewest equal steps of at most ``dt_target`` that cover ``span`` (at least one).

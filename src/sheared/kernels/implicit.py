@@ -67,6 +67,7 @@ from sheared.kernels.stage import (
     solve_stage,
     stage_power,
 )
+from sheared.steps import RECALL_STEPS_PER_SAMPLE
 
 #: Most re-solves of a first stage with a shorter step before the step is taken anyway.
 MAX_ATTEMPTS = 30
@@ -102,6 +103,17 @@ HEUN_FIELDS = (
 ) = range(len(HEUN_FIELDS))
 
 
+#: The period recall (``recall`` tuple) of the trapezoidal stepper in an oscillation: per slot
+#: (one step of a period: its sampling interval times RECALL_STEPS_PER_SAMPLE plus the step's
+#: index within the interval) the step dt, the step's non-affine end-point increment (N, 3;
+#: flow direction less the exact affine advection, so that a sphere re-imaged across a sheared
+#: face since gets the same guess) and the end velocities less the affine flow (N, 6).
+RECALL_FIELDS = ("dt", "step", "velocity")
+R_DT, R_STEP, R_VELOCITY = range(len(RECALL_FIELDS))
+#: A slot is the same step of the last period when its dt agrees to this relative precision.
+RECALL_DT_MATCH = 1e-9
+
+
 @nb.njit(cache=True)
 def heun_workspace(n, capacity):
     """Fresh work arrays of :func:`advance_implicit` (:data:`HEUN_FIELDS`)."""
@@ -122,8 +134,9 @@ def heun_workspace(n, capacity):
 
 @nb.njit(cache=True)
 def advance_implicit(
-    t_start, t_end, dt_proposal, pos, vel, model, shear, control, plist, solver, tally
-):
+    t_start, t_end, dt_proposal, pos, vel, model, shear, control, plist, solver, tally,
+    recall, slot_base,
+):  # fmt: skip
     """Integrate the overdamped dynamics from ``t_start`` to exactly ``t_end``.
 
     Heun predictor-corrector: velocities V1 at (x_n, t_n), a predicted x* = x_n + dt u1 (kept
@@ -140,6 +153,9 @@ def advance_implicit(
     mean of the two stages' powers, and for each contact that slid in the step (or was opened,
     or capped by the Coulomb limit at the end of the step) its tangential work minus the
     change of its stretch energy.
+
+    ``recall`` (:data:`RECALL_FIELDS`) and ``slot_base``: the period recall of the trapezoidal
+    stepper and the slot of this interval's first step (-1: none; see :func:`recall_guess`).
     """
     heun = heun_workspace(pos.shape[0], plist[kl.PL_STRETCH].shape[0])
     dt_max = control[C_DT_MAX]
@@ -159,6 +175,7 @@ def advance_implicit(
     # overdamped scheme
     ramp = inertial and dt_target < dt_max
     vel_old = solver[kl.SV_VEL_OLD]
+    step_in_interval = 0
     while t < t_end:
         if inertial:
             vel_old[:] = vel
@@ -172,9 +189,14 @@ def advance_implicit(
             # the first stage's solve set the step; the trapezoid starts from the state's V_n
             vel[:] = vel_old
         t_new = t_end if last else t + dt
+        slot = -1
+        if slot_base >= 0 and step_in_interval < RECALL_STEPS_PER_SAMPLE and not inertial:
+            slot = slot_base + step_in_interval
         status = heun_step(
-            (t, t_new, dt), m, pos, vel, model, shear, control, plist, solver, tally, heun
-        )
+            (t, t_new, dt), m, pos, vel, model, shear, control, plist, solver, tally, heun,
+            recall, slot,
+        )  # fmt: skip
+        step_in_interval += 1
         if status != kf.STATUS_OK:
             return status, dt
         _count_step(tally[kl.T_STATS], dt)
@@ -264,11 +286,14 @@ def allowed_step(solver, m, pairs, vel, pos, box, gdot, tol, h_inner):
 
 
 @nb.njit(cache=True)
-def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, heun):
+def heun_step(
+    times, m, pos, vel, model, shear, control, plist, solver, tally, heun, recall, slot
+):
     """The rest of a Heun step whose first stage :func:`fit_step` solved: predictor,
     corrector stage at (x*, t_new), the energy trapezoid, the averaged stretches and the
-    position update. ``times`` = (t, t_new, dt); ``m`` the first stage's active pairs.
-    Returns a status."""
+    position update. ``times`` = (t, t_new, dt); ``m`` the first stage's active pairs;
+    ``recall``, ``slot``: the trapezoidal stepper's period recall and this step's slot in it
+    (-1: none). Returns a status."""
     t, t_new, dt = times
     pairs = plist[kl.PL_PAIRS]
     energy = tally[kl.T_ENERGY]
@@ -281,18 +306,29 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
     # corrector: the same step from the predicted state
     pos_pred = heun[H_POS_PRED]
     vel_pred = heun[H_VEL_PRED]
+    symmetric = control[C_FP_TOL] > 0.0
+    half = 0.5 * model[kl.M_PARAMS][kf.P_BOX]
+    gaps = heun[H_GAP_PRED]
+    if (
+        symmetric
+        and slot >= 0
+        and tally[kl.T_DIAG][kf.D_N_CONTACTS] == 0
+        and recall_guess(times, pos, recall, slot, shear, half, pos_pred, vel_pred)
+    ):
+        gaps = heun[H_NO_OVERRIDE]  # the guess is a position, not a first-order estimate
     status, m2 = solve_stage(
-        pos_pred, vel_pred, t_new, dt, model, shear, control, plist, solver, tally,
-        heun[H_GAP_PRED], False,
-    )  # fmt: skip
+        pos_pred, vel_pred, t_new, dt, model, shear, control, plist, solver, tally, gaps, False
+    )
     if status != kf.STATUS_OK:
         return status
-    if control[C_FP_TOL] > 0.0:
+    if symmetric:
         status, m2 = trapezoidal_iteration(
             times, m2, pos, vel, model, shear, control, plist, solver, tally, heun
         )
         if status != kf.STATUS_OK:
             return status
+        if slot >= 0:
+            remember_step(times, pos, pos_pred, vel_pred, recall, slot, shear, half)
     inertial = kin.is_inertial(solver)
     if inertial:
         kin.add_inertial_force(
@@ -503,6 +539,54 @@ def flow_increment(i, dt, dgamma, gdot, gdot_new, pos, vel, pos_stage, vel_stage
         )
     )
     return affine, non_affine
+
+
+@nb.njit(cache=True)
+def recall_guess(times, pos, recall, slot, shear, half, pos_pred, vel_pred):
+    """The corrector's start from the same step of the last period: in a near-periodic
+    state the trapezoidal end point and velocities repeat to within the period's drift, so
+    the iteration starts there, not at Euler's x_n + dt u1 (an O(dt^2) guess), and its
+    solves start from near-converged velocities. Writes the guess into ``pos_pred`` and
+    ``vel_pred`` and returns True if ``slot`` holds this step (the same dt); else leaves
+    them and returns False. ``times`` = (t, t_new, dt); ``half`` = L / 2."""
+    t, t_new, dt = times
+    stored = recall[R_DT][slot]
+    if abs(stored - dt) > RECALL_DT_MATCH * dt:
+        return False
+    step = recall[R_STEP][slot]
+    velocity = recall[R_VELOCITY][slot]
+    dgamma = box_strain(t_new, shear) - box_strain(t, shear)
+    gdot_new = shear_rate(t_new, shear)
+    for i in range(pos.shape[0]):
+        y_end = pos[i, 1] + step[i, 1]
+        pos_pred[i, 0] = pos[i, 0] + affine_advection(dgamma, pos[i, 1], y_end, half) + step[i, 0]
+        pos_pred[i, 1] = y_end
+        pos_pred[i, 2] = pos[i, 2] + step[i, 2]
+        for c in range(6):
+            vel_pred[i, c] = velocity[i, c]
+        vel_pred[i, 0] += gdot_new * (y_end - half)
+    return True
+
+
+@nb.njit(cache=True)
+def remember_step(times, pos, pos_end, vel_end, recall, slot, shear, half):
+    """Store a converged trapezoidal step in ``slot`` of the period recall (the inverse of
+    :func:`recall_guess`): its dt, the non-affine increment from ``pos`` to ``pos_end`` and
+    the velocities ``vel_end`` less the affine flow at the end point."""
+    t, t_new, dt = times
+    step = recall[R_STEP][slot]
+    velocity = recall[R_VELOCITY][slot]
+    dgamma = box_strain(t_new, shear) - box_strain(t, shear)
+    gdot_new = shear_rate(t_new, shear)
+    for i in range(pos.shape[0]):
+        affine = affine_advection(dgamma, pos[i, 1], pos_end[i, 1], half)
+        step[i, 0] = pos_end[i, 0] - pos[i, 0] - affine
+        step[i, 1] = pos_end[i, 1] - pos[i, 1]
+        step[i, 2] = pos_end[i, 2] - pos[i, 2]
+        for c in range(6):
+            velocity[i, c] = vel_end[i, c]
+        velocity[i, 0] -= gdot_new * (pos_end[i, 1] - half)
+    recall[R_DT][slot] = dt
 
 
 @nb.njit(cache=True)

@@ -28,6 +28,8 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 # iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
 # (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth,
 # C_FP_STALL the extra solves without progress after which it gives up (0 = never).
+# C_PC_REFRESH: 1 to refactor the preconditioner at every solve of a stage with contacts,
+# 0 once per step only.
 # C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI. C_PREDICT_SLIDES:
 # 1 to start each stage's active set with the contacts that slide at the warm start.
 (
@@ -42,8 +44,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
     C_PRECONDITIONER,
     C_PREDICT_SLIDES,
     C_FP_STALL,
-) = range(11)
-N_CONTROL = 11
+    C_PC_REFRESH,
+) = range(12)
+N_CONTROL = 12
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
@@ -98,7 +101,7 @@ def solve_stage(
     # active-set sweeps switch them on and off: a factor from another stage or sweep then
     # costs more CG iterations than a fresh one (docs/integrators.md, "Contact-rich steps").
     # Contact-free solves keep the first stage's factor.
-    touching = tally[kl.T_DIAG][kf.D_N_CONTACTS] > 0
+    touching = control[C_PC_REFRESH] != 0.0 and tally[kl.T_DIAG][kf.D_N_CONTACTS] > 0
     if predicted:
         ka.predict_slides(act, act_k, m, pairs, radius, vel, stretch, dt, params)
     for sweep in range(MAX_SWEEPS):

@@ -184,12 +184,24 @@ properties:
         type: string
         enum: [incomplete_cholesky, block_jacobi]
         description: >
-          Preconditioner of the conjugate-gradient solve, refactored once per step:
+          Preconditioner of the conjugate-gradient solve (refactored as preconditioner_refresh
+          says):
           incomplete_cholesky = block incomplete Cholesky over the pair pattern (6x6 blocks;
           falls back to block_jacobi for a step where it breaks down); block_jacobi = the 6x6
           diagonal blocks only. Both solve to cg_tolerance; they differ in cost
           (benchmarks/linear_solvers.py, docs/integrators.md).
         default: incomplete_cholesky
+      preconditioner_refresh:
+        type: string
+        enum: [contact_solves, step]
+        description: >
+          implicit: when the preconditioner is refactored. step = once per step, at its first
+          stage; contact_solves = also at every further solve of a stage with contacts, whose
+          springs (dt k_n, dt k_t) are the stiffest terms of the matrix and are switched on and
+          off by the active-set sweeps. Measured on contact-rich states: 2.3 times less CPU at
+          N = 500 with 230 contacts, 1.7 times at N = 100 with 5 (docs/integrators.md).
+          Contact-free solves are the same either way.
+        default: contact_solves
       predict_slides:
         type: boolean
         description: >
@@ -231,6 +243,15 @@ properties:
           trapezoidal: earlier iterates combined by Anderson acceleration of the corrector
           iteration (0 = plain fixed-point iteration).
         default: 3
+      recall_period:
+        type: boolean
+        description: >
+          trapezoidal, oscillatory: start the corrector iteration of each contact-free step
+          from the same step of the last simulated period (its end point and velocities),
+          which a near-periodic state repeats to within its drift, instead of the Euler
+          predictor. Fewer and cheaper solves to the same fixed point: the result changes
+          only within fp_tolerance and cg_tolerance (docs/integrators.md).
+        default: true
       fp_stall_iterations:
         type: integer
         minimum: 0
