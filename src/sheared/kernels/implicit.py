@@ -286,9 +286,7 @@ def allowed_step(solver, m, pairs, vel, pos, box, gdot, tol, h_inner):
 
 
 @nb.njit(cache=True)
-def heun_step(
-    times, m, pos, vel, model, shear, control, plist, solver, tally, heun, recall, slot
-):
+def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, heun, recall, slot):
     """The rest of a Heun step whose first stage :func:`fit_step` solved: predictor,
     corrector stage at (x*, t_new), the energy trapezoid, the averaged stretches and the
     position update. ``times`` = (t, t_new, dt); ``m`` the first stage's active pairs;
