@@ -123,7 +123,8 @@ BENCHMARKS = {
     "contact_thresholds": Benchmark(("json", "pdf", "png"), 30, 4000, ("inertia_onset.json",)),
     # issue #13 experiment 4: pre-sheared against fresh starts, 100 periods each
     "pre_shear": Benchmark(("json",), 120, 4000, ()),
-    # ~25 CPU minutes: brute force over 200-300 periods beside period skipping
+    # ~4 CPU minutes (25 before the period recall): brute force over 200-300 periods beside
+    # period skipping
     "long_runs": Benchmark(("json", "pdf", "png"), 120, 4000, ()),
     # ~35 CPU minutes: onset runs that stop at their first contact (issue 13, experiments 1-2)
     "run_length": Benchmark(("json",), 120, 2000, ()),
