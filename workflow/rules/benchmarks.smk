@@ -1,8 +1,9 @@
 # Integrator benchmarks (not part of `all`): `snakemake --cores 1 benchmarks`.
 import os
 
-# Each runs on one thread: timings compare integrators measured in the same job. The benchmarks
-# are listed once, in BENCHMARKS (common.smk).
+# Each runs on one thread (numba's), but for `threads`, which measures threads: timings compare
+# integrators measured in the same job. The benchmarks are listed once, in BENCHMARKS
+# (common.smk).
 
 # Shared by the four rules below, which differ only in the files their scripts write.
 BENCHMARK_RULE = dict(
@@ -10,7 +11,8 @@ BENCHMARK_RULE = dict(
     benchmark=f"{RESULTS}/benchmarks/rules/benchmark_{{name}}.tsv",
     mem_mb=lambda wc: BENCHMARKS[wc.name].mem_mb,
     runtime=lambda wc: BENCHMARKS[wc.name].runtime,
-    shell="SHEARED_BENCHMARK_DIR={params.outdir:q} NUMBA_NUM_THREADS=1 "
+    threads=lambda wc: BENCHMARKS[wc.name].threads,
+    shell="SHEARED_BENCHMARK_DIR={params.outdir:q} NUMBA_NUM_THREADS={threads} "
     "python {input.script:q} > {log:q} 2>&1",
 )
 
@@ -28,7 +30,7 @@ rule benchmark_summary:
         BENCHMARK_RULE["benchmark"]
     params:
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
-    threads: 1
+    threads: BENCHMARK_RULE["threads"]
     resources:
         mem_mb=BENCHMARK_RULE["mem_mb"],
         runtime=BENCHMARK_RULE["runtime"],
@@ -53,7 +55,7 @@ rule benchmark_integrator:
         BENCHMARK_RULE["benchmark"]
     params:
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
-    threads: 1
+    threads: BENCHMARK_RULE["threads"]
     resources:
         mem_mb=BENCHMARK_RULE["mem_mb"],
         runtime=BENCHMARK_RULE["runtime"],
@@ -76,7 +78,7 @@ rule benchmark_dataset:
         BENCHMARK_RULE["benchmark"]
     params:
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
-    threads: 1
+    threads: BENCHMARK_RULE["threads"]
     resources:
         mem_mb=BENCHMARK_RULE["mem_mb"],
         runtime=BENCHMARK_RULE["runtime"],
@@ -101,7 +103,7 @@ rule benchmark_summary_figure:
         BENCHMARK_RULE["benchmark"]
     params:
         outdir=lambda wildcards, output: os.path.dirname(output[0]),
-    threads: 1
+    threads: BENCHMARK_RULE["threads"]
     resources:
         mem_mb=BENCHMARK_RULE["mem_mb"],
         runtime=BENCHMARK_RULE["runtime"],

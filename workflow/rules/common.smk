@@ -95,12 +95,12 @@ def figure_code(name):
 
 
 # Benchmarks (workflow/rules/benchmarks.smk).
-Benchmark = namedtuple("Benchmark", "writes runtime mem_mb needs")
+Benchmark = namedtuple("Benchmark", "writes runtime mem_mb needs threads", defaults=(1,))
 BENCHMARKS_DIR = f"{RESULTS}/benchmarks"
 BENCHMARK_SCRIPTS = Path(workflow.basedir) / "benchmarks"
 # Every benchmark, once: the script benchmarks/<name>.py, the kinds of file it writes
-# (<name>.<ext> in results/benchmarks/), its runtime (minutes), memory (MB) and the other
-# benchmarks' results it reads.
+# (<name>.<ext> in results/benchmarks/), its runtime (minutes), memory (MB), the other
+# benchmarks' results it reads and its threads (numba's, default 1).
 BENCHMARKS = {
     "engine": Benchmark(("json",), 30, 2000, ()),
     "steady_physics": Benchmark(("json",), 60, 2000, ()),
@@ -131,6 +131,8 @@ BENCHMARKS = {
     # issue 13: the measured cost of workflow/configs/authors.yaml (its onset ladder in full,
     # ~40 CPU minutes; the sweeps' cost per period in contact-free and contact-rich states)
     "workflow_cost": Benchmark(("json",), 180, 4000, ()),
+    # issue 15: the CG product on numba's threads, at 1 and 2 threads (a few minutes)
+    "threads": Benchmark(("json",), 30, 4000, (), 2),
 }
 
 

@@ -89,44 +89,77 @@ def pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
     return fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz
 
 
+@nb.njit(cache=True, inline="always")
+def _add_drag_rows(x, radius, mass_dt, i, y):
+    """y[i] = (M/dt + R_S)_ii x[i]: the diagonal part of one sphere's rows."""
+    ct = law.translational_drag(radius[i]) + mass_dt[i, 0]
+    cr = law.rotational_drag(radius[i]) + mass_dt[i, 1]
+    y[i, 0] = ct * x[i, 0]
+    y[i, 1] = ct * x[i, 1]
+    y[i, 2] = ct * x[i, 2]
+    y[i, 3] = cr * x[i, 3]
+    y[i, 4] = cr * x[i, 4]
+    y[i, 5] = cr * x[i, 5]
+
+
+@nb.njit(cache=True, inline="always")
+def _add_pair_rows(x, radius, act_k, act, pairs, p, y):
+    """y += the rows of active pair ``p`` (R_L + dt K_C) applied to x."""
+    k = act_k[p]
+    i = pairs[0, k]
+    j = pairs[1, k]
+    fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz = pair_response(
+        act[p],
+        radius[i],
+        radius[j],
+        x[i, 0] - x[j, 0],
+        x[i, 1] - x[j, 1],
+        x[i, 2] - x[j, 2],
+        x[i, 3],
+        x[i, 4],
+        x[i, 5],
+        x[j, 3],
+        x[j, 4],
+        x[j, 5],
+    )
+    law.add_pair_force(y, j, i, fx, fy, fz)  # y = -F: minus the force on i
+    y[i, 3] -= tix
+    y[i, 4] -= tiy
+    y[i, 5] -= tiz
+    y[j, 3] -= tjx
+    y[j, 4] -= tjy
+    y[j, 5] -= tjz
+
+
 @nb.njit(cache=True)
 def apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, y):
     """y = (M/dt + R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
-    n = x.shape[0]
-    for i in range(n):
-        ct = law.translational_drag(radius[i]) + mass_dt[i, 0]
-        cr = law.rotational_drag(radius[i]) + mass_dt[i, 1]
-        y[i, 0] = ct * x[i, 0]
-        y[i, 1] = ct * x[i, 1]
-        y[i, 2] = ct * x[i, 2]
-        y[i, 3] = cr * x[i, 3]
-        y[i, 4] = cr * x[i, 4]
-        y[i, 5] = cr * x[i, 5]
+    for i in range(x.shape[0]):
+        _add_drag_rows(x, radius, mass_dt, i, y)
     for p in range(m):
-        k = act_k[p]
-        i = pairs[0, k]
-        j = pairs[1, k]
-        fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz = pair_response(
-            act[p],
-            radius[i],
-            radius[j],
-            x[i, 0] - x[j, 0],
-            x[i, 1] - x[j, 1],
-            x[i, 2] - x[j, 2],
-            x[i, 3],
-            x[i, 4],
-            x[i, 5],
-            x[j, 3],
-            x[j, 4],
-            x[j, 5],
-        )
-        law.add_pair_force(y, j, i, fx, fy, fz)  # y = -F: minus the force on i
-        y[i, 3] -= tix
-        y[i, 4] -= tiy
-        y[i, 5] -= tiz
-        y[j, 3] -= tjx
-        y[j, 4] -= tjy
-        y[j, 5] -= tjz
+        _add_pair_rows(x, radius, act_k, act, pairs, p, y)
+
+
+@nb.njit(cache=True, parallel=True)
+def apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial):
+    """:func:`apply_resistance` on numba's threads (``prange``).
+
+    The active pairs are cut into ``partial.shape[0]`` contiguous chunks, one per thread,
+    each summed into its own (N, 6) slice of ``partial`` (pairs share spheres, so a common
+    output would race); a second parallel pass adds the drag rows and the slices. The sum
+    runs in a different order from the serial kernel, so the two agree to rounding only.
+    """
+    chunks = partial.shape[0]
+    for c in nb.prange(chunks):
+        part = partial[c]
+        part[:] = 0.0
+        for p in range(c * m // chunks, (c + 1) * m // chunks):
+            _add_pair_rows(x, radius, act_k, act, pairs, p, part)
+    for i in nb.prange(x.shape[0]):
+        _add_drag_rows(x, radius, mass_dt, i, y)
+        for c in range(chunks):
+            for col in range(6):
+                y[i, col] += partial[c, i, col]
 
 
 @nb.njit(cache=True)
@@ -467,19 +500,26 @@ def solve_velocities(
     definite preconditioner keeps CG exact, and within one step the matrix changes too
     little for a fresh factorisation to pay off); otherwise the kind to build
     (PC_BLOCK_JACOBI + 1 or PC_INCOMPLETE_CHOLESKY + 1). ``work`` (4, N, 6) holds
-    the CG vectors; on return work[0] is the residual b - A x.
+    the CG vectors; on return work[0] is the residual b - A x. A ``work`` of shape
+    (4 + T, N, 6) with T > 0 runs the matrix-vector products on numba's threads, T chunks of
+    pairs summed in work[4:] (:func:`apply_resistance_threaded`).
     Returns (iterations, relative residual); iterations = -1 if not converged.
     """
     r = work[0]
     z = work[1]
     p = work[2]
     q = work[3]
+    partial = work[4:]
+    threaded = partial.shape[0] > 0
     if refactor > 0 and (
         factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, refactor - 1) < 0
     ):
         return -1, np.inf
     n = b.shape[0]
-    apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
+    if threaded:
+        apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, q, partial)
+    else:
+        apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
     b2 = 0.0
     r2 = 0.0
     for i in range(n):
@@ -503,7 +543,10 @@ def solve_velocities(
     while res > tol:
         if it >= maxiter:
             return -1, res
-        apply_resistance(p, radius, mass_dt, act_k, act, m, pairs, q)
+        if threaded:
+            apply_resistance_threaded(p, radius, mass_dt, act_k, act, m, pairs, q, partial)
+        else:
+            apply_resistance(p, radius, mass_dt, act_k, act, m, pairs, q)
         pq = 0.0
         for i in range(n):
             for c in range(6):

@@ -1,0 +1,201 @@
+"""Threads inside one run (issue 15's last lever): the CG matrix-vector product on numba's threads.
+
+For each N, a random phi = 0.40 packing (seed 1) at the creep-free long-run settings
+(trapezoidal, 50 steps per period, CG 1e-9, lubrication taper 0.02, Sr = inf) is sheared for
+``--settle-periods`` periods; then, from that state,
+
+* the matrix-vector product alone: ``apply_resistance`` (serial) against
+  ``apply_resistance_threaded`` at 1 and 2 threads, best of ``--repeat``, wall seconds;
+* whole periods, each variant in turn for ``--periods`` periods (the state is periodic at
+  Sr = inf, so consecutive periods cost the same): serial, threaded at 1 thread, threaded at
+  2 threads; wall and CPU seconds per period, CG iterations.
+
+The serial part that no thread shares (the incomplete-Cholesky triangular solves, the pair
+search, the right-hand side, the corrector's bookkeeping) bounds the speedup of a period:
+``matvec_share`` is the fraction of a serial period spent in products (CG iterations plus
+one product per solve, times the product's time), and ``amdahl_bound`` the period speedup
+that 2 threads could give if only the products ran on them. ``component_wall_s_per_call``
+times the other kernels of a step once each (pair collection with the resistance functions,
+right-hand side, incomplete-Cholesky factorisation, one preconditioner application), serial,
+against ``serial_wall_s_per_step``: where a step's time goes now.
+
+Usage: python benchmarks/threads.py [--sizes 500 2000 8000] [--periods 2] [--name threads]
+(numba must be allowed 2 threads: do not set NUMBA_NUM_THREADS=1 for this one.)
+Writes results/benchmarks/<name>.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numba
+import numpy as np
+from _common import warm_up, write_result
+from scaling import run_config
+
+from sheared.kernels import forces as kf
+from sheared.kernels import layout as kl
+from sheared.kernels import protocol as kp
+from sheared.kernels.active_set import collect_pairs
+from sheared.kernels.solver import (
+    PC_INCOMPLETE_CHOLESKY,
+    _precondition,
+    apply_resistance,
+    apply_resistance_threaded,
+    build_rhs,
+    factor_preconditioner,
+)
+from sheared.simulation import (
+    Schedule,
+    Setup,
+    State,
+    Stepper,
+    code_parameters,
+    initial_packing,
+    load_run_config,
+)
+
+SAMPLES_PER_PERIOD = 50
+
+
+def best_wall(fn, arguments: tuple, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn(*arguments)
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def periods(stepper: Stepper, first_sample: int, count: int) -> tuple[float, float, int, int]:
+    """Run ``count`` periods from sample ``first_sample``: (wall s, CPU s, CG iterations,
+    steps)."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    cg = steps = 0
+    diag = kf.new_diagnostics()
+    for k in range(first_sample + 1, first_sample + 1 + count * SAMPLES_PER_PERIOD):
+        taken, iterations, _dt = stepper.advance(k, diag)
+        steps += taken
+        cg += iterations
+    return time.perf_counter() - wall, time.process_time() - cpu, cg, steps
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[500, 2000, 8000])
+    parser.add_argument("--settle-periods", type=int, default=3)
+    parser.add_argument("--periods", type=int, default=2)
+    parser.add_argument("--repeat", type=int, default=200)
+    parser.add_argument("--name", default="threads")
+    args = parser.parse_args()
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        parser.error("numba is limited to one thread (NUMBA_NUM_THREADS): unset it")
+    warm_up()
+    cases = []
+    for n in args.sizes:
+        run = load_run_config(run_config(n, float("inf"), "incomplete_cholesky", True))
+        params = code_parameters(run)
+        schedule = Schedule(run, params)
+        setup = Setup(initial_packing(run), params, run)
+        state = State(initial_packing(run), setup.capacity, schedule.recall_slots)
+        stepper = Stepper(setup, state, schedule)
+        stepper.initialise()
+        numba.set_num_threads(1)
+        sample = 0
+        _ = periods(stepper, sample, args.settle_periods)
+        sample += args.settle_periods * SAMPLES_PER_PERIOD
+        solver = list(stepper.solver)
+        serial_work = solver[kl.SV_WORK]
+        act_k, act = solver[kl.SV_ACT_K], solver[kl.SV_ACT]
+        shift, u_shift = kp.lees_edwards_shift(schedule.time(sample), setup.box, setup.shear)
+        no_override = np.full(state.stretch.shape[0], np.inf)
+        m = collect_pairs(
+            state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, no_override,
+            stepper.tally(kf.new_diagnostics()),
+        )  # fmt: skip
+        x = np.random.default_rng(0).normal(size=(n, 6))
+        y_serial = np.zeros_like(x)
+        y_threaded = np.zeros_like(x)
+        mass_dt = solver[kl.SV_MASS_DT]
+        system = (x, setup.radius, mass_dt, act_k, act, m, state.pairs)
+        partial = {t: np.zeros((t, n, 6)) for t in (1, 2)}
+        matvec = {}
+        matvec["serial"] = best_wall(apply_resistance, (*system, y_serial), args.repeat)
+        for t in (1, 2):
+            numba.set_num_threads(t)
+            apply_resistance_threaded(*system, y_threaded, partial[t])
+            matvec[f"threaded_{t}"] = best_wall(
+                apply_resistance_threaded, (*system, y_threaded, partial[t]), args.repeat
+            )
+        agreement = float(np.abs(y_threaded - y_serial).max() / np.abs(y_serial).max())
+        numba.set_num_threads(1)
+        precond = solver[kl.SV_PRECOND]
+        rhs = np.zeros_like(x)
+        tally = stepper.tally(kf.new_diagnostics())
+        collect = (state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver)
+        parts = {
+            "collect_pairs": (collect_pairs, (*collect, no_override, tally)),
+            "build_rhs": (
+                build_rhs,
+                (state.pos, setup.radius, setup.box, 1.0, act_k, act, m, state.pairs, rhs),
+            ),
+            "factor_incomplete_cholesky": (
+                factor_preconditioner,
+                (*system[1:], precond, PC_INCOMPLETE_CHOLESKY),
+            ),
+            "apply_preconditioner": (_precondition, (precond, x, y_serial)),
+            "matvec": (apply_resistance, (*system, y_serial)),
+        }
+        components = {name: best_wall(fn, a, args.repeat) for name, (fn, a) in parts.items()}
+        record = {
+            "N": n,
+            "active_pairs": m,
+            "matvec_wall_s": matvec,
+            "matvec_agreement": agreement,
+            "component_wall_s_per_call": components,
+        }
+        variants = {"serial": (1, serial_work), "threaded_1": (1, np.zeros((5, n, 6)))}
+        variants["threaded_2"] = (2, np.zeros((6, n, 6)))
+        for name, (threads, work) in variants.items():
+            numba.set_num_threads(threads)
+            solver[kl.SV_WORK] = work
+            stepper.solver = tuple(solver)
+            wall, cpu, cg, steps = periods(stepper, sample, args.periods)
+            sample += args.periods * SAMPLES_PER_PERIOD
+            record[name] = {
+                "wall_s_per_period": wall / args.periods,
+                "cpu_s_per_period": cpu / args.periods,
+                "cg_iterations_per_period": cg / args.periods,
+                "steps_per_period": steps / args.periods,
+            }
+            print(n, name, record[name], flush=True)
+        serial = record["serial"]
+        # one product per CG iteration and one per solve (the initial residual); a step of
+        # the trapezoidal stepper makes at least one solve, so `steps` undercounts solves
+        products = serial["cg_iterations_per_period"] + serial["steps_per_period"]
+        share = products * matvec["serial"] / serial["wall_s_per_period"]
+        gain = matvec["serial"] / matvec["threaded_2"]
+        record["matvec_share"] = share
+        record["matvec_speedup_2_threads"] = gain
+        record["amdahl_bound"] = 1.0 / (1.0 - share + share / gain)
+        record["period_speedup_2_threads"] = (
+            serial["wall_s_per_period"] / record["threaded_2"]["wall_s_per_period"]
+        )
+        record["serial_wall_s_per_step"] = serial["wall_s_per_period"] / serial["steps_per_period"]
+        print(n, {k: v for k, v in record.items() if not isinstance(v, dict)}, flush=True)
+        cases.append(record)
+    write_result(
+        args.name,
+        {
+            "settings": "phi 0.4 random packing seed 1, Sr inf, trapezoidal 50/period, CG 1e-9,"
+            " taper 0.02",
+            "settle_periods": args.settle_periods,
+            "periods": args.periods,
+            "cases": cases,
+        },
+    )
+
+
+if __name__ == "__main__":
+    main()
