@@ -15,9 +15,10 @@ trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubri
 * at Sr = 100, the fast method over the span at several tolerances: cost against error (figure);
 * ``--active Sr:lead``: the cost where contacts exist (no period can be skipped): from the
   state after ``lead`` periods (past the onset), ``--active-window`` periods of brute force,
-  of the fast method, of the paper settings and of brute force with the previous stop's
-  numerics (``BEFORE``: no contact-solve preconditioner refresh, no stall stop, no period
-  recall), with eta' of the last two compared;
+  of the fast method, of the paper settings, of brute force with the other treatment of
+  contact steps (``fp_contact_steps``) and (unless ``--no-before``) of brute force with the
+  previous stop's numerics (``BEFORE``: no contact-solve preconditioner refresh, no stall
+  stop, no period recall), with eta' of each against brute force;
 * for reference, ``--paper-span`` periods at workflow/configs/paper.yaml's numerics (Heun,
   0.16% strain per step, CG 1e-7), the brute force the issue measured at 0.64 s per period.
 
@@ -104,12 +105,21 @@ def paper_cpu_per_period(sr, periods: int, phi: float, seed_file: str | None = N
     return cpu / periods
 
 
-def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict:
+def other_contact_steps() -> str:
+    """The fp_contact_steps value that is not the package default."""
+    default = trapezoidal_integrator(None)["fp_contact_steps"]
+    return "iterate" if default == "heun" else "heun"
+
+
+def active_state(
+    sr, lead: int, window: int, phi: float, skipping: dict, before: bool = True
+) -> dict:
     """Cost where contacts exist and periods cannot be skipped: the fast method runs ``lead``
     periods from the authors' seed (past the onset at this Sr), and from its last stroboscopic
     state (written as a seed file; contact stretches start afresh) brute force, the fast
-    method, the paper settings and brute force with the previous stop's numerics
-    (:data:`BEFORE`) each run ``window`` periods, timed."""
+    method, the paper settings, brute force with the other fp_contact_steps
+    (:func:`other_contact_steps`) and, with ``before``, brute force with the previous stop's
+    numerics (:data:`BEFORE`) each run ``window`` periods, timed."""
     import tempfile
 
     from sheared.packing import Packing, read_seed_file, write_seed_file
@@ -123,11 +133,13 @@ def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict
         brute = run_case(sr, window, None, phi, str(state))
         fast = run_case(sr, window, skipping, phi, str(state))
         paper = paper_cpu_per_period(sr, window, phi, str(state))
-        before = run_case(sr, window, None, phi, str(state), BEFORE)
+        other = other_contact_steps()
+        alternative = run_case(sr, window, None, phi, str(state), {"fp_contact_steps": other})
+        previous = run_case(sr, window, None, phi, str(state), BEFORE) if before else None
     batches = max(2, min(5, window // 2))
     eta_brute, eta_brute_se = batch_mean(brute["eta_prime"], batches)
-    eta_before, eta_before_se = batch_mean(before["eta_prime"], batches)
-    return {
+    eta_other, eta_other_se = batch_mean(alternative["eta_prime"], batches)
+    record = {
         "Sr": sr,
         "phi": phi,
         "lead_periods": lead,
@@ -144,15 +156,34 @@ def active_state(sr, lead: int, window: int, phi: float, skipping: dict) -> dict
         "speedup_fast_vs_brute": brute["cpu_s"] / fast["cpu_s"],
         "speedup_fast_vs_paper_settings": paper * window / fast["cpu_s"],
         "cg_iterations_per_period_brute": brute["cg_per_simulated_period"],
-        "contacts_per_sample_before": before["contacts_per_sample"],
-        "cpu_s_per_period_before": before["cpu_s"] / window,
-        "cg_iterations_per_period_before": before["cg_per_simulated_period"],
-        "speedup_brute_vs_before": before["cpu_s"] / brute["cpu_s"],
         "eta_prime_mean_brute": eta_brute,
-        "eta_prime_mean_before": eta_before,
-        "eta_prime_diff_in_se": (eta_brute - eta_before) / math.hypot(eta_brute_se, eta_before_se),
-        "f_a_mean_before": float(np.nanmean(before["f_a"])),
+        "eta_prime_se_brute": eta_brute_se,
+        "f_a_mean_brute": float(np.nanmean(brute["f_a"])),
+        "contact_steps_brute": trapezoidal_integrator(None)["fp_contact_steps"],
+        "contact_steps_other": other,
+        "cpu_s_per_period_other_contact_steps": alternative["cpu_s"] / window,
+        "cg_iterations_per_period_other_contact_steps": alternative["cg_per_simulated_period"],
+        "eta_prime_mean_other_contact_steps": eta_other,
+        "eta_prime_other_contact_steps_diff_in_se": (eta_brute - eta_other)
+        / math.hypot(eta_brute_se, eta_other_se),
+        "f_a_mean_other_contact_steps": float(np.nanmean(alternative["f_a"])),
+        "contacts_per_sample_other_contact_steps": alternative["contacts_per_sample"],
     }
+    if previous is not None:
+        eta_before, eta_before_se = batch_mean(previous["eta_prime"], batches)
+        record.update(
+            {
+                "contacts_per_sample_before": previous["contacts_per_sample"],
+                "cpu_s_per_period_before": previous["cpu_s"] / window,
+                "cg_iterations_per_period_before": previous["cg_per_simulated_period"],
+                "speedup_brute_vs_before": previous["cpu_s"] / brute["cpu_s"],
+                "eta_prime_mean_before": eta_before,
+                "eta_prime_diff_in_se": (eta_brute - eta_before)
+                / math.hypot(eta_brute_se, eta_before_se),
+                "f_a_mean_before": float(np.nanmean(previous["f_a"])),
+            }
+        )
+    return record
 
 
 def run_case(
@@ -299,6 +330,12 @@ def main() -> None:
     )
     parser.add_argument("--active-window", type=int, default=10, help="periods timed per method")
     parser.add_argument(
+        "--no-before",
+        action="store_true",
+        help="active states: leave out the previous numerics (BEFORE; 98 s per period in the "
+        "contact-rich Sr = 0.03 state)",
+    )
+    parser.add_argument(
         "--figure-only", action="store_true", help="redraw the figure from long_runs.json"
     )
     args = parser.parse_args()
@@ -409,7 +446,11 @@ def main() -> None:
     for spec in filter(None, args.active.split(",")):
         sr_s, lead_s = spec.split(":")
         sr = "inf" if sr_s == "inf" else float(sr_s)
-        active.append(active_state(sr, int(lead_s), args.active_window, args.phi, skipping))
+        active.append(
+            active_state(
+                sr, int(lead_s), args.active_window, args.phi, skipping, not args.no_before
+            )
+        )
         print(active[-1], flush=True)
     payload = {
         "description": __doc__.splitlines()[0],

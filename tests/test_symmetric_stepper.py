@@ -93,10 +93,11 @@ def test_trapezoidal_period_map_is_the_identity_in_a_reversible_state(tmp_path, 
 CONTACT_RICH = Path(__file__).parent / "fixtures" / "states" / "contact_rich_phi0.4_N100.dat"
 
 
-def contact_rich_period(tmp_path, stall):
+def contact_rich_period(tmp_path, stall, contact_steps="iterate"):
     """One period (Sr = 0.1, mu_c = 0.5) from a state with ~5 frictional contacts, at the
-    creep-free trapezoidal settings and ``fp_stall_iterations`` = ``stall``: (eta', extra
-    corrector solves, largest unconverged position change)."""
+    creep-free trapezoidal settings, ``fp_stall_iterations`` = ``stall`` and
+    ``fp_contact_steps`` = ``contact_steps``: (eta', extra corrector solves, largest
+    unconverged position change)."""
     packing = read_seed_file(CONTACT_RICH)
     samples = 50
     period = 2 * np.pi * 0.05
@@ -117,9 +118,10 @@ def contact_rich_period(tmp_path, stall):
             "dt_max": 1.0001 * period / samples,
             "cg_tolerance": 1e-9,
             "fp_stall_iterations": stall,
+            "fp_contact_steps": contact_steps,
         },
     )
-    out = tmp_path / f"stall{stall}.nc"
+    out = tmp_path / f"stall{stall}_{contact_steps}.nc"
     simulate(config, out)
     with xr.open_dataset(out) as ds:
         assert ds.n_contacts.values.mean() > 2.0
@@ -140,6 +142,19 @@ def test_stalled_corrector_iteration_stops_early_with_the_same_stress(tmp_path):
     assert left_stop > 1e-6
     assert solves_stop < 0.75 * solves_full
     assert eta_stop == pytest.approx(eta_full, rel=1e-3)
+
+
+def test_heun_contact_steps_make_fewer_corrector_solves_with_the_same_stress(tmp_path):
+    """fp_contact_steps: heun leaves a step that starts with a contact at Heun's single
+    corrector. In the contact-rich state most steps start touching, so far fewer extra solves
+    are made (steps that only end in contact still iterate); the stress of the period is the
+    iterated steps' to the accuracy of either second-order step (the iterated ones stall
+    short of their fixed point anyway)."""
+    eta_heun, solves_heun, _ = contact_rich_period(tmp_path, 3, "heun")
+    eta_iter, solves_iter, left_iter = contact_rich_period(tmp_path, 3, "iterate")
+    assert left_iter > 1e-6 and solves_iter > 100
+    assert solves_heun < 0.2 * solves_iter  # measured 48 against 419
+    assert eta_heun == pytest.approx(eta_iter, rel=1e-3)  # measured 2.2e-4
 
 
 def test_period_recall_round_trip_and_re_imaged_sphere():

@@ -329,6 +329,7 @@ class Setup:
             control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]
             control[ks.C_FP_DEPTH] = integrator["fp_anderson_depth"]
             control[ks.C_FP_STALL] = integrator["fp_stall_iterations"]
+            control[ks.C_FP_CONTACT] = float(integrator["fp_contact_steps"] == "heun")
         self.control = control
         self.capacity = max(64, config["limits"]["max_neighbours"] * packing.n_particles // 2)
         #: the kernels' model tuple (layout.MODEL_FIELDS)

@@ -51,6 +51,7 @@ from sheared.kernels.protocol import (
 from sheared.kernels.stage import (
     C_DT_MAX,
     C_DT_MIN,
+    C_FP_CONTACT,
     C_FP_DEPTH,
     C_FP_MAXITER,
     C_FP_STALL,
@@ -307,10 +308,11 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
     symmetric = control[C_FP_TOL] > 0.0
     half = 0.5 * model[kl.M_PARAMS][kf.P_BOX]
     gaps = heun[H_GAP_PRED]
+    touching = tally[kl.T_DIAG][kf.D_N_CONTACTS] > 0
     if (
         symmetric
         and slot >= 0
-        and tally[kl.T_DIAG][kf.D_N_CONTACTS] == 0
+        and not touching
         and recall_guess(times, pos, recall, slot, shear, half, pos_pred, vel_pred)
     ):
         gaps = heun[H_NO_OVERRIDE]  # the guess is a position, not a first-order estimate
@@ -319,7 +321,11 @@ def heun_step(times, m, pos, vel, model, shear, control, plist, solver, tally, h
     )
     if status != kf.STATUS_OK:
         return status
-    if symmetric:
+    # a step that starts in contact is irreversible anyway (friction, the springs' on/off
+    # switch): there the iteration buys no symmetry, and it stalls. A contact only at the
+    # predicted end does not count: Euler's predictor overshoots into contacts that the
+    # converged end point does not make, and Heun's corrector would then push the pair apart
+    if symmetric and not (touching and control[C_FP_CONTACT] != 0.0):
         status, m2 = trapezoidal_iteration(
             times, m2, pos, vel, model, shear, control, plist, solver, tally, heun
         )

@@ -27,7 +27,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 # Indices of the integrator control vector. C_FP_*: the trapezoidal stepper's corrector
 # iteration (implicit.trapezoidal_iteration): C_FP_TOL its stopping position change in a_1
 # (0 = Heun, no iteration), C_FP_MAXITER its most extra solves, C_FP_DEPTH its Anderson depth,
-# C_FP_STALL the extra solves without progress after which it gives up (0 = never).
+# C_FP_STALL the extra solves without progress after which it gives up (0 = never),
+# C_FP_CONTACT 1 to leave steps that start with a contact at Heun's single corrector, 0 to
+# iterate them too.
 # C_PC_REFRESH: 1 to refactor the preconditioner at every solve of a stage with contacts,
 # 0 once per step only.
 # C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI. C_PREDICT_SLIDES:
@@ -45,8 +47,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
     C_PREDICT_SLIDES,
     C_FP_STALL,
     C_PC_REFRESH,
-) = range(12)
-N_CONTROL = 12
+    C_FP_CONTACT,
+) = range(13)
+N_CONTROL = 13
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at

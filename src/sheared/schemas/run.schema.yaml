@@ -263,6 +263,18 @@ properties:
           unconverged (fp_unconverged), as one that reaches fp_max_iterations does
           (docs/integrators.md, "Contact-rich steps").
         default: 3
+      fp_contact_steps:
+        type: string
+        enum: [iterate, heun]
+        description: >
+          trapezoidal: what a step that starts with a contact does. iterate: the corrector
+          iteration, as in every other step; heun: Heun's single corrector, no iteration.
+          Contacts make a step irreversible, so the iteration buys no symmetry there, and
+          with friction it stalls (docs/integrators.md). heun measured 3.7 times cheaper in
+          contact-rich states, with eta', f_a and contacts within their statistical error
+          and as close to a 4-times-finer reference as iterate; contact-free steps, and so
+          the creep and the contact onsets, are the same either way.
+        default: heun
       skin:
         type: number
         exclusiveMinimum: 0.0
