@@ -131,6 +131,8 @@ BENCHMARKS = {
     # issue 13: the measured cost of workflow/configs/authors.yaml (its onset ladder in full,
     # ~40 CPU minutes; the sweeps' cost per period in contact-free and contact-rich states)
     "workflow_cost": Benchmark(("json",), 180, 4000, ()),
+    # issue 15: fp_contact_steps heun against iterate in a contact-rich N = 100 state (~3 min)
+    "contact_steps": Benchmark(("json",), 30, 2000, ()),
     # issue 15: the CG product on numba's threads, at 1 and 2 threads (a few minutes)
     "threads": Benchmark(("json",), 30, 4000, (), 2),
 }
