@@ -133,6 +133,8 @@ BENCHMARKS = {
     "workflow_cost": Benchmark(("json",), 180, 4000, ()),
     # issue 15: fp_contact_steps heun against iterate in a contact-rich N = 100 state (~3 min)
     "contact_steps": Benchmark(("json",), 30, 2000, ()),
+    # issue 15: first-contact periods against steps per period, phi = 0.50 (~25 CPU minutes)
+    "onset_convergence": Benchmark(("json",), 90, 4000, ()),
     # issue 15: the CG product on numba's threads, at 1 and 2 threads (a few minutes)
     "threads": Benchmark(("json",), 30, 4000, (), 2),
 }
