@@ -6,9 +6,10 @@ For each N, a random phi = 0.40 packing (seed 1) at the creep-free long-run sett
 
 * the matrix-vector product alone: ``apply_resistance`` (serial) against
   ``apply_resistance_threaded`` at 1 and 2 threads, best of ``--repeat``, wall seconds;
-* whole periods, each variant in turn for ``--periods`` periods (the state is periodic at
-  Sr = inf, so consecutive periods cost the same): serial, threaded at 1 thread, threaded at
-  2 threads; wall and CPU seconds per period, CG iterations.
+* ``--periods`` whole periods, serial: wall and CPU seconds per period, CG iterations.
+  (Whole periods with the product on 2 threads were measured at git e7c8af2, where
+  solve_velocities could call it: 1.30-1.52 times slower, ``data/simulations/threads.json``.
+  The solver no longer can: kernels/threaded.py says why.)
 
 The serial part that no thread shares (the incomplete-Cholesky triangular solves, the pair
 search, the right-hand side, the corrector's bookkeeping) bounds the speedup of a period:
@@ -42,10 +43,10 @@ from sheared.kernels.solver import (
     PC_INCOMPLETE_CHOLESKY,
     _precondition,
     apply_resistance,
-    apply_resistance_threaded,
     build_rhs,
     factor_preconditioner,
 )
+from sheared.kernels.threaded import apply_resistance_threaded
 from sheared.simulation import (
     Schedule,
     Setup,
@@ -106,7 +107,6 @@ def main() -> None:
         _ = periods(stepper, sample, args.settle_periods)
         sample += args.settle_periods * SAMPLES_PER_PERIOD
         solver = list(stepper.solver)
-        serial_work = solver[kl.SV_WORK]
         act_k, act = solver[kl.SV_ACT_K], solver[kl.SV_ACT]
         shift, u_shift = kp.lees_edwards_shift(schedule.time(sample), setup.box, setup.shear)
         no_override = np.full(state.stretch.shape[0], np.inf)
@@ -155,21 +155,15 @@ def main() -> None:
             "matvec_agreement": agreement,
             "component_wall_s_per_call": components,
         }
-        variants = {"serial": (1, serial_work), "threaded_1": (1, np.zeros((5, n, 6)))}
-        variants["threaded_2"] = (2, np.zeros((6, n, 6)))
-        for name, (threads, work) in variants.items():
-            numba.set_num_threads(threads)
-            solver[kl.SV_WORK] = work
-            stepper.solver = tuple(solver)
-            wall, cpu, cg, steps = periods(stepper, sample, args.periods)
-            sample += args.periods * SAMPLES_PER_PERIOD
-            record[name] = {
-                "wall_s_per_period": wall / args.periods,
-                "cpu_s_per_period": cpu / args.periods,
-                "cg_iterations_per_period": cg / args.periods,
-                "steps_per_period": steps / args.periods,
-            }
-            print(n, name, record[name], flush=True)
+        numba.set_num_threads(1)
+        wall, cpu, cg, steps = periods(stepper, sample, args.periods)
+        record["serial"] = {
+            "wall_s_per_period": wall / args.periods,
+            "cpu_s_per_period": cpu / args.periods,
+            "cg_iterations_per_period": cg / args.periods,
+            "steps_per_period": steps / args.periods,
+        }
+        print(n, record["serial"], flush=True)
         serial = record["serial"]
         # one product per CG iteration and one per solve (the initial residual); a step of
         # the trapezoidal stepper makes at least one solve, so `steps` undercounts solves
@@ -179,9 +173,6 @@ def main() -> None:
         record["matvec_share"] = share
         record["matvec_speedup_2_threads"] = gain
         record["amdahl_bound"] = 1.0 / (1.0 - share + share / gain)
-        record["period_speedup_2_threads"] = (
-            serial["wall_s_per_period"] / record["threaded_2"]["wall_s_per_period"]
-        )
         record["serial_wall_s_per_step"] = serial["wall_s_per_period"] / serial["steps_per_period"]
         print(n, {k: v for k, v in record.items() if not isinstance(v, dict)}, flush=True)
         cases.append(record)

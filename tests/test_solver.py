@@ -17,6 +17,7 @@ from sheared.kernels import active_set as ka
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
 from sheared.kernels import solver as ksv
+from sheared.kernels.threaded import apply_resistance_threaded
 from sheared.packing import Packing, write_seed_file
 
 DT = 2e-3
@@ -169,24 +170,14 @@ def test_a_pivot_that_is_not_positive_definite_is_reported():
     )
 
 
-@pytest.mark.parametrize("chunks", [1, 2, 3])
-def test_threaded_product_and_solve_match_the_serial_ones(tmp_path, chunks):
-    """apply_resistance_threaded (pairs cut into ``chunks``, more chunks than pairs included)
-    is the assembled matrix applied to x, and CG with it (work of 4 + chunks slices) reaches
-    the serial solution."""
+def test_threaded_product_is_the_assembled_matrix(tmp_path):
+    """kernels/threaded.apply_resistance_threaded (pairs cut into 1, 2 or 3 chunks: more
+    chunks than pairs included) is the assembled matrix applied to x, every entry written."""
     system, dense, _ = active_system(tmp_path, *ring(0.002))
     radius, mass_dt, act_k, act, m, pairs = system
     x = np.random.default_rng(5).normal(size=(4, 6))
-    y = np.full((4, 6), np.nan)  # every entry must be written
-    partial = np.full((chunks, 4, 6), np.nan)
-    ksv.apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial)
-    np.testing.assert_allclose(y.ravel(), dense @ x.ravel(), rtol=1e-12, atol=1e-12)
-    precond, _ = factor(system, ksv.PC_INCOMPLETE_CHOLESKY)
-    serial, iters_serial, _ = cg(system, precond, x, ksv.PC_INCOMPLETE_CHOLESKY)
-    threaded = np.zeros_like(x)
-    work = np.zeros((4 + chunks, 4, 6))
-    iters, res = ksv.solve_velocities(
-        *system, x, threaded, precond, 1e-12, 1000, work, ksv.PC_INCOMPLETE_CHOLESKY + 1
-    )
-    assert res <= 1e-12 and abs(iters - iters_serial) <= 1
-    np.testing.assert_allclose(threaded, serial, rtol=1e-10, atol=1e-12)
+    for chunks in (1, 2, 3):
+        y = np.full((4, 6), np.nan)
+        partial = np.full((chunks, 4, 6), np.nan)
+        apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial)
+        np.testing.assert_allclose(y.ravel(), dense @ x.ravel(), rtol=1e-12, atol=1e-12)

@@ -140,28 +140,6 @@ def apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, y):
         _add_pair_rows(x, radius, act_k, act, pairs, p, y)
 
 
-@nb.njit(cache=True, parallel=True)
-def apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial):
-    """:func:`apply_resistance` on numba's threads (``prange``).
-
-    The active pairs are cut into ``partial.shape[0]`` contiguous chunks, one per thread,
-    each summed into its own (N, 6) slice of ``partial`` (pairs share spheres, so a common
-    output would race); a second parallel pass adds the drag rows and the slices. The sum
-    runs in a different order from the serial kernel, so the two agree to rounding only.
-    """
-    chunks = partial.shape[0]
-    for c in nb.prange(chunks):
-        part = partial[c]
-        part[:] = 0.0
-        for p in range(c * m // chunks, (c + 1) * m // chunks):
-            _add_pair_rows(x, radius, act_k, act, pairs, p, part)
-    for i in nb.prange(x.shape[0]):
-        _add_drag_rows(x, radius, mass_dt, i, y)
-        for c in range(chunks):
-            for col in range(6):
-                y[i, col] += partial[c, i, col]
-
-
 @nb.njit(cache=True)
 def build_rhs(pos, radius, box, gdot, act_k, act, m, pairs, b):
     """Right-hand side: drag towards the imposed flow, Lees-Edwards offsets, explicit forces."""
@@ -500,26 +478,19 @@ def solve_velocities(
     definite preconditioner keeps CG exact, and within one step the matrix changes too
     little for a fresh factorisation to pay off); otherwise the kind to build
     (PC_BLOCK_JACOBI + 1 or PC_INCOMPLETE_CHOLESKY + 1). ``work`` (4, N, 6) holds
-    the CG vectors; on return work[0] is the residual b - A x. A ``work`` of shape
-    (4 + T, N, 6) with T > 0 runs the matrix-vector products on numba's threads, T chunks of
-    pairs summed in work[4:] (:func:`apply_resistance_threaded`).
+    the CG vectors; on return work[0] is the residual b - A x.
     Returns (iterations, relative residual); iterations = -1 if not converged.
     """
     r = work[0]
     z = work[1]
     p = work[2]
     q = work[3]
-    partial = work[4:]
-    threaded = partial.shape[0] > 0
     if refactor > 0 and (
         factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, refactor - 1) < 0
     ):
         return -1, np.inf
     n = b.shape[0]
-    if threaded:
-        apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, q, partial)
-    else:
-        apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
+    apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
     b2 = 0.0
     r2 = 0.0
     for i in range(n):
@@ -543,10 +514,7 @@ def solve_velocities(
     while res > tol:
         if it >= maxiter:
             return -1, res
-        if threaded:
-            apply_resistance_threaded(p, radius, mass_dt, act_k, act, m, pairs, q, partial)
-        else:
-            apply_resistance(p, radius, mass_dt, act_k, act, m, pairs, q)
+        apply_resistance(p, radius, mass_dt, act_k, act, m, pairs, q)
         pq = 0.0
         for i in range(n):
             for c in range(6):

@@ -1,0 +1,34 @@
+"""The CG product on numba's threads: measured for issue 15 (benchmarks/threads.py), not used.
+
+Kept out of kernels/solver.py on purpose: no kernel of a run calls it, so no run compiles or
+loads a parallel (``prange``) kernel. With it in the solver's call graph, a cold-cache CI run
+crashed (a simulate job beside other compiling processes died with SIGSEGV at start-up).
+"""
+
+from __future__ import annotations
+
+import numba as nb
+
+from sheared.kernels.solver import _add_drag_rows, _add_pair_rows
+
+
+@nb.njit(cache=True, parallel=True)
+def apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial):
+    """:func:`sheared.kernels.solver.apply_resistance` on numba's threads (``prange``).
+
+    The active pairs are cut into ``partial.shape[0]`` contiguous chunks, one per thread,
+    each summed into its own (N, 6) slice of ``partial`` (pairs share spheres, so a common
+    output would race); a second parallel pass adds the drag rows and the slices. The sum
+    runs in a different order from the serial kernel, so the two agree to rounding only.
+    """
+    chunks = partial.shape[0]
+    for c in nb.prange(chunks):
+        part = partial[c]
+        part[:] = 0.0
+        for p in range(c * m // chunks, (c + 1) * m // chunks):
+            _add_pair_rows(x, radius, act_k, act, pairs, p, part)
+    for i in nb.prange(x.shape[0]):
+        _add_drag_rows(x, radius, mass_dt, i, y)
+        for c in range(chunks):
+            for col in range(6):
+                y[i, col] += partial[c, i, col]
