@@ -1,8 +1,12 @@
 """The CG product on numba's threads: measured for issue 15 (benchmarks/threads.py), not used.
 
 Kept out of kernels/solver.py on purpose: no kernel of a run calls it, so no run compiles or
-loads a parallel (``prange``) kernel. With it in the solver's call graph, a cold-cache CI run
-crashed (a simulate job beside other compiling processes died with SIGSEGV at start-up).
+loads a parallel (``prange``) kernel. With it in the solver's call graph, a CI run crashed: a
+simulate job (NUMBA_NUM_THREADS=1) died with SIGSEGV at start-up, loading the solver from a
+cache that the test suite had written with 2 threads. Numba's cache does not handle a parallel
+function called from a cached serial one (numba issue 8578, open) nor a change of thread count
+(issue 7518; pynndescent removed cache=True from its parallel functions for it). So this one
+is not cached: the benchmark and its test compile it afresh.
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ import numba as nb
 from sheared.kernels.solver import _add_drag_rows, _add_pair_rows
 
 
-@nb.njit(cache=True, parallel=True)
+@nb.njit(cache=False, parallel=True)
 def apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, partial):
     """:func:`sheared.kernels.solver.apply_resistance` on numba's threads (``prange``).
 
