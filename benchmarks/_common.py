@@ -133,6 +133,48 @@ def seed_run_config(
     return config
 
 
+def initialised_stepper(run: dict) -> tuple[Any, Any, Any, Any]:
+    """(Setup, State, Schedule, Stepper) of the loaded run config ``run``, initialised at
+    t = 0, with the period recall's slots as :func:`sheared.simulation.simulate` sizes them."""
+    from sheared.simulation import Schedule, Setup, State, Stepper, code_parameters, initial_packing
+
+    params = code_parameters(run)
+    schedule = Schedule(run, params)
+    setup = Setup(initial_packing(run), params, run)
+    state = State(initial_packing(run), setup.capacity, schedule.recall_slots)
+    stepper = Stepper(setup, state, schedule)
+    stepper.initialise()
+    return setup, state, schedule, stepper
+
+
+def active_pairs(setup: Any, state: Any, stepper: Any, t: float, diag: Any) -> tuple[int, tuple]:
+    """Collect the active pairs (rows of the implicit solve) of the current positions, with
+    the Lees-Edwards shift of time ``t`` and no gap overrides, tallied into ``diag``:
+    (their number, the argument tuple of ``collect_pairs`` that made them)."""
+    import numpy as np
+
+    from sheared.kernels import protocol as kp
+    from sheared.kernels.active_set import collect_pairs
+
+    shift, u_shift = kp.lees_edwards_shift(t, setup.box, setup.shear)
+    no_override = np.full(state.stretch.shape[0], np.inf)
+    arguments = (
+        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, no_override,
+        stepper.tally(diag),
+    )  # fmt: skip
+    return collect_pairs(*arguments), arguments
+
+
+def eta_prime_per_period(ds: Any, periods: int, per_period: int) -> Any:
+    """eta' = 2 <Sigma_xy cos(omega t)> / (gamma0 omega) of each period of an oscillatory run
+    file (code units: gamma0 omega = 1); NaN in extrapolated periods, which carry no stress."""
+    import numpy as np
+
+    sxy = ds.stress.sel(component="xy").values.sum(axis=1)
+    phase = ds.attrs["omega"] * ds.time.values
+    return 2.0 * np.mean((sxy * np.cos(phase)).reshape(periods, per_period), axis=1)
+
+
 def msd_per_period(ds: Any) -> Any:
     """<|Delta r|^2> / a_1^2 between consecutive stroboscopic frames, per period."""
     import numpy as np

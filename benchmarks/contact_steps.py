@@ -19,9 +19,15 @@ import argparse
 import math
 from pathlib import Path
 
-import numpy as np
-from _common import timed_run, warm_up, write_result
-from long_runs import GAMMA0, PAPER_PER_PERIOD, TAPER, paper_integrator, trapezoidal_integrator
+from _common import eta_prime_per_period, timed_run, warm_up, write_result
+from long_runs import (
+    GAMMA0,
+    PAPER_PER_PERIOD,
+    TAPER,
+    batch_mean,
+    paper_integrator,
+    trapezoidal_integrator,
+)
 
 STATE = Path(__file__).resolve().parents[1] / "tests/fixtures/states/contact_rich_phi0.4_N100.dat"
 LADDER = 50
@@ -45,20 +51,12 @@ def config(integrator: dict, per_period: int, periods: int, sr: float) -> dict:
     }
 
 
-def batch_mean(series: np.ndarray) -> tuple[float, float]:
-    means = series[: series.size // BATCHES * BATCHES].reshape(BATCHES, -1).mean(axis=1)
-    return float(series.mean()), float(means.std(ddof=1) / math.sqrt(BATCHES))
-
-
 def measure(integrator: dict, per_period: int, periods: int, sr: float) -> dict:
     cpu, ds = timed_run(config(integrator, per_period, periods, sr))
-    sxy = ds.stress.sel(component="xy").values.sum(axis=1)
-    phase = ds.attrs["omega"] * ds.time.values
-    # eta' = 2 <Sigma_xy cos(omega t)> / (gamma0 omega) per period; gamma0 omega = 1 here
-    eta = 2.0 * np.mean((sxy * np.cos(phase)).reshape(periods, per_period), axis=1)
-    eta_mean, eta_se = batch_mean(eta)
+    eta = eta_prime_per_period(ds, periods, per_period)
+    eta_mean, eta_se = batch_mean(eta, BATCHES)
     contacts = ds.n_contacts.values.astype(float).reshape(periods, per_period).mean(axis=1)
-    contacts_mean, contacts_se = batch_mean(contacts)
+    contacts_mean, contacts_se = batch_mean(contacts, BATCHES)
     return {
         "steps_per_period": per_period,
         "cpu_s_per_period": cpu / periods,

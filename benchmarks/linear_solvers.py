@@ -23,12 +23,11 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from _common import RESULTS, SEED_FILE_PHI40, write_result
+from _common import RESULTS, SEED_FILE_PHI40, active_pairs, initialised_stepper, write_result
 
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
-from sheared.kernels import protocol as kp
-from sheared.kernels.active_set import collect_pairs, set_spring_terms
+from sheared.kernels.active_set import set_spring_terms
 from sheared.kernels.solver import (
     DROP_BELOW_DRAGS,
     apply_resistance,
@@ -37,12 +36,6 @@ from sheared.kernels.solver import (
 )
 from sheared.simulation import (
     PRECONDITIONERS,
-    Schedule,
-    Setup,
-    State,
-    Stepper,
-    code_parameters,
-    initial_packing,
     load_run_config,
 )
 
@@ -83,20 +76,11 @@ def main() -> None:
             "initial": {"packing": "file", "file": str(start)},
         }
     )
-    params = code_parameters(run)
-    setup = Setup(initial_packing(run), params, run)
-    state = State(initial_packing(run), setup.capacity)
-    stepper = Stepper(setup, state, Schedule(run, params))
-    stepper.initialise()
+    setup, state, _, stepper = initialised_stepper(run)
     # one step first, so that the warm start is a genuine previous solution
     stepper.advance(1, kf.new_diagnostics())
     diag = kf.new_diagnostics()
-    shift, u_shift = kp.lees_edwards_shift(0.0, setup.box, setup.shear)
-    no_override = np.full(state.stretch.shape[0], np.inf)
-    m = collect_pairs(
-        state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, no_override,
-        stepper.tally(diag),
-    )  # fmt: skip
+    m, _ = active_pairs(setup, state, stepper, 0.0, diag)
     set_spring_terms(
         stepper.act,
         stepper.act_k,

@@ -40,6 +40,7 @@ import numpy as np
 from _common import (
     RESULTS,
     SEED_FILES,
+    eta_prime_per_period,
     package_defaults,
     save_plot,
     seed_run_config,
@@ -201,10 +202,7 @@ def run_case(
     integrator.update(overrides or {})
     config = case_config(sr, periods, integrator, PER_PERIOD, phi, seed_file)
     cpu, ds = timed_run(config)
-    sxy = ds.stress.sel(component="xy").values.sum(axis=1)  # NaN in extrapolated periods
-    phase = ds.attrs["omega"] * ds.time.values
-    # eta' = 2 <Sigma_xy cos(omega t)> / (gamma0 omega) per period; gamma0 omega = 1 (code units)
-    eta = 2.0 * np.mean((sxy * np.cos(phase)).reshape(periods, PER_PERIOD), axis=1)
+    eta = eta_prime_per_period(ds, periods, PER_PERIOD)
     skipped = ds.period_extrapolated.values.astype(bool)
     f_a = ds.active.values.astype(bool).mean(axis=1)
     f_a[skipped] = np.nan

@@ -32,12 +32,11 @@ import time
 
 import numba
 import numpy as np
-from _common import warm_up, write_result
+from _common import active_pairs, initialised_stepper, warm_up, write_result
 from scaling import run_config
 
 from sheared.kernels import forces as kf
 from sheared.kernels import layout as kl
-from sheared.kernels import protocol as kp
 from sheared.kernels.active_set import collect_pairs
 from sheared.kernels.solver import (
     PC_INCOMPLETE_CHOLESKY,
@@ -48,12 +47,7 @@ from sheared.kernels.solver import (
 )
 from sheared.kernels.threaded import apply_resistance_threaded
 from sheared.simulation import (
-    Schedule,
-    Setup,
-    State,
     Stepper,
-    code_parameters,
-    initial_packing,
     load_run_config,
 )
 
@@ -96,24 +90,15 @@ def main() -> None:
     cases = []
     for n in args.sizes:
         run = load_run_config(run_config(n, float("inf"), "incomplete_cholesky", True))
-        params = code_parameters(run)
-        schedule = Schedule(run, params)
-        setup = Setup(initial_packing(run), params, run)
-        state = State(initial_packing(run), setup.capacity, schedule.recall_slots)
-        stepper = Stepper(setup, state, schedule)
-        stepper.initialise()
+        setup, state, schedule, stepper = initialised_stepper(run)
         numba.set_num_threads(1)
-        sample = 0
-        _ = periods(stepper, sample, args.settle_periods)
-        sample += args.settle_periods * SAMPLES_PER_PERIOD
-        solver = list(stepper.solver)
+        periods(stepper, 0, args.settle_periods)
+        sample = args.settle_periods * SAMPLES_PER_PERIOD
+        solver = stepper.solver
         act_k, act = solver[kl.SV_ACT_K], solver[kl.SV_ACT]
-        shift, u_shift = kp.lees_edwards_shift(schedule.time(sample), setup.box, setup.shear)
-        no_override = np.full(state.stretch.shape[0], np.inf)
-        m = collect_pairs(
-            state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver, no_override,
-            stepper.tally(kf.new_diagnostics()),
-        )  # fmt: skip
+        m, collect = active_pairs(
+            setup, state, stepper, schedule.time(sample), kf.new_diagnostics()
+        )
         x = np.random.default_rng(0).normal(size=(n, 6))
         y_serial = np.zeros_like(x)
         y_threaded = np.zeros_like(x)
@@ -132,10 +117,8 @@ def main() -> None:
         numba.set_num_threads(1)
         precond = solver[kl.SV_PRECOND]
         rhs = np.zeros_like(x)
-        tally = stepper.tally(kf.new_diagnostics())
-        collect = (state.pos, setup.model, stepper.plist, shift, u_shift, stepper.solver)
         parts = {
-            "collect_pairs": (collect_pairs, (*collect, no_override, tally)),
+            "collect_pairs": (collect_pairs, collect),
             "build_rhs": (
                 build_rhs,
                 (state.pos, setup.radius, setup.box, 1.0, act_k, act, m, state.pairs, rhs),
@@ -155,7 +138,6 @@ def main() -> None:
             "matvec_agreement": agreement,
             "component_wall_s_per_call": components,
         }
-        numba.set_num_threads(1)
         wall, cpu, cg, steps = periods(stepper, sample, args.periods)
         record["serial"] = {
             "wall_s_per_period": wall / args.periods,

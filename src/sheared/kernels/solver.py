@@ -90,7 +90,7 @@ def pair_response(row, a_i, a_j, dux, duy, duz, wix, wiy, wiz, wjx, wjy, wjz):
 
 
 @nb.njit(cache=True, inline="always")
-def _add_drag_rows(x, radius, mass_dt, i, y):
+def _set_drag_rows(x, radius, mass_dt, i, y):
     """y[i] = (M/dt + R_S)_ii x[i]: the diagonal part of one sphere's rows."""
     ct = law.translational_drag(radius[i]) + mass_dt[i, 0]
     cr = law.rotational_drag(radius[i]) + mass_dt[i, 1]
@@ -135,7 +135,7 @@ def _add_pair_rows(x, radius, act_k, act, pairs, p, y):
 def apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, y):
     """y = (M/dt + R_S + R_L + dt K_C) x for the (N, 6) velocity array x = (u, w)."""
     for i in range(x.shape[0]):
-        _add_drag_rows(x, radius, mass_dt, i, y)
+        _set_drag_rows(x, radius, mass_dt, i, y)
     for p in range(m):
         _add_pair_rows(x, radius, act_k, act, pairs, p, y)
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numba as nb
 
-from sheared.kernels.solver import _add_drag_rows, _add_pair_rows
+from sheared.kernels.solver import _add_pair_rows, _set_drag_rows
 
 
 @nb.njit(cache=False, parallel=True)
@@ -32,7 +32,7 @@ def apply_resistance_threaded(x, radius, mass_dt, act_k, act, m, pairs, y, parti
         for p in range(c * m // chunks, (c + 1) * m // chunks):
             _add_pair_rows(x, radius, act_k, act, pairs, p, part)
     for i in nb.prange(x.shape[0]):
-        _add_drag_rows(x, radius, mass_dt, i, y)
+        _set_drag_rows(x, radius, mass_dt, i, y)
         for c in range(chunks):
             for col in range(6):
                 y[i, col] += partial[c, i, col]
