@@ -45,8 +45,9 @@ sweeps:
                                 #   Sr = 0.1 runs (README, "The default run's length")
     # integrator:               overrides of run_defaults.integrator for the oscillatory runs only
                                 #   (none: run_defaults'); the creep-free ladder would be
-                                #   {stepper: trapezoidal, tolerance: 1.0, dt_max: 0.0062838,
+                                #   {stepper: trapezoidal, tolerance: 1.0, dt_max: 0.0015709,
                                 #   cg_tolerance: 1.0e-9} with run_defaults.lubrication_taper: 0.02
+                                #   and samples_per_period: 200
     seeds: [1]                  # packing seeds
   steady:                       # constant shear rate
     phi: [0.4]                  # volume fractions
@@ -85,6 +86,9 @@ run_length:                     # Fig. 6, "what sets Sr_c": onset runs that stop
   min_periods: 40               # smallest cap (periods)
   control_periods: 100          # Sr = inf control per amplitude
   extra_periods: 3              # periods run after the first contact
+  steps_per_period: 200         # symmetric steps per period at gamma0 = 0.05 (more in proportion
+                                #   above): at 50 the phi = 0.50 onsets came 40-45% early, at 200
+                                #   they are within 6% of 400-800 (docs/integrators.md)
   period_skipping: true         # envelope following of contact-free periods (docs/integrators.md):
                                 #   onsets as brute force finds them (benchmarks/long_runs.py)
   compare:                      # committed onset runs, each file fitted apart ("" or [] for none)

@@ -160,6 +160,7 @@ def main() -> None:
             100000,
             work,
             kind + 1,
+            False,  # factor at once: the factorisation is part of the timed solve
         )
         return x.ravel(), it
 

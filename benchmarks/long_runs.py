@@ -1,7 +1,7 @@
 """Long runs: period skipping (envelope following, sheared.envelope) against brute force.
 
 Each case runs the authors' phi = 0.40, N = 500 seed at gamma0 = 0.05 with the creep-free
-trapezoidal settings (50 samples per period, one step per sample, CG 1e-9, lubrication_taper
+trapezoidal settings (200 samples per period, one step per sample, CG 1e-9, lubrication_taper
 0.02), in the same process and on the same machine:
 
 * brute force over a common span of ``--span`` periods (``--span-active`` for the active case,
@@ -54,7 +54,7 @@ from sheared.envelope import periodic_increment
 from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
-PER_PERIOD = 50
+PER_PERIOD = 200
 PAPER_PER_PERIOD = 200
 TAPER = 0.02
 

@@ -67,11 +67,12 @@ def test_estimate_scales_measured_costs(repo_root):
     assert table["simulate"].jobs == n_osc + n_steady
     # N = 500 and 50 samples: each oscillatory run is 5000 periods x the measured 0.54 s
     assert table["simulate"].longest_s >= 5000 * SECONDS_PER_PERIOD_N500 - 1e-6
-    # onset runs are counted to their caps (an upper bound), at 50 gamma0/0.05 steps per period
+    # onset runs are counted to their caps (an upper bound), at steps_per_period x
+    # gamma0/0.05 steps per period, the measured cost being at 50
     from sheared.onset_runs import ladder_runs
 
     longest = max(
-        s["max_periods"] * max(1.0, s["gamma0"] / 0.05)
+        s["max_periods"] * max(1.0, s["gamma0"] / 0.05) * s["steps_per_period"] / 50
         for s in ladder_runs(config["run_length"]).values()
     )
     assert table["onset_run"].longest_s == pytest.approx(longest * SECONDS_PER_PERIOD_N500)

@@ -13,8 +13,10 @@ import xarray as xr
 from sheared.analysis.activity import contact_onset
 from sheared.config import ConfigError
 from sheared.onset_runs import (
+    CREEP_FREE_SAMPLES,
     creep_free_integrator,
     ladder_runs,
+    ladder_samples,
     onset_config,
     run_until_contact,
     write_onset_record,
@@ -111,13 +113,31 @@ def test_ladder_of_the_config_section():
     assert runs["g0.2_Sr1"]["max_periods"] == runs["g0.05_Sr1"]["max_periods"] == 600
     assert runs["g0.2_Srinf"] == {**runs["g0.2_Srinf"], "Sr": "inf", "max_periods": 100}
     assert not any(spec["period_skipping"] for spec in runs.values())
+    assert {spec["steps_per_period"] for spec in runs.values()} == {CREEP_FREE_SAMPLES}
+    assert {
+        s["steps_per_period"] for s in ladder_runs({**section, "steps_per_period": 80}).values()
+    } == {80}
     skipping = ladder_runs({**section, "period_skipping": True})
     assert all(spec["period_skipping"] for spec in skipping.values())
+
+
+def test_ladder_samples_keep_the_strain_per_step():
+    assert ladder_samples(0.05, 200) == 200
+    assert ladder_samples(0.02, 200) == 200  # never fewer than steps_per_period
+    assert ladder_samples(0.1, 200) == 400 and ladder_samples(0.2, 50) == 200
+    config = onset_config(phi=0.4, n_particles=30, gamma0=0.1, sr=1.0, max_periods=3)
+    assert config["sampling"]["per_period"] == ladder_samples(0.1)
+    # one step per sample: dt_max just above the sample spacing 2 pi gamma0 / samples
+    assert config["integrator"]["dt_max"] == pytest.approx(
+        2 * math.pi * 0.1 / ladder_samples(0.1), rel=2e-4
+    )
 
 
 def test_bad_input():
     with pytest.raises(ConfigError, match="gamma0 > 0"):
         creep_free_integrator(0.0)
+    with pytest.raises(ConfigError, match="steps_per_period must be >= 1"):
+        ladder_samples(0.05, 0)
     with pytest.raises(ConfigError, match="max_periods must be >= 1"):
         small(1.0, 0)
     with pytest.raises(ConfigError, match="extra_periods >= 0"):

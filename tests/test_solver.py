@@ -74,10 +74,10 @@ def factor_matrix(precond, n):
     return lower
 
 
-def cg(system, precond, rhs, kind):
-    x = np.zeros_like(rhs)
+def cg(system, precond, rhs, kind, x=None, lazy=False):
+    x = np.zeros_like(rhs) if x is None else x
     work = np.zeros((4, *rhs.shape))
-    iters, res = ksv.solve_velocities(*system, rhs, x, precond, 1e-12, 1000, work, kind + 1)
+    iters, res = ksv.solve_velocities(*system, rhs, x, precond, 1e-12, 1000, work, kind + 1, lazy)
     return x, iters, res
 
 
@@ -146,6 +146,34 @@ def test_incomplete_cholesky_on_a_ring_drops_fill_and_solves_the_same_system(tmp
         x, iters, res = cg(system, precond, rhs, kind)
         assert iters > 0 and res <= 1e-12
         np.testing.assert_allclose(x.ravel(), exact, rtol=1e-9, atol=1e-12)
+
+
+def test_a_lazy_factorisation_waits_for_a_solve_that_iterates(tmp_path):
+    system, dense, _ = active_system(tmp_path, *ring(0.002))
+    _, _, _, act, _, _ = system
+    rhs = np.random.default_rng(5).normal(size=(4, 6))
+    exact = np.linalg.solve(dense, rhs.ravel()).reshape(4, 6)
+    kind = ksv.PC_INCOMPLETE_CHOLESKY
+    precond = kl.new_preconditioner(4, act.shape[0], 0.0)
+    built = precond[kl.PC_BUILT]
+    # a warm start that already meets the tolerance: no iteration, nothing built yet
+    x, iters, res = cg(system, precond, rhs, kind, x=exact.copy(), lazy=True)
+    assert iters == 0 and res <= 1e-12
+    assert built[0] == -1 and built[1] == kind + 1  # still asked for
+    # a later solve that reuses the preconditioner (refactor 0) but must iterate builds it
+    x = np.zeros_like(rhs)
+    work = np.zeros((4, 4, 6))
+    iters, res = ksv.solve_velocities(*system, rhs, x, precond, 1e-12, 1000, work, 0, True)
+    assert iters > 0 and res <= 1e-12
+    assert built[0] == kind and built[1] == 0
+    eager, _ = factor(system, kind)
+    np.testing.assert_array_equal(precond[kl.PC_DIAG], eager[kl.PC_DIAG])
+    np.testing.assert_allclose(x, exact, rtol=1e-9, atol=1e-12)
+    # a preconditioner never built cannot serve a solve that iterates: reported, not used
+    fresh = kl.new_preconditioner(4, act.shape[0], 0.0)
+    x = np.zeros_like(rhs)
+    iters, _ = ksv.solve_velocities(*system, rhs, x, fresh, 1e-12, 1000, work, 0, True)
+    assert iters == -1
 
 
 def test_weak_pairs_are_left_out_of_the_factor_but_not_the_pivots(tmp_path):

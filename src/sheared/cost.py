@@ -185,10 +185,16 @@ def estimate_cost(
     if "run_length" in config:
         section = config["run_length"]
         onset_scale = (section["N"] / 500.0) ** exponent
-        # an onset run takes 50 gamma0/0.05 steps per period above gamma0 = 0.05
-        # (sheared.onset_runs.onset_config): the cost of a period scales with them
+        # an onset run takes steps_per_period x gamma0/0.05 steps per period above
+        # gamma0 = 0.05 (sheared.onset_runs.ladder_samples): the cost of a period scales
+        # with them (the measured cost is at 50)
         onsets = [
-            spec["max_periods"] * onset_period * onset_scale * max(1.0, spec["gamma0"] / 0.05)
+            spec["max_periods"]
+            * onset_period
+            * onset_scale
+            * max(1.0, spec["gamma0"] / 0.05)
+            * spec["steps_per_period"]
+            / 50.0
             for spec in ladder_runs(section).values()
         ]
         out.append(CostEstimate("onset_run", len(onsets), sum(onsets), max(onsets, default=0.0)))

@@ -33,8 +33,11 @@ import numpy as np
 
 from sheared.config import ConfigError
 
-#: the creep-free ("trapezoidal") numerics of the brief: one symmetric step per sample
-CREEP_FREE_SAMPLES = 50
+#: the creep-free ("trapezoidal") numerics: one symmetric step per sample, 200 per period at
+#: gamma0 = 0.05 (0.157% strain per step). At 50 the first contacts at phi = 0.50 came 40-45%
+#: early; at 200 they are within 6% of 400 and 800 steps (docs/integrators.md, "The ladder's
+#: step and the contact onset"; benchmarks/onset_convergence.py)
+CREEP_FREE_SAMPLES = 200
 CREEP_FREE_TAPER = 0.02
 CREEP_FREE_CG = 1e-9
 
@@ -57,6 +60,15 @@ def creep_free_integrator(gamma0: float, samples_per_period: int = CREEP_FREE_SA
     }
 
 
+def ladder_samples(gamma0: float, steps_per_period: int = CREEP_FREE_SAMPLES) -> int:
+    """Samples (= steps) per period of an onset run at amplitude ``gamma0``:
+    ``steps_per_period`` at gamma0 <= 0.05, in proportion to gamma0 above (the same strain
+    per step at every amplitude)."""
+    if steps_per_period < 1:
+        raise ConfigError(f"steps_per_period must be >= 1, got {steps_per_period!r}")
+    return max(steps_per_period, round(steps_per_period * gamma0 / 0.05))
+
+
 def onset_config(
     *,
     phi: float,
@@ -75,14 +87,15 @@ def onset_config(
 
     ``seed_file`` (the authors' format) sets the initial state; without it a seeded random
     packing of ``n_particles`` at ``phi`` is used. ``sr`` may be ``math.inf`` (no attraction).
-    ``samples_per_period`` (steps per period) defaults to 50 at gamma0 <= 0.05 and to
-    50 gamma0 / 0.05 above, so that every amplitude takes the same strain per step: at
-    gamma0 = 0.2 and 50 steps the first contacts made the CG solve fail (CG 1e-9).
+    ``samples_per_period`` (steps per period) defaults to CREEP_FREE_SAMPLES at
+    gamma0 <= 0.05 and to CREEP_FREE_SAMPLES gamma0 / 0.05 above, so that every amplitude
+    takes the same strain per step (at gamma0 = 0.2 and 50 steps the first contacts made the
+    CG solve fail, CG 1e-9).
     ``period_skipping``: envelope following of the contact-free periods (sheared.envelope,
     its default error control); brute force once a contact exists.
     """
     if samples_per_period is None:
-        samples_per_period = max(CREEP_FREE_SAMPLES, round(CREEP_FREE_SAMPLES * gamma0 / 0.05))
+        samples_per_period = ladder_samples(gamma0)
     if max_periods < 1:
         raise ConfigError(f"onset_config: max_periods must be >= 1, got {max_periods!r}")
     config: dict[str, Any] = {
@@ -386,6 +399,13 @@ def register(sub: Any) -> None:
     p.add_argument("--max-periods", type=int, required=True, help="cap (periods)")
     p.add_argument("--extra", type=int, default=3, help="periods run after the onset")
     p.add_argument(
+        "--steps-per-period",
+        type=int,
+        default=CREEP_FREE_SAMPLES,
+        help=f"steps (= samples) per period at gamma0 <= 0.05 (default {CREEP_FREE_SAMPLES}; "
+        "more in proportion above)",
+    )
+    p.add_argument(
         "--period-skipping",
         action="store_true",
         help="envelope following of contact-free periods (integrator.period_skipping)",
@@ -404,6 +424,7 @@ def _cmd_onset_run(args: Any) -> int:
         max_periods=args.max_periods,
         seed_file=args.seed_file or None,
         seed=args.seed,
+        samples_per_period=ladder_samples(args.gamma0, args.steps_per_period),
         period_skipping=args.period_skipping,
     )
     run = run_until_contact(config, extra_periods=args.extra)
@@ -418,7 +439,8 @@ def _cmd_onset_run(args: Any) -> int:
 
 def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """The onset runs of the workflow config's ``run_length`` section: run id -> the options of
-    ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods, period_skipping). The
+    ``sheared onset-run`` (phi, N, seed, gamma0, Sr, max_periods, period_skipping,
+    steps_per_period). The
     ladder is ``Sr`` at every amplitude of ``gamma0`` (the first, the reference, gets all of
     ``Sr``; the others ``amplitude_Sr``), plus one Sr = inf control per amplitude of
     ``control_periods``. Every amplitude has the same cap in periods, max(min_periods,
@@ -442,5 +464,6 @@ def ladder_runs(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
         "seed": section["seed"],
         "seed_file": section.get("seed_file", ""),
         "period_skipping": bool(section.get("period_skipping", False)),
+        "steps_per_period": int(section.get("steps_per_period", CREEP_FREE_SAMPLES)),
     }
     return {k: {**common, **v} for k, v in runs.items()}

@@ -324,6 +324,7 @@ class Setup:
         control[ks.C_PRECONDITIONER] = PRECONDITIONERS[integrator["preconditioner"]]
         control[ks.C_PREDICT_SLIDES] = float(integrator["predict_slides"])
         control[ks.C_PC_REFRESH] = float(integrator["preconditioner_refresh"] == "contact_solves")
+        control[ks.C_PC_LAZY] = float(integrator["lazy_preconditioner"])
         if integrator["stepper"] == "trapezoidal":
             control[ks.C_FP_TOL] = integrator["fp_tolerance"]
             control[ks.C_FP_MAXITER] = integrator["fp_max_iterations"]

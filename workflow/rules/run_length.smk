@@ -47,13 +47,23 @@ rule onset_run:
     resources:
         mem_mb=2000,
         # minutes; an N = 500 run of the authors' length may take hours (authors.yaml)
-        runtime=lambda wc: max(60, int(RUN_LENGTH_RUNS[wc.onset]["max_periods"] * 0.05)),
+        # (3 s a period at 50 steps, in proportion to the steps)
+        runtime=lambda wc: max(
+            60,
+            int(
+                RUN_LENGTH_RUNS[wc.onset]["max_periods"]
+                * 0.05
+                * RUN_LENGTH_RUNS[wc.onset]["steps_per_period"]
+                / 50
+            ),
+        ),
     conda:
         SHEARED_ENV
     shell:
         "NUMBA_NUM_THREADS=1 sheared onset-run --phi {params.spec[phi]} -N {params.spec[N]}"
         " --seed {params.spec[seed]} --gamma0 {params.spec[gamma0]} --Sr {params.spec[Sr]}"
         " --max-periods {params.spec[max_periods]} --extra {params.extra} {params.seed_file}"
+        " --steps-per-period {params.spec[steps_per_period]}"
         " {params.skipping}"
         " -o {output:q}"
         " > {log:q} 2>&1"

@@ -329,6 +329,16 @@ properties:
         maximum: 1000
         description: Periods run after the first contact.
         default: 3
+      steps_per_period:
+        type: integer
+        minimum: 4
+        maximum: 100000
+        description: >
+          Symmetric (trapezoidal) steps per period at gamma0 <= 0.05, one per sample; larger
+          amplitudes take proportionally more, the same strain per step. 200 (0.157% strain
+          per step) puts the first contacts within 6% of 400-800 steps; 50 made them 40-45%
+          early at phi = 0.50 (docs/integrators.md, "The ladder's step and the contact onset").
+        default: 200
       period_skipping:
         type: boolean
         description: >

@@ -99,8 +99,10 @@ SOLVER_FIELDS = (
 #: The preconditioner of the implicit solve (``precond`` tuple, solver.factor_preconditioner):
 #: 6x6 pivot blocks (N, 6, 6; once factored, the inverses of their Cholesky factors), the
 #: off-diagonal blocks of the active pairs (capacity, 6, 6),
-#: their rows (capacity,) int64, each sphere's first pair (N + 1,) int64, the kind built
-#: (1,) int64 and the weakest pair kept in the incomplete factor, in Stokes drags (1,).
+#: their rows (capacity,) int64, each sphere's first pair (N + 1,) int64, ``built`` (2,)
+#: int64: the kind built (-1: none yet) and the kind + 1 of a factorisation asked for and
+#: not yet done (0: none; solver.solve_velocities' ``lazy``), and the weakest pair kept in
+#: the incomplete factor, in Stokes drags (1,).
 PRECOND_FIELDS = ("diag", "off", "col", "start", "built", "drop_below")
 PC_DIAG, PC_OFF, PC_COL, PC_START, PC_BUILT, PC_DROP_BELOW = range(len(PRECOND_FIELDS))
 
@@ -113,6 +115,6 @@ def new_preconditioner(n: int, capacity: int, drop_below: float) -> tuple:
         np.zeros((capacity, 6, 6)),
         np.zeros(capacity, dtype=np.int64),
         np.zeros(n + 1, dtype=np.int64),
-        np.zeros(1, dtype=np.int64),
+        np.array([-1, 0], dtype=np.int64),
         np.full(1, float(drop_below)),
     )

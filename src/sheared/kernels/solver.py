@@ -469,25 +469,41 @@ def _precondition(precond, r, z):
 
 
 @nb.njit(cache=True)
+def _factor_pending(radius, mass_dt, act_k, act, m, pairs, precond):
+    """Build the preconditioner that a solve asked for and that is still pending (its kind
+    + 1 in ``built[1]``). False if the factorisation fails, or if none was ever built."""
+    _, _, _, _, built, _ = precond
+    if built[1] > 0:
+        kind = built[1] - 1
+        built[1] = 0
+        return factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, kind) >= 0
+    return built[0] >= 0
+
+
+@nb.njit(cache=True)
 def solve_velocities(
-    radius, mass_dt, act_k, act, m, pairs, b, x, precond, tol, maxiter, work, refactor
+    radius, mass_dt, act_k, act, m, pairs, b, x, precond, tol, maxiter, work, refactor, lazy
 ):
     """Preconditioned CG for (M/dt + R_S + R_L + dt K_C) x = b, warm-started from ``x``.
 
     ``refactor``: 0 reuses the preconditioner of the previous call (any symmetric positive
     definite preconditioner keeps CG exact, and within one step the matrix changes too
     little for a fresh factorisation to pay off); otherwise the kind to build
-    (PC_BLOCK_JACOBI + 1 or PC_INCOMPLETE_CHOLESKY + 1). ``work`` (4, N, 6) holds
-    the CG vectors; on return work[0] is the residual b - A x.
-    Returns (iterations, relative residual); iterations = -1 if not converged.
+    (PC_BLOCK_JACOBI + 1 or PC_INCOMPLETE_CHOLESKY + 1). ``lazy``: a factorisation asked
+    for waits until a solve needs a CG iteration (a warm start that already meets ``tol``
+    needs none); it is then built from that solve's matrix, the latest. ``work`` (4, N, 6)
+    holds the CG vectors; on return work[0] is the residual b - A x.
+    Returns (iterations, relative residual); iterations = -1 if not converged, or if no
+    preconditioner was ever built when one is needed.
     """
     r = work[0]
     z = work[1]
     p = work[2]
     q = work[3]
-    if refactor > 0 and (
-        factor_preconditioner(radius, mass_dt, act_k, act, m, pairs, precond, refactor - 1) < 0
-    ):
+    _, _, _, _, built, _ = precond
+    if refactor > 0:
+        built[1] = refactor
+    if not lazy and not _factor_pending(radius, mass_dt, act_k, act, m, pairs, precond):
         return -1, np.inf
     n = b.shape[0]
     apply_resistance(x, radius, mass_dt, act_k, act, m, pairs, q)
@@ -503,6 +519,10 @@ def solve_velocities(
         r[:] = 0.0
         return 0, 0.0
     b_norm = math.sqrt(b2)
+    if math.sqrt(r2) / b_norm <= tol:
+        return 0, math.sqrt(r2) / b_norm
+    if not _factor_pending(radius, mass_dt, act_k, act, m, pairs, precond):
+        return -1, np.inf
     _precondition(precond, r, z)
     rz = 0.0
     for i in range(n):

@@ -31,7 +31,8 @@ from sheared.kernels.solver import build_rhs, solve_velocities
 # C_FP_CONTACT 1 to leave steps that start with a contact at Heun's single corrector, 0 to
 # iterate them too.
 # C_PC_REFRESH: 1 to refactor the preconditioner at every solve of a stage with contacts,
-# 0 once per step only.
+# 0 once per step only. C_PC_LAZY: 1 to build an asked-for factorisation only once a solve
+# needs a CG iteration (solver.solve_velocities' ``lazy``), 0 at once.
 # C_PRECONDITIONER: solver.PC_INCOMPLETE_CHOLESKY or solver.PC_BLOCK_JACOBI. C_PREDICT_SLIDES:
 # 1 to start each stage's active set with the contacts that slide at the warm start.
 (
@@ -48,8 +49,9 @@ from sheared.kernels.solver import build_rhs, solve_velocities
     C_FP_STALL,
     C_PC_REFRESH,
     C_FP_CONTACT,
-) = range(13)
-N_CONTROL = 13
+    C_PC_LAZY,
+) = range(14)
+N_CONTROL = 14
 
 # Integrator statistics vector (``stats`` of the tally, accumulated over a sample). I_FP_ITERS:
 # extra corrector solves; I_FP_LEFT: the largest position change an iteration stopped at
@@ -125,6 +127,7 @@ def solve_stage(
             int(control[C_CG_MAXITER]),
             work,
             int(control[C_PRECONDITIONER]) + 1 if refactor or touching else 0,
+            control[C_PC_LAZY] != 0.0,
         )
         if iters < 0:
             return STATUS_CG_FAILED, m

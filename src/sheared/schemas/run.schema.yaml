@@ -202,6 +202,15 @@ properties:
           N = 500 with 230 contacts, 1.7 times at N = 100 with 5 (docs/integrators.md).
           Contact-free solves are the same either way.
         default: contact_solves
+      lazy_preconditioner:
+        type: boolean
+        description: >
+          implicit: a refactoring that preconditioner_refresh asks for waits until a solve of
+          the step needs a CG iteration, and is then built from that solve's matrix. With the
+          trapezoidal stepper's period recall most solves start converged and need none, so
+          most factorisations, a fifth of an idle step, are never built (docs/integrators.md).
+          false = factor at once, as before 2026-12-24. Either way CG solves to cg_tolerance.
+        default: true
       predict_slides:
         type: boolean
         description: >
