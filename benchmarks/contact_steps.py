@@ -3,10 +3,10 @@
 From the contact-rich N = 100 state of tests/fixtures/states (about 5-8 frictional contacts at
 every instant; Sr = 0.1, gamma0 = 0.05, mu_c = 0.5, lubrication taper 0.02), ``--periods``
 periods of the creep-free trapezoidal settings with ``fp_contact_steps`` = heun and iterate,
-at 50 steps per period (the shipped ladder) and at ``--fine`` steps per period (the reference:
-both treatments must agree there), and Heun at the paper settings (200 steps, CG 1e-7).
-Per variant: CPU seconds per period, eta' and contacts per sample with their standard errors
-(5 batches), f_a, CG iterations and extra corrector solves per period, the largest
+at 50 steps per period (the ladder shipped until 2026-12-24) and at ``--fine`` per period
+(the reference: both treatments must agree there), and Heun at the paper settings (200
+steps, CG 1e-7). Per variant: CPU seconds per period, eta' and contacts per sample with their
+standard errors (5 batches), f_a, CG iterations and extra corrector solves per period, the largest
 unconverged corrector change.
 
 Usage: NUMBA_NUM_THREADS=1 python benchmarks/contact_steps.py [--periods 20] [--fine 200]

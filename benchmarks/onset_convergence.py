@@ -6,7 +6,7 @@ From the authors' N = 500 seed at ``--phi`` (gamma0 = 0.05, mu_c = 0.5, lubricat
 
 * ``tK``: the creep-free trapezoidal settings (CG 1e-9, one step per sample) at K steps per
   period, with period skipping (whose onsets equal brute force's at K = 50,
-  benchmarks/long_runs.py); ``t50`` is the shipped long-run ladder;
+  benchmarks/long_runs.py); ``t200`` is the shipped long-run ladder (``t50`` until 2026-12-24);
 * ``hK``: Heun at the paper settings' numerics (tolerance 0.5, CG 1e-7) at K steps per
   period, brute force; ``h200`` is workflow/configs/paper.yaml's 0.16% strain per step.
 
