@@ -1,8 +1,8 @@
 """Long runs: period skipping (envelope following, sheared.envelope) against brute force.
 
 Each case runs the authors' phi = 0.40, N = 500 seed at gamma0 = 0.05 with the creep-free
-trapezoidal settings (200 samples per period, one step per sample, CG 1e-9, lubrication_taper
-0.02), in the same process and on the same machine:
+trapezoidal settings (sheared.onset_runs.CREEP_FREE_SAMPLES = 200 samples per period, one
+step per sample, CG 1e-9, lubrication_taper 0.02), in the same process and on the same machine:
 
 * brute force over a common span of ``--span`` periods (``--span-active`` for the active case,
   long enough for its onset), and the fast method (integrator.period_skipping) over the same
@@ -51,11 +51,12 @@ from _common import (
 
 from sheared.analysis.activity import contact_onset
 from sheared.envelope import periodic_increment
+from sheared.onset_runs import CREEP_FREE_SAMPLES
 from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
-PER_PERIOD = 200
-PAPER_PER_PERIOD = 200
+PER_PERIOD = CREEP_FREE_SAMPLES  # the creep-free ladder's steps (= samples) per period
+PAPER_PER_PERIOD = CREEP_FREE_SAMPLES  # the creep-free ladder's steps (= samples) per period
 TAPER = 0.02
 
 

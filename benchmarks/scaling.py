@@ -4,8 +4,9 @@ Random packings (seed 1), oscillatory gamma0 = 0.05, mu_c = 0.5, one thread, eac
 the kernels are compiled, each preconditioner back to back at each N.
 
 * ``--stepper heun`` (the default): the default integrator settings at Sr = 10, one period.
-* ``--stepper trapezoidal``: the creep-free long-run settings (trapezoidal, 50 steps per
-  period, CG 1e-9, lubrication_taper 0.02) at ``--sr`` (default 100). Each N runs for 1, for
+* ``--stepper trapezoidal``: the creep-free long-run settings (trapezoidal,
+  sheared.onset_runs.CREEP_FREE_SAMPLES steps per period (200; 50 until 2026-12-24), CG
+  1e-9, lubrication_taper 0.02) at ``--sr`` (default 100). Each N runs for 1, for
   ``--settle-periods`` and for that plus ``--recall-periods`` periods: the first period starts
   every corrector from Euler's predictor; the cost of the periods after the settling ones
   (the difference of the last two runs), with the period recall, is what a long run pays per
@@ -30,6 +31,7 @@ import xarray as xr
 from _common import RESULTS, machine, save_plot, timed_run, warm_up
 
 from sheared.netcdf import write_dataset
+from sheared.onset_runs import CREEP_FREE_SAMPLES
 from sheared.provenance import global_attributes
 
 
@@ -191,10 +193,10 @@ def run_config(n: int, sr: float, preconditioner: str, trapezoidal: bool) -> dic
         config["integrator"].update(
             stepper="trapezoidal",
             tolerance=1.0,
-            dt_max=1.0001 * 2 * np.pi * 0.05 / 50,
+            dt_max=1.0001 * 2 * np.pi * 0.05 / CREEP_FREE_SAMPLES,
             cg_tolerance=1e-9,
         )
-        config["sampling"] = {"per_period": 50}
+        config["sampling"] = {"per_period": CREEP_FREE_SAMPLES}
         config["lubrication_taper"] = 0.02
     return config
 
