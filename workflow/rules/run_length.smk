@@ -47,7 +47,8 @@ rule onset_run:
     resources:
         mem_mb=2000,
         # minutes; an N = 500 run of the authors' length may take hours (authors.yaml)
-        # (3 s a period at 50 steps, in proportion to the steps)
+        # (3 s a period at 50 steps, in proportion to the steps; period skipping simulates a
+        # few per cent of the periods, so a fifth of that bounds it)
         runtime=lambda wc: max(
             60,
             int(
@@ -55,6 +56,7 @@ rule onset_run:
                 * 0.05
                 * RUN_LENGTH_RUNS[wc.onset]["steps_per_period"]
                 / 50
+                * (0.2 if RUN_LENGTH_RUNS[wc.onset]["period_skipping"] else 1.0)
             ),
         ),
     conda:
