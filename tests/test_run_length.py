@@ -321,13 +321,15 @@ def test_the_committed_comparison_files_give_their_laws():
         "phi = 0.50, N = 500, authors' seed",
         "phi = 0.50, N = 100, random packing",
     ]
-    np.testing.assert_allclose(ds["compare_exponent_sr"], [1.000, 0.995, 0.999], atol=1e-3)
+    # the phi = 0.50 files at 200 steps per period (2026-12-24; at 50: 3.11 Sr^0.995, Sr_c
+    # 1664 [1570, 1763], and 253 Sr^0.999, 19.8), the phi = 0.40 seed's at 50
+    np.testing.assert_allclose(ds["compare_exponent_sr"], [1.000, 0.999, 0.999], atol=1e-3)
     np.testing.assert_allclose(
-        10 ** ds["compare_log10_prefactor"].values, [238.0, 3.11, 253.0], rtol=5e-3
+        10 ** ds["compare_log10_prefactor"].values, [238.0, 5.35, 255.0], rtol=5e-3
     )
-    np.testing.assert_allclose(ds["compare_Sr_c_authors"], [21.0, 1664, 19.8], rtol=5e-3)
-    np.testing.assert_allclose(ds["compare_Sr_c_authors_low"][1], 1570, rtol=5e-3)
-    np.testing.assert_allclose(ds["compare_Sr_c_authors_high"][1], 1763, rtol=5e-3)
+    np.testing.assert_allclose(ds["compare_Sr_c_authors"], [21.0, 941, 19.7], rtol=5e-3)
+    np.testing.assert_allclose(ds["compare_Sr_c_authors_low"][1], 924, rtol=5e-3)
+    np.testing.assert_allclose(ds["compare_Sr_c_authors_high"][1], 959, rtol=5e-3)
     assert ds["compare_control_contacts"].values.tolist() == [0.0, 0.0, 0.0]
 
 
