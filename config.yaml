@@ -40,8 +40,9 @@ sweeps:
     Sr: [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0]  # Sr = 6 mu eps^2 a gamma0 omega / A
                                 #   (varied through A); >= 3 points each side of Sr_c for its fit
     periods: 80                 # oscillation periods per run. Longer does not fit ~20 minutes here:
-                                #   with the creep-free ladder below, 150 periods cost 66-137 CPU s
-                                #   per run at Sr >= 0.3, but 5-10 s per period in the contact-rich
+                                #   with the creep-free ladder below at 50 steps, 150 periods cost
+                                #   66-137 CPU s per run at Sr >= 0.3 (2-4 times that at its 200
+                                #   steps since 2026-12-24), but 5-10 s per period in the contact-rich
                                 #   Sr = 0.1 runs (README, "The default run's length")
     # integrator:               overrides of run_defaults.integrator for the oscillatory runs only
                                 #   (none: run_defaults'); the creep-free ladder would be
