@@ -82,9 +82,8 @@ def main() -> None:
     variants = {}
     for steps in (LADDER, args.fine):
         for treatment in ("heun", "iterate"):
-            integrator = trapezoidal_integrator(None)
+            integrator = trapezoidal_integrator(None, steps)
             integrator["fp_contact_steps"] = treatment
-            integrator["dt_max"] = 1.0001 * 2 * math.pi * GAMMA0 / steps
             variants[f"{treatment}_{steps}"] = measure(integrator, steps, args.periods, args.sr)
             print(treatment, steps, variants[f"{treatment}_{steps}"], flush=True)
     variants["paper_settings"] = measure(

@@ -26,16 +26,26 @@ import math
 import numpy as np
 from _common import eta_prime_per_period, timed_run, warm_up, write_result
 from contact_steps import config as contact_rich_config
-from long_runs import GAMMA0, case_config, trapezoidal_integrator
+from long_runs import GAMMA0, PER_PERIOD, case_config, trapezoidal_integrator
 
-CASES = (("seed_phi0.4_Sr_inf", 0.4, math.inf), ("seed_phi0.5_Sr100", 0.5, 100.0))
+#: the authors' seeds: case -> (phi, Sr); then the contact-rich N = 100 state
+SEED_CASES = {"seed_phi0.4_Sr_inf": (0.4, math.inf), "seed_phi0.5_Sr100": (0.5, 100.0)}
+CONTACT_RICH = "contact_rich_N100_Sr0.1"
 
 
 def integrator(steps: int, lazy: bool) -> dict:
-    block = trapezoidal_integrator(None)
-    block["dt_max"] = 1.0001 * 2 * math.pi * GAMMA0 / steps
+    block = trapezoidal_integrator(None, steps)
     block["lazy_preconditioner"] = lazy
     return block
+
+
+def run_config(case: str, lazy: bool, args: argparse.Namespace) -> dict:
+    """The run config of ``case`` with ``lazy_preconditioner`` = ``lazy``."""
+    block = integrator(args.steps, lazy)
+    if case == CONTACT_RICH:
+        return contact_rich_config(block, args.steps, args.contact_periods, 0.1)
+    phi, sr = SEED_CASES[case]
+    return case_config(sr, args.periods, block, args.steps, phi, None)
 
 
 def measure(config: dict, periods: int, steps: int) -> dict:
@@ -52,29 +62,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--periods", type=int, default=20)
     parser.add_argument("--contact-periods", type=int, default=10)
-    parser.add_argument("--steps", type=int, default=200, help="steps (= samples) per period")
+    parser.add_argument(
+        "--steps", type=int, default=PER_PERIOD, help="steps (= samples) per period"
+    )
     parser.add_argument("--name", default="lazy_preconditioner")
     args = parser.parse_args()
     warm_up()
     results = []
-    builders = [
-        (name, args.periods, lambda lazy, phi=phi, sr=sr: case_config(
-            sr, args.periods, integrator(args.steps, lazy), args.steps, phi, None
-        ))
-        for name, phi, sr in CASES
-    ]  # fmt: skip
-    builders.append(
-        (
-            "contact_rich_N100_Sr0.1",
-            args.contact_periods,
-            lambda lazy: contact_rich_config(
-                integrator(args.steps, lazy), args.steps, args.contact_periods, 0.1
-            ),
-        )
-    )
-    for name, periods, build in builders:
-        eager = measure(build(False), periods, args.steps)
-        lazy = measure(build(True), periods, args.steps)
+    for name in (*SEED_CASES, CONTACT_RICH):
+        periods = args.contact_periods if name == CONTACT_RICH else args.periods
+        eager = measure(run_config(name, False, args), periods, args.steps)
+        lazy = measure(run_config(name, True, args), periods, args.steps)
         eta_diff = float(np.max(np.abs(lazy["eta_prime"] / eager["eta_prime"] - 1.0)))
         row = {
             "case": name,

@@ -51,24 +51,20 @@ from _common import (
 
 from sheared.analysis.activity import contact_onset
 from sheared.envelope import periodic_increment
-from sheared.onset_runs import CREEP_FREE_SAMPLES
+from sheared.onset_runs import CREEP_FREE_SAMPLES, CREEP_FREE_TAPER, creep_free_integrator
 from sheared.simulation import load_run_config
 
 GAMMA0 = 0.05
 PER_PERIOD = CREEP_FREE_SAMPLES  # the creep-free ladder's steps (= samples) per period
-PAPER_PER_PERIOD = CREEP_FREE_SAMPLES  # the creep-free ladder's steps (= samples) per period
-TAPER = 0.02
+PAPER_PER_PERIOD = 200  # workflow/configs/paper.yaml's samples per period
+TAPER = CREEP_FREE_TAPER
 
 
-def trapezoidal_integrator(skipping: dict | None) -> dict:
-    """The creep-free settings (README), with the period_skipping block ``skipping``."""
+def trapezoidal_integrator(skipping: dict | None, steps: int = PER_PERIOD) -> dict:
+    """The creep-free settings (sheared.onset_runs.creep_free_integrator) at ``steps`` per
+    period over the package defaults, with the period_skipping block ``skipping``."""
     integrator, _ = package_defaults("implicit")
-    integrator.update(
-        stepper="trapezoidal",
-        tolerance=1.0,
-        dt_max=1.0001 * 2 * math.pi * GAMMA0 / PER_PERIOD,
-        cg_tolerance=1e-9,
-    )
+    integrator.update(creep_free_integrator(GAMMA0, steps))
     integrator["period_skipping"] = {"enabled": False} if skipping is None else skipping
     return integrator
 

@@ -38,11 +38,10 @@ def integrator_of(variant: str) -> tuple[dict, int]:
     """(integrator block, steps per period) of a variant tK or hK."""
     kind, steps = variant[0], int(variant[1:])
     if kind == "t":
-        integrator = trapezoidal_integrator({"enabled": True})
-    elif kind == "h":
-        integrator = paper_integrator()
-    else:
+        return trapezoidal_integrator({"enabled": True}, steps), steps
+    if kind != "h":
         raise ValueError(f"variant {variant!r}: expected tK (trapezoidal) or hK (Heun)")
+    integrator = paper_integrator()
     integrator["dt_max"] = 1.0001 * 2 * math.pi * GAMMA0 / steps
     return integrator, steps
 

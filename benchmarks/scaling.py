@@ -31,7 +31,7 @@ import xarray as xr
 from _common import RESULTS, machine, save_plot, timed_run, warm_up
 
 from sheared.netcdf import write_dataset
-from sheared.onset_runs import CREEP_FREE_SAMPLES
+from sheared.onset_runs import CREEP_FREE_SAMPLES, CREEP_FREE_TAPER, creep_free_integrator
 from sheared.provenance import global_attributes
 
 
@@ -190,14 +190,9 @@ def run_config(n: int, sr: float, preconditioner: str, trapezoidal: bool) -> dic
         "integrator": {"scheme": "implicit", "preconditioner": preconditioner},
     }
     if trapezoidal:
-        config["integrator"].update(
-            stepper="trapezoidal",
-            tolerance=1.0,
-            dt_max=1.0001 * 2 * np.pi * 0.05 / CREEP_FREE_SAMPLES,
-            cg_tolerance=1e-9,
-        )
+        config["integrator"].update(creep_free_integrator(config["gamma0"]))
         config["sampling"] = {"per_period": CREEP_FREE_SAMPLES}
-        config["lubrication_taper"] = 0.02
+        config["lubrication_taper"] = CREEP_FREE_TAPER
     return config
 
 

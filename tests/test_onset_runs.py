@@ -149,3 +149,22 @@ def test_bad_input():
     unrecorded = {**small(1.0, 2), "record": {"stroboscopic": False}}
     with pytest.raises(ConfigError, match="stop_when needs"):
         simulate(unrecorded, "never-written.nc", stop_when=lambda *args: True)
+
+
+def test_runtime_limit_follows_steps_and_skipping():
+    from sheared.onset_runs import runtime_minutes
+
+    spec = {"gamma0": 0.05, "steps_per_period": 50, "max_periods": 6000, "period_skipping": False}
+    assert runtime_minutes(spec) == 300  # 0.05 minutes a period at 50 steps
+    assert runtime_minutes({**spec, "steps_per_period": 200}) == 1200
+    assert runtime_minutes({**spec, "gamma0": 0.1, "steps_per_period": 200}) == 2400
+    assert runtime_minutes({**spec, "steps_per_period": 200, "period_skipping": True}) == 240
+    assert runtime_minutes({**spec, "max_periods": 40}) == 60  # at least an hour
+
+
+def test_the_workflow_default_ladder_is_the_package_constant(repo_root):
+    from sheared.config import load_schema
+
+    schema = load_schema(repo_root / "workflow" / "schemas" / "config.schema.yaml")
+    section = schema["properties"]["run_length"]["properties"]
+    assert section["steps_per_period"]["default"] == CREEP_FREE_SAMPLES

@@ -111,6 +111,8 @@ def markdown(table: Sequence[RuleCost]) -> str:
 #: strain at N = 500, 2.85 s (work_precision.nc: 0.57 s per 0.2 strain); the cost against N,
 #: exponent 1.12 (scaling.nc, N = 100-4000).
 SECONDS_PER_PERIOD_N500 = 0.54
+#: the steps per period of the trapezoidal cost above (one per sample)
+MEASURED_STEPS_PER_PERIOD = 50
 #: the same for Heun (the default stepper): 0.23 s per period (work_precision.nc)
 SECONDS_PER_PERIOD_N500_HEUN = 0.23
 #: implicit_inertial (heun) at 100 steps per period, N = 500: 0.78 CPU s per period, measured
@@ -150,7 +152,7 @@ def estimate_cost(
     defaults to the measured cost of the sweeps' stepper (trapezoidal 0.54 s, Heun 0.23 s);
     onset runs always use the trapezoidal settings. Below N ~ 200 a fixed per-step overhead
     makes the scaling underestimate (N = 100: 0.22-0.29 s measured, 0.09 s estimated)."""
-    from sheared.onset_runs import ladder_runs
+    from sheared.onset_runs import ladder_runs, ladder_samples
     from sheared.sweeps import parse_run_id, run_ids, sweep_integrator
 
     defaults = config["run_defaults"]
@@ -185,16 +187,14 @@ def estimate_cost(
     if "run_length" in config:
         section = config["run_length"]
         onset_scale = (section["N"] / 500.0) ** exponent
-        # an onset run takes steps_per_period x gamma0/0.05 steps per period above
-        # gamma0 = 0.05 (sheared.onset_runs.ladder_samples): the cost of a period scales
-        # with them (the measured cost is at 50)
+        # the cost of an onset run's period scales with its steps (ladder_samples), the
+        # measured cost being at MEASURED_STEPS_PER_PERIOD
         onsets = [
             spec["max_periods"]
             * onset_period
             * onset_scale
-            * max(1.0, spec["gamma0"] / 0.05)
-            * spec["steps_per_period"]
-            / 50.0
+            * ladder_samples(spec["gamma0"], spec["steps_per_period"])
+            / MEASURED_STEPS_PER_PERIOD
             for spec in ladder_runs(section).values()
         ]
         out.append(CostEstimate("onset_run", len(onsets), sum(onsets), max(onsets, default=0.0)))

@@ -69,6 +69,21 @@ def ladder_samples(gamma0: float, steps_per_period: int = CREEP_FREE_SAMPLES) ->
     return max(steps_per_period, round(steps_per_period * gamma0 / 0.05))
 
 
+#: CPU minutes per period of an N = 500 onset run at 50 steps, as a job's time limit: about
+#: three times the cost measured on a contended 2-core machine (run_length.json, ~1 s)
+RUNTIME_MINUTES_PER_PERIOD_50 = 0.05
+
+
+def runtime_minutes(spec: Mapping[str, Any]) -> int:
+    """Time limit (minutes) of the onset run ``spec`` (:func:`ladder_runs`): its cap in periods
+    at RUNTIME_MINUTES_PER_PERIOD_50, in proportion to its steps (:func:`ladder_samples`), a
+    fifth of that with period skipping (which simulates a few per cent of the periods); at
+    least an hour."""
+    steps = ladder_samples(spec["gamma0"], spec["steps_per_period"])
+    skipping = 0.2 if spec["period_skipping"] else 1.0
+    return max(60, int(spec["max_periods"] * RUNTIME_MINUTES_PER_PERIOD_50 * steps / 50 * skipping))
+
+
 def onset_config(
     *,
     phi: float,

@@ -10,7 +10,7 @@ import shlex
 
 from sheared.code_dependencies import module_file
 from sheared.config import path_list
-from sheared.onset_runs import ladder_runs
+from sheared.onset_runs import ladder_runs, runtime_minutes
 
 RUN_LENGTH_DIR = f"{RESULTS}/run_length"
 RUN_LENGTH_RUNS = ladder_runs(config["run_length"])
@@ -47,18 +47,7 @@ rule onset_run:
     resources:
         mem_mb=2000,
         # minutes; an N = 500 run of the authors' length may take hours (authors.yaml)
-        # (3 s a period at 50 steps, in proportion to the steps; period skipping simulates a
-        # few per cent of the periods, so a fifth of that bounds it)
-        runtime=lambda wc: max(
-            60,
-            int(
-                RUN_LENGTH_RUNS[wc.onset]["max_periods"]
-                * 0.05
-                * RUN_LENGTH_RUNS[wc.onset]["steps_per_period"]
-                / 50
-                * (0.2 if RUN_LENGTH_RUNS[wc.onset]["period_skipping"] else 1.0)
-            ),
-        ),
+        runtime=lambda wc: runtime_minutes(RUN_LENGTH_RUNS[wc.onset]),
     conda:
         SHEARED_ENV
     shell:

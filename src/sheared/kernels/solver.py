@@ -519,8 +519,9 @@ def solve_velocities(
         r[:] = 0.0
         return 0, 0.0
     b_norm = math.sqrt(b2)
-    if math.sqrt(r2) / b_norm <= tol:
-        return 0, math.sqrt(r2) / b_norm
+    res = math.sqrt(r2) / b_norm
+    if res <= tol:
+        return 0, res
     if not _factor_pending(radius, mass_dt, act_k, act, m, pairs, precond):
         return -1, np.inf
     _precondition(precond, r, z)
@@ -529,7 +530,6 @@ def solve_velocities(
         for c in range(6):
             p[i, c] = z[i, c]
             rz += r[i, c] * z[i, c]
-    res = math.sqrt(r2) / b_norm
     it = 0
     while res > tol:
         if it >= maxiter:
