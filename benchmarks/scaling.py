@@ -66,6 +66,7 @@ def main() -> None:
     warm_up()
     shape = (len(args.preconditioners), len(args.sizes))
     cpu, steps, cg = np.zeros(shape), np.zeros(shape, dtype=int), np.zeros(shape, dtype=int)
+    fp = np.zeros(shape, dtype=int)
     cpu_first = np.full(shape, np.nan)
     idle, median = np.zeros(shape, dtype=int), np.full(shape, np.nan)
     timers = {}
@@ -97,6 +98,7 @@ def main() -> None:
             round_contacts[a, b, r] = period["contacts"]
             steps[a, b] += period["steps"]
             cg[a, b] += period["cg_iterations"]
+            fp[a, b] += period["fp_iterations"]
     for a, b in timers:
         quiet = round_contacts[a, b] == 0
         idle[a, b] = int(quiet.sum())
@@ -160,6 +162,11 @@ def main() -> None:
                 dims,
                 cg,
                 {"units": "1", "long_name": f"CG iterations over {what}"},
+            ),
+            "fp_iterations": (
+                dims,
+                fp,
+                {"units": "1", "long_name": f"extra corrector solves over {what}"},
             ),
             "exponent": (
                 "preconditioner",
@@ -238,13 +245,13 @@ class PeriodTimer:
         self.done = 0
 
     def run_period(self) -> dict:
-        """Step one period: its CPU seconds (this process), samples with a contact, steps and
-        CG iterations."""
+        """Step one period: its CPU seconds (this process), samples with a contact, steps, CG
+        iterations and extra corrector solves."""
         import time
 
         from sheared.kernels import forces as kf
 
-        out = {"contacts": 0, "steps": 0, "cg_iterations": 0}
+        out = {"contacts": 0, "steps": 0, "cg_iterations": 0, "fp_iterations": 0}
         first = self.done * self.per_period + 1
         start = time.process_time()
         for k in range(first, first + self.per_period):
@@ -252,6 +259,7 @@ class PeriodTimer:
             n_steps, n_cg, _ = self.stepper.advance(k, diag)
             out["steps"] += n_steps
             out["cg_iterations"] += n_cg
+            out["fp_iterations"] += self.stepper.corrector[0]
             out["contacts"] += int(diag[kf.D_N_CONTACTS] > 0 or diag[kf.D_MAX_OVERLAP] > 0)
         out["cpu_s"] = time.process_time() - start
         self.done += 1
