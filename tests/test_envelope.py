@@ -313,6 +313,136 @@ def test_a_near_approach_seen_only_by_the_kernels_limits_the_jumps_too():
     assert ctl.n_jumps > 0 and min(k for _, _, k in jumps[-3:]) < 64
 
 
+def contact_pair_run(gap_of, n_periods, *, touched="kernels", drift=1e-7, **settings):
+    """Spheres 0-1 and 2-3 in pairs whose gaps (a_1) at each period n are ``gap_of(n)`` (a
+    pair of floats), beside a far sphere drifting by ``drift`` per period, driven like the
+    simulation. ``touched``: "kernels" passes the spheres with a negative gap (what the
+    kernels see), "extra" adds the far sphere to them (a contact nobody tracks), None passes
+    nothing. Returns the controller and, per simulated period, (period, action, last)."""
+    box = 40.0
+    radius = np.ones(5)
+
+    def positions(n):
+        g01, g23 = gap_of(n)
+        return np.array(
+            [
+                [5.0, 5.0, 5.0],
+                [7.0 + g01, 5.0, 5.0],
+                [5.0, 20.0, 5.0],
+                [7.0 + g23, 20.0, 5.0],
+                [25.0, 25.0 + drift * n, 25.0],
+            ]
+        )
+
+    ctl = EnvelopeController(
+        SkipSettings(enabled=True, max_skip=64, settle_periods=2, **settings), radius, box, 0.001
+    )
+    n, log = 0, []
+    while n < n_periods:
+        ctl.start_period(positions(n))
+        n += 1
+        x = positions(n)
+        gaps = np.array(gap_of(n))
+        contact = bool(np.any(gaps < 0.0))
+        ctl.track_sample(x, 0.0, int(contact), float(gaps.min()))
+        kernels = np.zeros(5, dtype=bool)
+        kernels[:2], kernels[2:4] = gaps[0] < 0.0, gaps[1] < 0.0
+        if touched == "extra":
+            kernels[4] = contact
+        action = ctl.end_of_period(n, x, n_periods - n, None if touched is None else kernels)
+        log.append((n, action, dict(ctl.last)))
+        if action == EXTRAPOLATE:
+            n += ctl.pending
+        elif action == REJECT:
+            n = ctl.base
+    return ctl, log
+
+
+def steady_contact(n):
+    # the authors' phi = 0.50 seed at Sr = 100: one pair touching at the same depth every
+    # period once settled; the other pair far
+    return -2.25e-7, 0.3
+
+
+def test_a_steady_contact_pattern_is_skipped():
+    ctl, log = contact_pair_run(steady_contact, 2000)
+    assert ctl.n_rejected == 0
+    assert ctl.n_extrapolated > 0.9 * 2000
+    # every simulated period saw the contact, and the jumps' error was held to gap_fraction
+    # of its depth
+    assert all(d["contacts"] == 1 for _, _, d in log)
+    assert all(d["depth"] == pytest.approx(2.25e-7) for _, _, d in log)
+    assert all(d["error"] <= 0.1 * 2.25e-7 for _, _, d in log if "error" in d)
+
+
+@pytest.mark.parametrize(
+    "touched, settings",
+    [("extra", {}), (None, {}), ("kernels", {"through_contacts": False})],
+    ids=["a contact nobody tracks", "no kernel record", "through_contacts off"],
+)
+def test_a_contact_of_unknown_pattern_allows_no_jump(touched, settings):
+    ctl, log = contact_pair_run(steady_contact, 200, touched=touched, **settings)
+    assert ctl.n_jumps == 0 and len(log) == 200
+    # the contact-free far sphere alone would allow jumps: the same run without the contact
+    free, _ = contact_pair_run(lambda n: (0.3, 0.3), 200, touched=touched, **settings)
+    assert free.n_extrapolated > 150
+
+
+def first_period(log, key, test):
+    """The first simulated period that passes ``test`` and stands (a rejected check period is
+    simulated again, from the jump's base)."""
+    return next(n for n, action, d in log if test(d[key]) and action != REJECT)
+
+
+def test_a_new_contact_beside_a_steady_one_is_found_by_a_simulated_period():
+    """Pair 2-3 closes at 2e-7 a_1 per period from 1e-4 (first negative gap at period 501)
+    while pair 0-1 sits in steady contact: the jumps shrink as it nears contact and the
+    period that first shows both contacts is the brute-force one."""
+
+    def gaps(n):
+        return -2.25e-7, max(1e-4 - 2e-7 * n, -1e-7)
+
+    ctl, log = contact_pair_run(gaps, 1000)
+    brute = next(n for n in range(1, 1000) if gaps(n)[1] < 0.0)
+    assert brute == 501
+    assert first_period(log, "contacts", lambda c: c == 2) == brute
+    assert ctl.n_extrapolated > 0.5 * brute, "jumps before the approach"
+    # after the new contact settles, the two-contact pattern is skipped too
+    assert any(d.get("checked_k", 0) >= 2 and d["contacts"] == 2 for _, _, d in log)
+
+
+def test_a_releasing_contact_is_released_in_a_simulated_period():
+    """Pair 0-1's depth shrinks by 3e-10 a_1 per period from 1e-7 (a gap from period 334 on,
+    so period 335, from 334 to 335, is the first without a contact): each jump changes the
+    depth by at most near_fraction of it, and the first contact-free period is the
+    brute-force one."""
+
+    def gaps(n):
+        return -1e-7 + 3e-10 * n, 0.3
+
+    ctl, log = contact_pair_run(gaps, 800)
+    brute = next(n for n in range(1, 800) if min(gaps(n - 1)[0], gaps(n)[0]) >= 0.0)
+    assert brute == 335
+    assert first_period(log, "contacts", lambda c: c == 0) == brute
+    assert ctl.n_rejected == 0
+    for _, _, d in log:
+        if "limit_depth" in d and d["contacts"] == 1:
+            assert d["limit_depth"] * 3e-10 <= 0.1 * d["depth"] + 1e-18
+
+
+def test_a_contact_that_a_jump_would_skip_over_is_rejected():
+    """A second contact that begins inside a jump (period 300) shows in the check period's
+    pattern: the jump is rejected and its periods simulated, so the contact is found at the
+    period brute force finds it."""
+
+    def gaps(n):
+        return -2.25e-7, (-1e-7 if n >= 300 else 0.3)
+
+    ctl, log = contact_pair_run(gaps, 600)
+    assert ctl.n_rejected >= 1
+    assert first_period(log, "contacts", lambda c: c == 2) == 300
+
+
 def test_controller_state_round_trips():
     pos, radius, box = far_apart()
     settings = SkipSettings(enabled=True, settle_periods=2)

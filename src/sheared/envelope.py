@@ -39,9 +39,23 @@ Error control (all lengths in a_1, counts in periods):
   closing yet and allows no jump (:func:`near_skip`). This lets a state with a reversible
   close approach, such as the authors' phi = 0.50 seed (closest approach 2.6e-5 a_1 in every
   period), be skipped, while a pair that closes on contact is simulated.
-* **Fallback.** No jump from a period with a contact (a negative tracked gap, or any contact
-  the kernels counted), and none before ``settle_periods`` consecutive contact-free simulated
-  periods.
+* **Steady contacts** (``through_contacts``). A period with contacts may be skipped when its
+  *contact pattern* is known and steady: the spheres that touched during the period (the
+  kernels' smallest gap of each sphere over every step, passed by the driver) are exactly
+  those of the tracked pairs with a negative gap at a sample, and that set of pairs is the
+  same as in the previous simulated period. In such a state (the phi = 0.50 seed at Sr = 100:
+  one pair touches at the same phase of every period, with the same depth to 1e-12 a_1, once
+  the contact has settled; docs/integrators.md) the stroboscopic map is smooth, and the
+  rules above apply, with two more for the contacts: the jump's position error is held to
+  ``gap_fraction`` of the shallowest contact's depth d (the smallest |h_min| of the contact
+  pairs), and K |c_d| <= ``near_fraction`` d for each contact pair, c_d the change of its
+  depth per period since the previous simulated period, so that no contact releases or
+  deepens much inside a jump. The check period must show the same pattern, else the jump is
+  rejected and simulated. Near pairs are then those with 0 <= h_min < ``contact_guard``; the
+  kernels' smallest gap is the contacts' and no longer limits them.
+* **Fallback.** No jump from a period with a contact whose pattern is unknown or changed (or
+  any contact, without ``through_contacts``), and none before ``settle_periods`` consecutive
+  simulated periods with the same pattern (contact-free counts as the empty pattern).
 
 The Lees-Edwards phase is unchanged by a jump (whole periods); the driver rebuilds the pair
 list from the extrapolated positions (simulation.py). The run file marks extrapolated periods
@@ -78,6 +92,7 @@ class SkipSettings:
     track_range: float = 0.5
     settle_periods: int = 3
     growth: float = 2.0
+    through_contacts: bool = True
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> SkipSettings:
@@ -171,7 +186,10 @@ class EnvelopeController:
     snapshot, period ``self.base``, and simulate from there).
     """
 
-    SCALARS = ("pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "prev_period")
+    SCALARS = (
+        "pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "prev_period",
+        "prev_pattern_known",
+    )  # fmt: skip
     FLOATS = ("kernel_min", "kernel_min_prev")
     COUNTERS = ("n_jumps", "n_extrapolated", "n_rejected")
 
@@ -195,6 +213,10 @@ class EnvelopeController:
         self.prev_period = -1  # -1: no usable previous period
         self.kernel_min = math.inf  # the kernels' smallest gap over the current period
         self.kernel_min_prev = math.inf  # ... and over period prev_period
+        # the contact pattern (sorted keys of the tracked pairs in contact) of the last
+        # simulated period; known: it accounted for every sphere the kernels saw touch
+        self.prev_pattern = np.zeros(0, dtype=np.int64)
+        self.prev_pattern_known = 1
         self.energy_start = np.zeros(0)  # the driver's energy integrals at the period start
         self.pending = 0  # periods of the jump awaiting its check (0: none)
         self.base = 0  # the period the pending jump started from
@@ -246,27 +268,45 @@ class EnvelopeController:
             gaps, _ = pair_gaps(pos, self.radius, self.track_i, self.track_j, self.box, shift)
             np.minimum(self.h_min, gaps, out=self.h_min)
 
-    def end_of_period(self, period: int, pos: np.ndarray, periods_left: int) -> str:
+    def end_of_period(
+        self, period: int, pos: np.ndarray, periods_left: int, touched: np.ndarray | None = None
+    ) -> str:
         """Decide after simulated period ``period`` (positions ``pos`` at its end), with
-        ``periods_left`` periods of the run after it."""
+        ``periods_left`` periods of the run after it. ``touched``: per sphere, whether the
+        kernels saw it in contact at any step of the period (None: not known, and a period with
+        a contact then allows no jump)."""
         s = self.settings
         delta = periodic_increment(pos, self.x_start, self.box)
         h_low = float(self.h_min.min()) if self.h_min.size else math.inf
         contact = bool(self.contact_seen) or h_low < 0.0
-        near_pairs = self.h_min < s.contact_guard
-        kernel_near = self.kernel_min < s.contact_guard
+        in_contact = self.h_min < 0.0
+        pattern, known = self._contact_pattern(in_contact, touched, contact)
+        near_pairs = (self.h_min < s.contact_guard) & ~in_contact
+        # with contacts the kernels' smallest gap is theirs: it says nothing of the near pairs
+        kernel_near = 0.0 <= self.kernel_min < s.contact_guard
         h_near = min(
-            h_low if np.any(near_pairs) else math.inf,
+            float(self.h_min[near_pairs].min()) if np.any(near_pairs) else math.inf,
             self.kernel_min if kernel_near else math.inf,
         )
-        # near contact, the jump's position error must also be small against the gap
-        tolerance = min(s.tolerance, s.gap_fraction * h_near) if h_near < math.inf else s.tolerance
+        depth = float(-self.h_min[in_contact].max()) if np.any(in_contact) else math.inf
+        # near contact, the jump's position error must also be small against the gap, and in
+        # contact against the shallowest contact's depth
+        tolerance = min(s.tolerance, s.gap_fraction * h_near, s.gap_fraction * depth)
         history = self._near_history(period, near_pairs, kernel_near)
+        depth_change = self._depth_history(period, in_contact)
+        same_pattern = bool(
+            known
+            and self.prev_pattern_known
+            and self.prev_period >= 0
+            and np.array_equal(pattern, self.prev_pattern)
+        )
         self.last = {
             "period": period,
             "h_min": h_low,
             "h_near": h_near,
+            "depth": depth,
             "quiet": float(not contact),
+            "contacts": float(pattern.size) if known else math.nan,
         }
         curvature = math.inf
         if self.pending:
@@ -274,9 +314,10 @@ class EnvelopeController:
             curvature = float(np.max(np.linalg.norm(delta - self.delta_pred, axis=1))) / (k + 1)
             error = 0.5 * k * (k + 1) * curvature
             self.last |= {"checked_k": k, "error": error}
-            # A contact in the check period may have begun inside the jump: simulate the jumped
-            # periods instead, so that brute force finds the contact.
-            if contact or error > tolerance:
+            # A contact in the check period that the jump's base did not have (or the loss of
+            # one it had) may have begun inside the jump: simulate the jumped periods instead,
+            # so that brute force finds the change.
+            if not same_pattern or error > tolerance:
                 self.n_rejected += 1
                 self.pending = 0
                 self.quiet_run = 0
@@ -288,14 +329,14 @@ class EnvelopeController:
             self.n_extrapolated += k
             self.pending = 0
             self.k_cap = max(s.min_skip, int(s.growth * k))
-        elif self.has_prev:
+        elif self.has_prev and same_pattern:
             curvature = float(np.max(np.linalg.norm(delta - self.delta_prev, axis=1)))
-        self._remember_gaps(period)
-        if contact:
+        self._remember_gaps(period, pattern, known)
+        if contact and not (known and s.through_contacts):
             self.quiet_run = 0
             self.has_prev = 0
             return SIMULATE
-        self.quiet_run += 1
+        self.quiet_run = self.quiet_run + 1 if same_pattern else 1
         self.delta_prev[...] = delta
         self.has_prev = 1
         if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
@@ -307,6 +348,8 @@ class EnvelopeController:
             # near contact the measured change of the smallest gap is the closing that
             # matters; the stroboscopic closing describes the pair at another phase
             "near": near_skip(history, h_near, s.near_fraction, s.max_skip),
+            # in contact, neither a release nor a deepening inside the jump
+            "depth": near_skip(depth_change, depth, s.near_fraction, s.max_skip),
             "far": far_skip(delta, s.gap_fraction * s.track_range, s.max_skip),
             "growth": self.k_cap,
             # the run's last period is always simulated (it checks the last jump)
@@ -322,6 +365,20 @@ class EnvelopeController:
         self.delta_pred[...] = delta
         self.n_jumps += 1
         return EXTRAPOLATE
+
+    def _contact_pattern(
+        self, in_contact: np.ndarray, touched: np.ndarray | None, contact: bool
+    ) -> tuple[np.ndarray, bool]:
+        """(sorted keys of the tracked pairs in contact at a sample, whether that is the whole
+        pattern: no contact at all, or the spheres of those pairs are exactly the spheres the
+        kernels saw touch)."""
+        keys = np.sort(self._pair_keys()[in_contact])
+        if not contact:
+            return keys, True
+        if touched is None or keys.size == 0:
+            return keys, False
+        spheres = np.unique(np.concatenate((self.track_i[in_contact], self.track_j[in_contact])))
+        return keys, bool(np.array_equal(spheres, np.flatnonzero(touched)))
 
     def _pair_keys(self) -> np.ndarray:
         n = self.radius.shape[0]
@@ -344,13 +401,28 @@ class EnvelopeController:
             out[-1] = (self.kernel_min_prev - self.kernel_min) / span
         return out
 
-    def _remember_gaps(self, period: int) -> None:
+    def _depth_history(self, period: int, in_contact: np.ndarray) -> np.ndarray:
+        """|change| per period since the last simulated period of each contact pair's
+        smallest gap (its depth; a_1, NaN where not measured then)."""
+        span = period - self.prev_period if self.prev_period >= 0 else 0
+        keys = self._pair_keys()[in_contact]
+        out = np.full(keys.size, math.nan)
+        if span > 0 and self.prev_keys.size and keys.size:
+            at = np.clip(np.searchsorted(self.prev_keys, keys), 0, self.prev_keys.size - 1)
+            found = self.prev_keys[at] == keys
+            change = self.prev_h_min[at[found]] - self.h_min[in_contact][found]
+            out[found] = np.abs(change) / span
+        return out
+
+    def _remember_gaps(self, period: int, pattern: np.ndarray, known: bool) -> None:
         keys = self._pair_keys()
         order = np.argsort(keys, kind="stable")
         self.prev_keys = keys[order]
         self.prev_h_min = self.h_min[order].copy()
         self.prev_period = int(period)
         self.kernel_min_prev = self.kernel_min
+        self.prev_pattern = np.array(pattern, dtype=np.int64)
+        self.prev_pattern_known = int(known)
 
     def extrapolated_positions(self, pos: np.ndarray) -> np.ndarray:
         """x + K Delta wrapped into [0, L) (K = the pending jump)."""
@@ -378,6 +450,7 @@ class EnvelopeController:
         }
         out |= {"track_n": self.track_n, "h_min": self.h_min, "energy_start": self.energy_start}
         out |= {"prev_keys": self.prev_keys, "prev_h_min": self.prev_h_min}
+        out["prev_pattern"] = self.prev_pattern
         out |= {
             name: np.array(getattr(self, name))
             for name in self.SCALARS + self.FLOATS + self.COUNTERS
@@ -397,8 +470,11 @@ class EnvelopeController:
         # a checkpoint written before the near-contact history resumes without one
         self.prev_keys = np.array(arrays.get("prev_keys", []), dtype=np.int64)
         self.prev_h_min = np.array(arrays.get("prev_h_min", []), dtype=float)
+        self.prev_pattern = np.array(arrays.get("prev_pattern", []), dtype=np.int64)
+        # a checkpoint written before the contact patterns resumes without one
+        resume_defaults = {"prev_period": -1, "prev_pattern_known": 1}
         for name in self.SCALARS + self.COUNTERS:
-            value = arrays.get(name, -1) if name == "prev_period" else arrays[name]
+            value = arrays[name] if name in arrays else resume_defaults[name]
             setattr(self, name, int(value))
         for name in self.FLOATS:
             setattr(self, name, float(arrays.get(name, math.inf)))

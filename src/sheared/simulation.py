@@ -686,11 +686,18 @@ def simulate(
                 shift, _ = kp.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
                 contact = diag[kf.D_N_CONTACTS] > 0 or diag[kf.D_MAX_OVERLAP] > 0.0
                 skipper.track_sample(state.pos, shift, int(contact), float(diag[kf.D_MIN_GAP]))
+            period_end = k % per_period == 0
+            # the spheres the kernels saw touch in the period, before a frame resets them
+            touched = state.closest < 0.0 if skipper is not None and period_end else None
             if stroboscopic and k % schedule.per_frame == 0:
                 _record_frame(rec, k, state, setup, schedule)
-            if skipper is not None and k % per_period == 0:
+            elif touched is not None:
+                state.closest[:] = np.inf
+            if skipper is not None and period_end:
                 period = k // per_period
-                action = skipper.end_of_period(period, state.pos, schedule.n_periods - period)
+                action = skipper.end_of_period(
+                    period, state.pos, schedule.n_periods - period, touched
+                )
                 if action == EXTRAPOLATE:
                     k = _extrapolate(k, skipper, stepper, setup, schedule, rec)
                 elif action == REJECT:
@@ -748,10 +755,11 @@ def _extrapolate(k, skipper, stepper, setup, schedule, rec) -> int:
 
     Positions x + K Delta; the work integrals advanced by K times the last period's (so the
     cumulative series stay continuous); the pair list rebuilt from the new positions at the
-    same Lees-Edwards phase (whole periods); no contact history to carry (the period was
-    contact-free). The extrapolated periods are recorded as NaN stresses and frames (but the
-    last frame, the jump's result) and flagged in ``rec.extrapolated``: the analysis never sees
-    them as simulated ones."""
+    same Lees-Edwards phase (whole periods), carrying the tangential history of pairs in
+    contact (a jump from a period with a steady contact pattern, sheared.envelope). The
+    extrapolated periods are recorded as NaN stresses and frames (but the last frame, the
+    jump's result) and flagged in ``rec.extrapolated``: the analysis never sees them as
+    simulated ones (nor their contacts: no active flags)."""
     state = stepper.state
     jump = skipper.pending
     skipper.take_snapshot({name: getattr(state, name) for name in State.ARRAYS})

@@ -347,7 +347,8 @@ properties:
               contact: a jump may close such a pair by at most near_fraction of its own gap (no
               h_inner floor), from its measured closing per period, and its position error is
               held to gap_fraction of the gap; a pair first seen near contact allows no
-              jump. Half the authors' h_inner. A contact (a negative gap) allows no jump at all.
+              jump. Half the authors' h_inner. For contacts (negative gaps) see
+              through_contacts.
             default: 0.0005
           near_fraction:
             type: number
@@ -372,8 +373,9 @@ properties:
             minimum: 2
             maximum: 100000
             description: >
-              Consecutive contact-free simulated periods before a jump (also after a contact
-              or a rejected jump); at least two, for the first curvature estimate.
+              Consecutive simulated periods with the same contact pattern (contact-free,
+              or steady contacts: through_contacts) before a jump (also after a change of
+              pattern or a rejected jump); at least two, for the first curvature estimate.
             default: 3
           growth:
             type: number
@@ -381,6 +383,18 @@ properties:
             maximum: 10.0
             description: A jump is at most this many times the last accepted one.
             default: 2.0
+          through_contacts:
+            type: boolean
+            description: >
+              Allow jumps from periods with contacts whose pattern is known and steady: the
+              spheres the kernels saw touch are those of the tracked pairs in contact, and the
+              same pairs were in contact in the previous simulated periods (settle_periods of
+              them). The jump's position error is then held to gap_fraction of the shallowest
+              contact's depth, each contact's depth may change by at most near_fraction of it
+              over the jump, and the check period must show the same pattern, else the jump is
+              rejected. False: a contact allows no jump at all (the behaviour before
+              2026-12-25).
+            default: true
   length:
     type: object
     additionalProperties: false
