@@ -14,6 +14,7 @@ from test_simulation import base_config, initialised_stepper, shear_plane_pair_s
 
 from sheared.config import ConfigError
 from sheared.kernels import forces as kf
+from sheared.kernels import implicit as ki
 from sheared.kernels import pair_laws as law
 from sheared.kernels import protocol as kp
 from sheared.kernels.lees_edwards import pair_vector
@@ -138,6 +139,7 @@ def pair_run(tmp_path, a_j, across_faces, *, t=0.3):
         stepper.solver,
         stepper.tally(diag),
         stress,
+        stepper.heun[ki.H_NO_OVERRIDE],
     )
     assert status == kf.STATUS_OK
     gdot = kp.shear_rate(t, setup.shear)

@@ -393,6 +393,8 @@ class Stepper:
                 np.zeros((n, 2)),  # their ratios to the step being solved
                 np.zeros((n, 6)),  # velocities at the start of the step
             )
+            #: the Heun step's work arrays, made once (kernels/implicit.heun_workspace)
+            self.heun = ki.heun_workspace(n, cap, int(setup.control[ks.C_FP_DEPTH]))
 
     def tally(self, diag: np.ndarray) -> tuple[np.ndarray, ...]:
         """The kernels' tally tuple (layout.TALLY_FIELDS) of a sample with diagnostics ``diag``."""
@@ -503,6 +505,7 @@ class Stepper:
             (st.recall_dt, st.recall_step, st.recall_velocity),
             # a State made without the schedule's recall slots runs without the recall
             sc.recall_slot(k - 1) if st.recall_dt.size == sc.recall_slots else -1,
+            self.heun,
         )
         steps = int(stats[ks.I_STEPS])
         if status != kf.STATUS_OK:
@@ -516,12 +519,12 @@ class Stepper:
         if self.schedule.scheme == IMPLICIT_INERTIAL:
             status = sample_inertial_state(
                 t1, st.pos, st.vel6, su.model, su.shear, self.plist, self.solver, tally,
-                self.stress,
+                self.stress, self.heun[ki.H_NO_OVERRIDE],
             )  # fmt: skip
         else:
             status = sample_state(
                 t1, st.pos, st.vel6, su.model, su.shear, su.control, self.plist, self.solver,
-                tally, self.stress,
+                tally, self.stress, self.heun[ki.H_NO_OVERRIDE],
             )  # fmt: skip
         if status == ks.STATUS_CG_FAILED:
             raise SimulationError(
@@ -686,14 +689,15 @@ def simulate(
                 shift, _ = kp.lees_edwards_shift(schedule.time(k), setup.box, setup.shear)
                 contact = diag[kf.D_N_CONTACTS] > 0 or diag[kf.D_MAX_OVERLAP] > 0.0
                 skipper.track_sample(state.pos, shift, int(contact), float(diag[kf.D_MIN_GAP]))
-            period_end = k % per_period == 0
+            # (only a skipping run, always oscillatory, asks for the period's end)
+            period_end = skipper is not None and k % per_period == 0
             # the spheres the kernels saw touch in the period, before a frame resets them
-            touched = state.closest < 0.0 if skipper is not None and period_end else None
+            touched = state.closest < 0.0 if period_end else None
             if stroboscopic and k % schedule.per_frame == 0:
                 _record_frame(rec, k, state, setup, schedule)
             elif touched is not None:
                 state.closest[:] = np.inf
-            if skipper is not None and period_end:
+            if period_end:
                 period = k // per_period
                 action = skipper.end_of_period(
                     period, state.pos, schedule.n_periods - period, touched

@@ -88,6 +88,10 @@ HEUN_FIELDS = (
     "tpow",  # (capacity, 3) tangential power of each stage, and whether stage 1 slid
     "rates1",  # (forces.N_POWERS,) powers of stage 1
     "rates2",  # (forces.N_POWERS,) powers of stage 2
+    "fp_g",  # (N, 3) the trapezoidal map's value G(x) (trapezoidal_iteration)
+    "fp_f",  # (N, 3) its residual G(x) - x
+    "fp_history_g",  # (Anderson depth, N, 3) earlier map values
+    "fp_history_f",  # (Anderson depth, N, 3) earlier residuals
 )
 (
     H_POS_PRED,
@@ -101,6 +105,10 @@ HEUN_FIELDS = (
     H_TPOW,
     H_RATES1,
     H_RATES2,
+    H_FP_G,
+    H_FP_F,
+    H_FP_HISTORY_G,
+    H_FP_HISTORY_F,
 ) = range(len(HEUN_FIELDS))
 
 
@@ -116,8 +124,12 @@ RECALL_DT_MATCH = 1e-9
 
 
 @nb.njit(cache=True)
-def heun_workspace(n, capacity):
-    """Fresh work arrays of :func:`advance_implicit` (:data:`HEUN_FIELDS`)."""
+def heun_workspace(n, capacity, depth):
+    """Work arrays of :func:`advance_implicit` (:data:`HEUN_FIELDS`) for ``n`` spheres,
+    ``capacity`` pairs and an Anderson ``depth``, made once per run: allocating them at every
+    sample made the allocator map and fault in fresh pages each time once they passed its
+    threshold, which cost 35-40% of an idle period at N = 4000 (benchmarks/scaling.py).
+    :func:`reset_heun_workspace` gives them the values a fresh workspace has."""
     return (
         np.empty((n, 3)),
         np.empty((n, 6)),
@@ -130,13 +142,30 @@ def heun_workspace(n, capacity):
         np.empty((capacity, 3)),  # written for every pair before it is read
         np.zeros(kf.N_POWERS),
         np.zeros(kf.N_POWERS),
+        np.empty((n, 3)),
+        np.empty((n, 3)),
+        np.empty((depth, n, 3)),
+        np.empty((depth, n, 3)),
     )
+
+
+@nb.njit(cache=True)
+def reset_heun_workspace(heun):
+    """The values a fresh :func:`heun_workspace` starts with, in the arrays that are read
+    before they are written, so that every sampling interval starts from the same workspace
+    (a run resumed from a checkpoint stays identical to one that was not stopped). The other
+    arrays are written before they are read; ``no_override`` is never written."""
+    heun[H_SLIP][:] = 0.0
+    heun[H_GAP_PRED][:] = np.inf
+    heun[H_GAP_NOW][:] = 0.0
+    heun[H_RATES1][:] = 0.0
+    heun[H_RATES2][:] = 0.0
 
 
 @nb.njit(cache=True)
 def advance_implicit(
     t_start, t_end, dt_proposal, pos, vel, model, shear, control, plist, solver, tally,
-    recall, slot_base,
+    recall, slot_base, heun,
 ):  # fmt: skip
     """Integrate the overdamped dynamics from ``t_start`` to exactly ``t_end``.
 
@@ -157,8 +186,9 @@ def advance_implicit(
 
     ``recall`` (:data:`RECALL_FIELDS`) and ``slot_base``: the period recall of the trapezoidal
     stepper and the slot of this interval's first step (-1: none; see :func:`recall_guess`).
+    ``heun``: the run's :func:`heun_workspace`, reset here.
     """
-    heun = heun_workspace(pos.shape[0], plist[kl.PL_STRETCH].shape[0])
+    reset_heun_workspace(heun)
     dt_max = control[C_DT_MAX]
     dt_min = control[C_DT_MIN]
     t = t_start
@@ -673,10 +703,10 @@ def trapezoidal_iteration(times, m2, pos, vel, model, shear, control, plist, sol
     stats = tally[kl.T_STATS]
     n = pos.shape[0]
     depth = int(control[C_FP_DEPTH])
-    g = np.empty((n, 3))
-    f = np.empty((n, 3))
-    history_g = np.empty((depth, n, 3))
-    history_f = np.empty((depth, n, 3))
+    g = heun[H_FP_G]
+    f = heun[H_FP_F]
+    history_g = heun[H_FP_HISTORY_G][:depth]
+    history_f = heun[H_FP_HISTORY_F][:depth]
     count = 0
     stall_limit = int(control[C_FP_STALL])
     reference = np.inf

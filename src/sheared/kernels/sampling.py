@@ -22,12 +22,12 @@ from sheared.kernels.stage import solve_stage
 
 
 @nb.njit(cache=True)
-def sample_state(t, pos, vel, model, shear, control, plist, solver, tally, stress):
+def sample_state(t, pos, vel, model, shear, control, plist, solver, tally, stress, no_override):
     """Solve the instantaneous force balance at time ``t`` (springs explicit, dt = 0) and add
     the pair stresslets (not divided by the volume) to ``stress``. Returns a status
     (forces.STATUS_* or stage.STATUS_CG_FAILED); the CG iterations go to the tally's stats.
-    ``energy`` receives the stretch energy of contacts found open."""
-    no_override = np.full(plist[kl.PL_STRETCH].shape[0], np.inf)
+    ``energy`` receives the stretch energy of contacts found open. ``no_override``: inf per
+    pair of the list's capacity (the geometric gaps; the run's Heun workspace holds one)."""
     status, m = solve_stage(
         pos, vel, t, 0.0, model, shear, control, plist, solver, tally, no_override, True
     )
@@ -37,13 +37,12 @@ def sample_state(t, pos, vel, model, shear, control, plist, solver, tally, stres
 
 
 @nb.njit(cache=True)
-def sample_inertial_state(t, pos, vel, model, shear, plist, solver, tally, stress):
+def sample_inertial_state(t, pos, vel, model, shear, plist, solver, tally, stress, no_override):
     """The implicit-inertia scheme's sample: its velocities ``vel`` (N, 6) are part of the state,
     not the solution of a force balance, so the pairs at time ``t`` are collected (springs
     explicit) and their stresslets at those velocities added to ``stress``, with no solve.
-    Returns a status (forces.STATUS_*)."""
+    Returns a status (forces.STATUS_*). ``no_override`` as in :func:`sample_state`."""
     params = model[kl.M_PARAMS]
-    no_override = np.full(plist[kl.PL_STRETCH].shape[0], np.inf)
     shift, u_shift = lees_edwards_shift(t, params[kf.P_BOX], shear)
     m = ka.collect_pairs(pos, model, plist, shift, u_shift, solver, no_override, tally)
     if tally[kl.T_DIAG][kf.D_BAD_I] >= 0:
