@@ -183,6 +183,32 @@ def test_a_sudden_change_is_rejected_and_simulated():
     assert err < 1e-7 * (ctl.n_jumps + 1)
 
 
+def test_rejections_for_error_back_off():
+    """A map with a hidden state (each jump kicks the next period by 10 tolerances, as stale
+    warm starts or contact history would): every jump is rejected, and each rejection doubles
+    the simulated periods before the next attempt, so the wasted check periods grow only
+    logarithmically with the run."""
+    pos, radius, box = far_apart()
+    a = np.full(pos.shape, 1e-6)
+    tol = 1e-7
+    last = {"n": -1}
+
+    def period_map(x, n):
+        kick = 10 * tol if last["n"] >= 0 and n != last["n"] + 1 else 0.0
+        last["n"] = n
+        return (x + a + kick) % box
+
+    settings = SkipSettings(enabled=True, tolerance=tol, max_skip=64, settle_periods=3)
+    ctl = EnvelopeController(settings, radius, box, 0.001)
+    _, actions = drive(ctl, pos, period_map, 3000, box)
+    rejected = [n for n, act, _ in actions if act == REJECT]
+    assert ctl.n_extrapolated == 0 and len(rejected) >= 5
+    # waits of 3, 6, 12, ... 256 (MAX_WAIT) periods: 7 doublings, then one try per 256
+    assert len(rejected) <= 7 + 3000 // 256 + 1
+    gaps = np.diff(rejected)
+    assert np.all(gaps[1:] >= gaps[:-1] - 1), "the waits never shrink without an accepted jump"
+
+
 def test_closing_pair_limits_the_jumps_and_stops_them_near_contact():
     box = 20.0
     pos = np.array([[5.0, 5.0, 5.0], [7.3, 5.0, 5.0], [15.0, 15.0, 15.0]])  # gap 0.3

@@ -20,9 +20,13 @@ Error control (all lengths in a_1, counts in periods):
   ``tolerance`` (:func:`curvature_skip`).
 * **A posteriori check.** The simulated period after a jump gives Delta_{p+K+1}; the error
   estimate K (K + 1) / 2 max|Delta_{p+K+1} - Delta_p| / (K + 1) must stay within
-  ``tolerance``, and the period must be contact-free, else the jump is *rejected*: the state is
-  restored to the end of period p and the periods are simulated in full (so a contact that the
-  jump would have skipped is found by brute force, at the period brute force finds it).
+  ``tolerance``, and the period must have the jump's contact pattern (none, or the steady one
+  below), else the jump is *rejected*: the state is restored to the end of period p and the
+  periods are simulated in full (so a contact that the jump would have skipped is found by
+  brute force, at the period brute force finds it). Each rejection for the error doubles the
+  simulated periods needed before the next jump (``settle_periods``, up to :data:`MAX_WAIT`;
+  an accepted jump resets it), so that a state whose map does not follow a smooth envelope
+  stops paying a check period per attempt.
 * **Gaps.** Every pair whose stroboscopic gap is below ``track_range`` is tracked at every
   sample of the simulated period; its smallest gap over the period, h_min, and its predicted
   closing per period c (from Delta, along the pair's stroboscopic line of centres) cap K so that
@@ -73,6 +77,9 @@ from typing import Any
 import numpy as np
 
 from sheared.kernels.neighbours import build_pair_list
+
+#: Most simulated periods waited before a jump after rejections for error (see ``wait``).
+MAX_WAIT = 256
 
 #: What :meth:`EnvelopeController.end_of_period` asks the driver to do next.
 SIMULATE, EXTRAPOLATE, REJECT = "simulate", "extrapolate", "reject"
@@ -188,7 +195,7 @@ class EnvelopeController:
 
     SCALARS = (
         "pending", "base", "quiet_run", "k_cap", "has_prev", "contact_seen", "prev_period",
-        "prev_pattern_known",
+        "prev_pattern_known", "wait",
     )  # fmt: skip
     FLOATS = ("kernel_min", "kernel_min_prev")
     COUNTERS = ("n_jumps", "n_extrapolated", "n_rejected")
@@ -217,6 +224,10 @@ class EnvelopeController:
         # simulated period; known: it accounted for every sphere the kernels saw touch
         self.prev_pattern = np.zeros(0, dtype=np.int64)
         self.prev_pattern_known = 1
+        # simulated periods with the same pattern needed before the next jump: settle_periods,
+        # doubled by every jump rejected for its error (a state whose map does not follow its
+        # envelope, e.g. a frictional doublet, stops paying for a check period per attempt)
+        self.wait = settings.settle_periods
         self.energy_start = np.zeros(0)  # the driver's energy integrals at the period start
         self.pending = 0  # periods of the jump awaiting its check (0: none)
         self.base = 0  # the period the pending jump started from
@@ -319,6 +330,8 @@ class EnvelopeController:
             # so that brute force finds the change.
             if not same_pattern or error > tolerance:
                 self.n_rejected += 1
+                if same_pattern:
+                    self.wait = min(2 * self.wait, MAX_WAIT)
                 self.pending = 0
                 self.quiet_run = 0
                 self.has_prev = 0
@@ -328,6 +341,7 @@ class EnvelopeController:
                 return REJECT
             self.n_extrapolated += k
             self.pending = 0
+            self.wait = s.settle_periods
             self.k_cap = max(s.min_skip, int(s.growth * k))
         elif self.has_prev and same_pattern:
             curvature = float(np.max(np.linalg.norm(delta - self.delta_prev, axis=1)))
@@ -339,7 +353,7 @@ class EnvelopeController:
         self.quiet_run = self.quiet_run + 1 if same_pattern else 1
         self.delta_prev[...] = delta
         self.has_prev = 1
-        if self.quiet_run < s.settle_periods or not math.isfinite(curvature):
+        if self.quiet_run < max(s.settle_periods, self.wait) or not math.isfinite(curvature):
             return SIMULATE
         closing = -np.einsum("pc,pc->p", delta[self.track_j] - delta[self.track_i], self.track_n)
         limits = {
@@ -472,7 +486,7 @@ class EnvelopeController:
         self.prev_h_min = np.array(arrays.get("prev_h_min", []), dtype=float)
         self.prev_pattern = np.array(arrays.get("prev_pattern", []), dtype=np.int64)
         # a checkpoint written before the contact patterns resumes without one
-        resume_defaults = {"prev_period": -1, "prev_pattern_known": 1}
+        resume_defaults = {"prev_period": -1, "prev_pattern_known": 1, "wait": 0}
         for name in self.SCALARS + self.COUNTERS:
             value = arrays[name] if name in arrays else resume_defaults[name]
             setattr(self, name, int(value))

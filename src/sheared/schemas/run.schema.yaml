@@ -376,6 +376,8 @@ properties:
               Consecutive simulated periods with the same contact pattern (contact-free,
               or steady contacts: through_contacts) before a jump (also after a change of
               pattern or a rejected jump); at least two, for the first curvature estimate.
+              Each jump rejected for its error doubles this wait (up to 256 periods) until a
+              jump is accepted.
             default: 3
           growth:
             type: number
