@@ -587,3 +587,52 @@ def test_skipping_reproduces_brute_force_eta_prime_and_onset(tmp_path):
         onset[name] = contact_onset(active_fraction(ds)["f_a"].values)[1]
     assert not math.isnan(onset["brute"]), "brute force should make a contact in this run"
     assert abs(onset["fast"] - onset["brute"]) <= 0.1 * onset["brute"]
+
+
+def doublet_run(tmp_path, periods, enabled, through_contacts=True):
+    """Two spheres (a_1 and 1.4 a_1) in contact, held there by strong attraction (Sr = 1,
+    frictionless), and four far spheres: the doublet settles into a steady contact state
+    within a few periods (its stroboscopic positions then move ~7e-8 a_1 per period)."""
+    from sheared.packing import Packing, write_seed_file
+
+    box = 12.0
+    radius = np.array([1.0, 1.4, 1.0, 1.4, 1.0, 1.0])
+    pos = np.array(
+        [[3.0, 3.0, 3.0], [0, 0, 0], [9.0, 9.0, 9.0], [9.0, 3.0, 9.0], [3.0, 9.0, 6.0],
+         [7.5, 6.0, 1.5]]
+    )  # fmt: skip
+    axis = np.array([1.0, 0.3, 0.0]) / math.hypot(1.0, 0.3)
+    pos[1] = pos[0] + axis * (radius[0] + radius[1] - 2e-5)
+    packing = Packing(pos, radius, box)
+    seed = tmp_path / "doublet.dat"
+    write_seed_file(packing, seed)
+    config = skipping_run(periods, 1.0, enabled, through_contacts=through_contacts)
+    config.update(
+        phi=float(packing.volume_fraction), N=6, mu_c=0.0,
+        initial={"packing": "file", "file": str(seed)},
+    )  # fmt: skip
+    config.pop("seed")
+    path = tmp_path / f"doublet_{enabled}_{through_contacts}.nc"
+    simulate(config, path)
+    return xr.load_dataset(path)
+
+
+def test_a_doublet_in_steady_contact_is_skipped_as_brute_force_runs_it(tmp_path):
+    periods = 120
+    brute = doublet_run(tmp_path, periods, False)
+    fast = doublet_run(tmp_path, periods, True)
+    off = doublet_run(tmp_path, periods, True, through_contacts=False)
+    from sheared.analysis.activity import active_fraction
+
+    assert np.all(np.nan_to_num(active_fraction(brute)["f_a"].values) > 0), "always in contact"
+    assert off.period_extrapolated.values.sum() == 0, "without through_contacts: no jump"
+    skipped = fast.period_extrapolated.values.astype(bool)
+    assert skipped.sum() > 0.6 * periods
+    f_a = active_fraction(fast)["f_a"].values
+    assert np.all(f_a[~skipped] > 0), "every simulated period has the contact"
+    e_b, e_f = eta_prime_per_period(brute), eta_prime_per_period(fast)
+    rel = np.abs(e_f[~skipped] - e_b[~skipped]) / np.abs(e_b[~skipped])
+    assert rel.max() <= 1e-6  # measured 6.6e-8
+    box = float(brute.attrs["box_length"])
+    final = periodic_increment(fast.positions.values[-1], brute.positions.values[-1], box)
+    assert np.max(np.abs(final)) <= 1e-6  # measured 1.6e-8 a_1
