@@ -137,6 +137,9 @@ BENCHMARKS = {
     "onset_convergence": Benchmark(("json",), 90, 4000, ()),
     # issue 15: the CG product on numba's threads, at 1 and 2 threads (a few minutes)
     "threads": Benchmark(("json",), 30, 4000, (), 2),
+    # issue 15: the default sweeps' Heun against the creep-free ladder, phi = 0.50 sweep
+    # points, 80 periods each (~15 CPU minutes)
+    "sweep_numerics": Benchmark(("json",), 60, 4000, ()),
 }
 
 

@@ -295,7 +295,8 @@ properties:
         additionalProperties: false
         description: >
           Envelope following of the stroboscopic map (sheared.envelope, docs/integrators.md):
-          in contact-free stretches of an oscillatory implicit run, one simulated period gives
+          in contact-free stretches of an oscillatory implicit run (and, with
+          through_contacts, in stretches with a steady contact pattern), one simulated period gives
           the increment Delta of the stroboscopic positions and K periods are extrapolated,
           x += K Delta, with K from an error control; a jump whose check fails is undone.
           Extrapolated periods are flagged in the run file (period_extrapolated) and carry no
