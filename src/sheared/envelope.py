@@ -48,15 +48,15 @@ Error control (all lengths in a_1, counts in periods):
   kernels' smallest gap of each sphere over every step, passed by the driver) are exactly
   those of the tracked pairs with a negative gap at a sample, and that set of pairs is the
   same as in the previous simulated period. In such a state (the phi = 0.50 seed at Sr = 100:
-  one pair touches at the same phase of every period, with the same depth to 1e-12 a_1, once
-  the contact has settled; docs/integrators.md) the stroboscopic map is smooth, and the
-  rules above apply, with two more for the contacts: the jump's position error is held to
-  ``gap_fraction`` of the shallowest contact's depth d (the smallest |h_min| of the contact
-  pairs), and K |c_d| <= ``near_fraction`` d for each contact pair, c_d the change of its
-  depth per period since the previous simulated period, so that no contact releases or
-  deepens much inside a jump. The check period must show the same pattern, else the jump is
-  rejected and simulated. Near pairs are then those with 0 <= h_min < ``contact_guard``; the
-  kernels' smallest gap is the contacts' and no longer limits them.
+  one pair touches at the same phase of every period, its depth changing by 1e-10 a_1 over
+  250 periods once the contact has settled; docs/integrators.md) the stroboscopic map is
+  smooth, and the rules above apply, with two more for the contacts: the jump's position
+  error is held to ``gap_fraction`` of the shallowest contact's depth d (the smallest |h_min|
+  of the contact pairs), and K |c_d| <= ``near_fraction`` d for each contact pair, c_d the
+  change of its depth per period since the previous simulated period, so that no contact
+  releases or deepens much inside a jump. The check period must show the same pattern, else
+  the jump is rejected and simulated. Near pairs are then those with 0 <= h_min <
+  ``contact_guard``; the kernels' smallest gap is the contacts' and no longer limits them.
 * **Fallback.** No jump from a period with a contact whose pattern is unknown or changed (or
   any contact, without ``through_contacts``), and none before ``settle_periods`` consecutive
   simulated periods with the same pattern (contact-free counts as the empty pattern).
@@ -398,17 +398,24 @@ class EnvelopeController:
         n = self.radius.shape[0]
         return np.minimum(self.track_i, self.track_j) * n + np.maximum(self.track_i, self.track_j)
 
+    def _gap_closing(self, period: int, pairs: np.ndarray) -> np.ndarray:
+        """Decrease per period, since the last simulated period, of the smallest gap of each
+        tracked pair selected by ``pairs`` (a_1; NaN where it was not measured then)."""
+        span = period - self.prev_period if self.prev_period >= 0 else 0
+        keys = self._pair_keys()[pairs]
+        out = np.full(keys.size, math.nan)
+        if span > 0 and self.prev_keys.size and keys.size:
+            at = np.clip(np.searchsorted(self.prev_keys, keys), 0, self.prev_keys.size - 1)
+            found = self.prev_keys[at] == keys
+            out[found] = (self.prev_h_min[at[found]] - self.h_min[pairs][found]) / span
+        return out
+
     def _near_history(self, period: int, near_pairs: np.ndarray, kernel_near: bool) -> np.ndarray:
         """Closing per period since the last simulated period (a_1, NaN where not measured) of
         each tracked near pair's smallest gap, then of the kernels' smallest gap (the last
         entry; -inf when that is not near contact, so that it never limits)."""
         span = period - self.prev_period if self.prev_period >= 0 else 0
-        keys = self._pair_keys()[near_pairs]
-        out = np.full(keys.size + 1, math.nan)
-        if span > 0 and self.prev_keys.size and keys.size:
-            at = np.clip(np.searchsorted(self.prev_keys, keys), 0, self.prev_keys.size - 1)
-            found = self.prev_keys[at] == keys
-            out[:-1][found] = (self.prev_h_min[at[found]] - self.h_min[near_pairs][found]) / span
+        out = np.append(self._gap_closing(period, near_pairs), math.nan)
         if not kernel_near:
             out[-1] = -math.inf
         elif span > 0 and math.isfinite(self.kernel_min_prev):
@@ -418,15 +425,7 @@ class EnvelopeController:
     def _depth_history(self, period: int, in_contact: np.ndarray) -> np.ndarray:
         """|change| per period since the last simulated period of each contact pair's
         smallest gap (its depth; a_1, NaN where not measured then)."""
-        span = period - self.prev_period if self.prev_period >= 0 else 0
-        keys = self._pair_keys()[in_contact]
-        out = np.full(keys.size, math.nan)
-        if span > 0 and self.prev_keys.size and keys.size:
-            at = np.clip(np.searchsorted(self.prev_keys, keys), 0, self.prev_keys.size - 1)
-            found = self.prev_keys[at] == keys
-            change = self.prev_h_min[at[found]] - self.h_min[in_contact][found]
-            out[found] = np.abs(change) / span
-        return out
+        return np.abs(self._gap_closing(period, in_contact))
 
     def _remember_gaps(self, period: int, pattern: np.ndarray, known: bool) -> None:
         keys = self._pair_keys()
