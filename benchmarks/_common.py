@@ -68,6 +68,12 @@ def timed_run(config: dict) -> tuple[float, Any]:
     return cpu, ds
 
 
+def variable(dims, data, units: str, long_name: str) -> tuple:
+    """An xarray variable tuple (dims, data, attrs) with the units and long_name that every
+    variable of a result file carries."""
+    return (dims, data, {"units": units, "long_name": long_name})
+
+
 def package_defaults(scheme: str = "implicit") -> tuple[dict[str, Any], dict[str, Any]]:
     """(integrator block, sampling block) a run gets by default with ``scheme``, as filled in
     by the run schema, so that benchmarks follow the shipped defaults without restating them."""

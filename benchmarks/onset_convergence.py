@@ -22,11 +22,12 @@ Writes results/benchmarks/<name>.json.
 from __future__ import annotations
 
 import argparse
-import math
 
 import numpy as np
 from _common import timed_run, warm_up, write_result
 from long_runs import GAMMA0, case_config, paper_integrator, trapezoidal_integrator
+
+from sheared.onset_runs import one_step_per_sample
 
 DEFAULT_PLAN = (
     "100:820:t50,t100,t200,t400;30:200:t50,t200,h200;10:80:t50,t200,h200;"
@@ -42,7 +43,7 @@ def integrator_of(variant: str) -> tuple[dict, int]:
     if kind != "h":
         raise ValueError(f"variant {variant!r}: expected tK (trapezoidal) or hK (Heun)")
     integrator = paper_integrator()
-    integrator["dt_max"] = 1.0001 * 2 * math.pi * GAMMA0 / steps
+    integrator["dt_max"] = one_step_per_sample(GAMMA0, steps)
     return integrator, steps
 
 

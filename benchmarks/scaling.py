@@ -33,7 +33,7 @@ import json
 
 import numpy as np
 import xarray as xr
-from _common import RESULTS, machine, save_plot, timed_run, warm_up
+from _common import RESULTS, machine, save_plot, timed_run, variable, warm_up
 
 from sheared.netcdf import write_dataset
 from sheared.onset_runs import CREEP_FREE_SAMPLES, CREEP_FREE_TAPER, creep_free_integrator
@@ -122,66 +122,40 @@ def main() -> None:
     what = "the timed periods" if trapezoidal else "the run"
     ds = xr.Dataset(
         {
-            "cpu_per_period": (
+            "cpu_per_period": variable(
                 dims,
                 cpu,
-                {
-                    "units": "s",
-                    "long_name": "fastest timed contact-free period's CPU seconds"
-                    if trapezoidal
-                    else "CPU seconds per period over the run",
-                },
+                "s",
+                "fastest timed contact-free period's CPU seconds"
+                if trapezoidal
+                else "CPU seconds per period over the run",
             ),
-            "cpu_per_period_median": (
-                dims,
-                median,
-                {"units": "s", "long_name": "median CPU seconds of the same timed periods"},
+            "cpu_per_period_median": variable(
+                dims, median, "s", "median CPU seconds of the same timed periods"
             ),
-            "cpu_timed_periods": (
-                (*dims, "round"),
-                rounds,
-                {"units": "s", "long_name": "CPU seconds of each timed period (round robin)"},
+            "cpu_timed_periods": variable(
+                (*dims, "round"), rounds, "s", "CPU seconds of each timed period (round robin)"
             ),
-            "contact_samples_timed_periods": (
-                (*dims, "round"),
-                round_contacts,
-                {"units": "1", "long_name": "samples with a contact in each timed period"},
+            "contact_samples_timed_periods": variable(
+                (*dims, "round"), round_contacts, "1", "samples with a contact in each timed period"
             ),
-            "idle_periods": (
-                dims,
-                idle,
-                {"units": "1", "long_name": "timed periods without a contact (trapezoidal)"},
+            "idle_periods": variable(
+                dims, idle, "1", "timed periods without a contact (trapezoidal)"
             ),
-            "cpu_first_period": (
-                dims,
-                cpu_first,
-                {"units": "s", "long_name": "CPU seconds of the first period (trapezoidal)"},
+            "cpu_first_period": variable(
+                dims, cpu_first, "s", "CPU seconds of the first period (trapezoidal)"
             ),
-            "steps": (dims, steps, {"units": "1", "long_name": f"time steps over {what}"}),
-            "cg_iterations": (
-                dims,
-                cg,
-                {"units": "1", "long_name": f"CG iterations over {what}"},
+            "steps": variable(dims, steps, "1", f"time steps over {what}"),
+            "cg_iterations": variable(dims, cg, "1", f"CG iterations over {what}"),
+            "fp_iterations": variable(dims, fp, "1", f"extra corrector solves over {what}"),
+            "exponent": variable(
+                "preconditioner", exponents, "1", "least-squares slope of log CPU against log N"
             ),
-            "fp_iterations": (
-                dims,
-                fp,
-                {"units": "1", "long_name": f"extra corrector solves over {what}"},
+            "local_exponent": variable(
+                dims, local, "1", "slope of log CPU per period from the next smaller N"
             ),
-            "exponent": (
-                "preconditioner",
-                exponents,
-                {"units": "1", "long_name": "least-squares slope of log CPU against log N"},
-            ),
-            "local_exponent": (
-                dims,
-                local,
-                {"units": "1", "long_name": "slope of log CPU per period from the next smaller N"},
-            ),
-            "local_exponent_first_period": (
-                dims,
-                local_first,
-                {"units": "1", "long_name": "the same for the first period (trapezoidal)"},
+            "local_exponent_first_period": variable(
+                dims, local_first, "1", "the same for the first period (trapezoidal)"
             ),
         },
         coords={

@@ -17,18 +17,15 @@ from __future__ import annotations
 
 import argparse
 import copy
-import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
-from _common import write_result
+from _common import msd_per_period, timed_run, write_result
 
 from sheared.analysis.activity import active_fraction
 from sheared.config import load_yaml, validate
 from sheared.onset_runs import CREEP_FREE_SAMPLES, CREEP_FREE_TAPER, creep_free_integrator
-from sheared.simulation import load_run_config, simulate
+from sheared.simulation import load_run_config
 from sheared.sweeps import run_config, run_id
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,21 +40,11 @@ def late_mean(series: np.ndarray) -> tuple[float, float]:
 
 def measure(run: dict) -> dict:
     """Run ``run`` (stroboscopic frames on) and summarise it."""
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "run.nc"
-        cpu = time.process_time()
-        simulate(run, path)
-        cpu = time.process_time() - cpu
-        ds = xr.load_dataset(path)
+    cpu, ds = timed_run(run)
     f_a = active_fraction(ds)["f_a"].values
-    x = ds.positions.values
-    box = float(ds.attrs["box_length"])
-    step = x[1:] - x[:-1]
-    step -= box * np.round(step / box)
-    msd = np.mean(np.sum(step**2, axis=2), axis=1)
     touched = np.flatnonzero(f_a > 0)
     f_a_late, f_a_se = late_mean(f_a)
-    msd_late, msd_se = late_mean(msd)
+    msd_late, msd_se = late_mean(msd_per_period(ds))
     return {
         "cpu_s": cpu,
         "first_contact": int(touched[0] + 1) if touched.size else None,

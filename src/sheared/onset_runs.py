@@ -42,6 +42,12 @@ CREEP_FREE_TAPER = 0.02
 CREEP_FREE_CG = 1e-9
 
 
+def one_step_per_sample(gamma0: float, samples_per_period: int) -> float:
+    """dt_max (code time) that gives one step per sample: just above a sample spacing,
+    2 pi gamma0 / samples (the period is 2 pi gamma0 when gamma0 omega = 1)."""
+    return 1.0001 * 2 * math.pi * gamma0 / samples_per_period
+
+
 def creep_free_integrator(gamma0: float, samples_per_period: int = CREEP_FREE_SAMPLES) -> dict:
     """The integrator block of the creep-free settings at amplitude ``gamma0``: the
     trapezoidal stepper with one step per sample (dt_max just above a sample spacing, 2 pi
@@ -55,7 +61,7 @@ def creep_free_integrator(gamma0: float, samples_per_period: int = CREEP_FREE_SA
         "scheme": "implicit",
         "stepper": "trapezoidal",
         "tolerance": 1.0,
-        "dt_max": 1.0001 * 2 * math.pi * gamma0 / samples_per_period,
+        "dt_max": one_step_per_sample(gamma0, samples_per_period),
         "cg_tolerance": CREEP_FREE_CG,
     }
 
